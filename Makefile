@@ -1,0 +1,157 @@
+# wavetex build. `make` builds the shared and static library and the CLI;
+# `make check` runs every test; `make V=1` shows the commands; `WERROR=1` adds
+# -Werror (CI sets it); `make sanitize` runs the C-path tests under ASan+UBSan.
+
+BUILD   ?= build
+PREFIX  ?= /usr/local
+DESTDIR ?=
+CC      ?= cc
+CXX     ?= c++
+PYTHON  ?= /usr/bin/python3
+
+VERSION_MAJOR := 0
+VERSION       := 0.1.0
+SONAME        := libwavetex.so.$(VERSION_MAJOR)
+
+ifeq ($(V),1)
+Q :=
+else
+Q := @
+endif
+
+PKGS_C   := OpenCL
+CL_CFLAGS  := $(shell pkg-config --cflags $(PKGS_C))
+CL_LIBS    := $(shell pkg-config --libs $(PKGS_C))
+OIIO_CFLAGS := $(shell pkg-config --cflags OpenImageIO)
+OIIO_LIBS   := $(shell pkg-config --libs OpenImageIO)
+CHECK_CFLAGS := $(shell pkg-config --cflags check)
+CHECK_LIBS   := $(shell pkg-config --libs check)
+
+WARN    := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
+           -Wpointer-arith -Wcast-qual -Wformat=2
+ifeq ($(WERROR),1)
+WARN    += -Werror
+endif
+OPT     ?= -O2 -g
+CFLAGS_ALL   = -std=c99 -D_POSIX_C_SOURCE=200809L $(OPT) $(WARN) -Iinclude -Ilib \
+               -DCL_TARGET_OPENCL_VERSION=120 $(CL_CFLAGS) $(EXTRA_CFLAGS)
+CXXFLAGS_ALL = -std=c++17 $(OPT) -Wall -Wextra -Iinclude $(OIIO_CFLAGS) $(EXTRA_CFLAGS)
+LDFLAGS_ALL  = $(EXTRA_LDFLAGS)
+ifeq ($(SANITIZE),1)
+EXTRA_CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+EXTRA_LDFLAGS += -fsanitize=address,undefined
+endif
+
+LIB_SRC   := $(sort $(wildcard lib/*.c))
+KERNELS   := $(sort $(wildcard kernels/*.cl))
+CLI_SRC   := $(sort $(wildcard cli/*.c))
+CLI_CXX   := $(sort $(wildcard cli/*.cpp))
+TEST_SRC  := $(sort $(wildcard tests/*.c))
+
+LIB_OBJ   := $(patsubst %.c,$(BUILD)/obj/%.o,$(LIB_SRC)) $(BUILD)/obj/gen/kernels_embedded.o
+CLI_OBJ   := $(patsubst %.c,$(BUILD)/obj/%.o,$(CLI_SRC)) $(patsubst %.cpp,$(BUILD)/obj/%.o,$(CLI_CXX))
+TEST_OBJ  := $(patsubst %.c,$(BUILD)/obj/%.o,$(TEST_SRC))
+
+SHLIB     := $(BUILD)/libwavetex.so
+STLIB     := $(BUILD)/libwavetex.a
+CLI       := $(BUILD)/wavetex
+TESTBIN   := $(BUILD)/check_wavetex
+PCFILE    := $(BUILD)/wavetex.pc
+
+.PHONY: all check check-unit check-cli check-pywt check-oclgrind sanitize bench demo install clean
+all: $(SHLIB) $(STLIB) $(CLI) $(PCFILE)
+
+$(BUILD)/obj/lib/%.o: lib/%.c include/wavetex.h $(wildcard lib/*.h lib/*.inc)
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(CFLAGS_ALL) -fPIC -fvisibility=hidden -DWT_BUILDING_LIBRARY -c $< -o $@
+
+# Kernel sources become C arrays with an explicit length (scripts/embed-kernels.sh).
+$(BUILD)/gen/kernels_embedded.c: $(KERNELS) scripts/embed-kernels.sh
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  EMBED   $(KERNELS)")
+	$(Q)sh scripts/embed-kernels.sh $@ $(KERNELS)
+
+$(BUILD)/obj/gen/kernels_embedded.o: $(BUILD)/gen/kernels_embedded.c lib/kernels.h
+	@mkdir -p $(dir $@)
+	$(Q)$(CC) $(CFLAGS_ALL) -fPIC -fvisibility=hidden -c $< -o $@
+
+$(BUILD)/obj/cli/%.o: cli/%.c include/wavetex.h $(wildcard cli/*.h)
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(CFLAGS_ALL) -Icli -c $< -o $@
+
+$(BUILD)/obj/cli/%.o: cli/%.cpp $(wildcard cli/*.h)
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  CXX     $<")
+	$(Q)$(CXX) $(CXXFLAGS_ALL) -Icli -c $< -o $@
+
+$(BUILD)/obj/tests/%.o: tests/%.c include/wavetex.h $(wildcard lib/*.h tests/*.h)
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(CFLAGS_ALL) $(CHECK_CFLAGS) -Itests -c $< -o $@
+
+$(SHLIB): $(LIB_OBJ)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CC) -shared -Wl,-soname,$(SONAME) -o $(BUILD)/$(SONAME) $^ $(LDFLAGS_ALL) $(CL_LIBS) -lm
+	$(Q)ln -sf $(SONAME) $@
+
+$(STLIB): $(LIB_OBJ)
+	@$(if $(Q),echo "  AR      $@")
+	$(Q)rm -f $@ && ar rcs $@ $^
+
+# The CLI links the shared library, so it can use only the public ABI.
+$(CLI): $(CLI_OBJ) $(SHLIB)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CXX) -o $@ $(CLI_OBJ) -L$(BUILD) -lwavetex -Wl,-rpath,'$$ORIGIN' $(LDFLAGS_ALL) $(OIIO_LIBS) -lm
+
+# Tests link the static library, so they may reach internal functions.
+$(TESTBIN): $(TEST_OBJ) $(STLIB)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CC) -o $@ $(TEST_OBJ) $(STLIB) $(LDFLAGS_ALL) $(CHECK_LIBS) $(CL_LIBS) -lm
+
+$(PCFILE): Makefile
+	@mkdir -p $(BUILD)
+	$(Q)printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: wavetex\nDescription: Wavelet based space-variant texture resampling\nVersion: %s\nRequires.private: OpenCL\nLibs: -L$${libdir} -lwavetex\nLibs.private: -lm\nCflags: -I$${includedir}\n' '$(PREFIX)' '$(VERSION)' > $@
+
+# ---- tests
+# Check suites (OpenCL ones on every device found; cold kernel builds need a
+# raised timeout), then the CLI golden tests, the PyWavelets comparison and
+# the kernels under Oclgrind.
+check: check-unit check-cli check-pywt check-oclgrind
+
+check-unit: $(TESTBIN)
+	CK_DEFAULT_TIMEOUT=300 CK_FORK=no $(TESTBIN)
+
+check-cli: $(CLI)
+	sh tests/cli/run.sh $(CLI)
+
+check-pywt: $(SHLIB) $(CLI)
+	$(PYTHON) tests/pywt_compare.py --lib $(SHLIB) --cli $(CLI)
+
+check-oclgrind: $(TESTBIN)
+	sh tests/oclgrind.sh $(TESTBIN)
+
+# C path under AddressSanitizer + UndefinedBehaviorSanitizer (OpenCL suites
+# excluded: the ICD and PoCL are not instrumented).
+sanitize:
+	$(MAKE) BUILD=$(BUILD)/asan SANITIZE=1 OPT="-O1 -g" $(BUILD)/asan/check_wavetex
+	ASAN_OPTIONS=detect_leaks=1 CK_EXCLUDE_TAGS=opencl CK_FORK=no CK_DEFAULT_TIMEOUT=300 $(BUILD)/asan/check_wavetex
+
+bench: $(CLI)
+	sh scripts/bench.sh $(CLI)
+
+demo: $(CLI)
+	$(CLI) demo --out demo-out
+
+install: all
+	install -d $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig
+	install -m 644 include/wavetex.h $(DESTDIR)$(PREFIX)/include/
+	install -m 755 $(BUILD)/$(SONAME) $(DESTDIR)$(PREFIX)/lib/
+	ln -sf $(SONAME) $(DESTDIR)$(PREFIX)/lib/libwavetex.so
+	install -m 644 $(STLIB) $(DESTDIR)$(PREFIX)/lib/
+	install -m 644 $(PCFILE) $(DESTDIR)$(PREFIX)/lib/pkgconfig/
+	install -m 755 $(CLI) $(DESTDIR)$(PREFIX)/bin/
+
+clean:
+	rm -rf $(BUILD) demo-out

@@ -1,0 +1,265 @@
+/*
+ * wavetex: space-variant texture resampling by the wavelet method of
+ * Borac & Fiume ("Wavelet Based Texture Resampling").
+ *
+ * Public C ABI. Every call returns a wt_status; detailed messages (a file
+ * name, an OpenCL build log) are kept on the wt_context and read with
+ * wt_context_errmsg(). The library never prints.
+ *
+ * Conventions (see docs/math.md for the full statement):
+ *   - images are row-major, x (column) fastest; channels interleaved in pixel
+ *     buffers, one plane per call in the transform functions;
+ *   - D6 = Daubechies with 3 vanishing moments, orthonormal, periodic boundary;
+ *   - coefficient k of a level-j block is <x, phi_{j,k}> with phi_{j,k}
+ *     supported on [2^j k, 2^j (k + 5)] ("natural" indexing);
+ *   - a level is taken along an axis while its size is even and >= 6; a 2-D
+ *     transform takes min(levels_x, levels_y) levels;
+ *   - Mallat layout: coarsest s block top-left; at level j (block w_j x h_j)
+ *     v = psi(x)phi(y) at [w_j, 2w_j) x [0, h_j), h = phi(x)psi(y) at
+ *     [0, w_j) x [h_j, 2h_j), d = psi(x)psi(y) at [w_j, 2w_j) x [h_j, 2h_j).
+ */
+#ifndef WAVETEX_H
+#define WAVETEX_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(WT_BUILDING_LIBRARY) && defined(__GNUC__)
+#define WT_API __attribute__((visibility("default")))
+#else
+#define WT_API
+#endif
+
+#define WT_VERSION_MAJOR 0
+#define WT_VERSION_MINOR 1
+#define WT_VERSION_PATCH 0
+#define WT_VERSION_STRING "0.1.0"
+/* Encoded as MAJOR * 10000 + MINOR * 100 + PATCH. */
+#define WT_VERSION_NUMBER \
+    (WT_VERSION_MAJOR * 10000 + WT_VERSION_MINOR * 100 + WT_VERSION_PATCH)
+
+/* "0.1.0": the version of the library actually loaded. */
+WT_API const char *wt_version_string(void);
+WT_API int wt_version_number(void);
+
+/* ---- Status codes: one table, the enum and the messages both come from it. */
+#define WT_STATUS_MAP(X)                                                      \
+    X(OK, "success")                                                          \
+    X(ERR_INVALID_ARGUMENT, "invalid argument")                               \
+    X(ERR_NULL, "a required pointer is NULL")                                 \
+    X(ERR_SIZE, "invalid or unsupported size")                                \
+    X(ERR_NON_FINITE, "input contains NaN or infinity")                       \
+    X(ERR_OUT_OF_MEMORY, "out of memory")                                     \
+    X(ERR_IO, "file could not be read or written")                            \
+    X(ERR_FORMAT, "unsupported or corrupt file")                              \
+    X(ERR_NO_OPENCL, "no OpenCL platform or device available")                \
+    X(ERR_DEVICE_NOT_FOUND, "WAVETEX_DEVICE matches no OpenCL device")        \
+    X(ERR_NO_FP64, "the OpenCL device has no double precision")               \
+    X(ERR_CL_BUILD, "OpenCL program build failed")                            \
+    X(ERR_CL_RESOURCES, "OpenCL device out of resources")                     \
+    X(ERR_CL, "OpenCL call failed")
+
+#define WT_STATUS_ENUM_ENTRY(name, msg) WT_##name,
+typedef enum wt_status {
+    WT_STATUS_MAP(WT_STATUS_ENUM_ENTRY)
+    WT_STATUS_COUNT
+} wt_status;
+#undef WT_STATUS_ENUM_ENTRY
+
+/* Short static message for a status; "unknown status" for values out of range. */
+WT_API const char *wt_status_string(wt_status status);
+/* The enum name without prefix, e.g. "ERR_SIZE". */
+WT_API const char *wt_status_name(wt_status status);
+
+/* ---- Small enums shared by the calls below. */
+typedef enum wt_precision { WT_PRECISION_FLOAT = 0, WT_PRECISION_DOUBLE = 1 } wt_precision;
+typedef enum wt_backend { WT_BACKEND_CPU = 0, WT_BACKEND_OPENCL = 1 } wt_backend;
+typedef enum wt_direction { WT_FORWARD = 0, WT_INVERSE = 1 } wt_direction;
+typedef enum wt_wrap { WT_WRAP_PERIODIC = 0, WT_WRAP_MIRROR = 1 } wt_wrap;
+typedef enum wt_subband {
+    WT_SUBBAND_S = 0, /* scaling (average) coefficients, coarsest level only */
+    WT_SUBBAND_H = 1, /* phi(x) psi(y): horizontal edges */
+    WT_SUBBAND_V = 2, /* psi(x) phi(y): vertical edges */
+    WT_SUBBAND_D = 3  /* psi(x) psi(y): diagonal */
+} wt_subband;
+
+#define WT_MAX_LEVELS 30
+/* Pass as `levels` for "as many as the size allows". */
+#define WT_LEVELS_MAX (-1)
+/* Largest accepted image side and pixel count (guards size arithmetic). */
+#define WT_MAX_SIDE ((size_t)1 << 20)
+#define WT_MAX_PIXELS ((size_t)1 << 28)
+
+/* ---- Context: owns the OpenCL platform/device/queue, a program cache and
+ * the detailed message of the last failed call made with it. Creating a
+ * context never touches OpenCL; the device is opened on first use or by
+ * wt_context_opencl(). */
+typedef struct wt_context wt_context;
+
+WT_API wt_status wt_context_create(wt_context **out);
+WT_API void wt_context_free(wt_context *ctx); /* accepts NULL */
+/* Detailed message of the last failure on this context ("" when none). */
+WT_API const char *wt_context_errmsg(const wt_context *ctx);
+
+/* Opens the OpenCL device chosen by WAVETEX_DEVICE (an index into the list of
+ * wt_opencl_devices, or a case-insensitive substring of the device or platform
+ * name; default: the first CPU device, else the first device). Idempotent.
+ * WT_ERR_NO_OPENCL when there is no platform at all: the CPU path still works. */
+WT_API wt_status wt_context_opencl(wt_context *ctx);
+
+typedef struct wt_device_info {
+    int index;               /* position in the global list */
+    int platform_index;
+    char platform_name[128];
+    char device_name[128];
+    char device_version[128];
+    char driver_version[64];
+    char type[8];            /* "CPU", "GPU", "ACCEL", "OTHER" */
+    int has_fp64;
+    int compute_units;
+    uint64_t global_mem_bytes;
+    size_t max_work_group_size;
+} wt_device_info;
+
+/* Fills up to `capacity` entries for every OpenCL device of every platform;
+ * *count receives the total found. Zero devices is WT_ERR_NO_OPENCL. */
+WT_API wt_status wt_opencl_devices(wt_device_info *infos, int capacity, int *count);
+/* The device this context opened (wt_context_opencl must have succeeded). */
+WT_API wt_status wt_context_device(const wt_context *ctx, wt_device_info *info);
+
+/* Work-group size for the transform kernels: 0 x 0 lets the runtime choose
+ * (the default). Sizes that do not suit a pass fall back to the runtime's. */
+WT_API wt_status wt_context_set_work_group(wt_context *ctx, size_t lx, size_t ly);
+
+/* ---- Level rule. */
+/* Levels that a 1-D length n allows: a level is taken while n is even and >= 6. */
+WT_API int wt_dwt_levels_1d(size_t n);
+/* min(levels_1d(width), levels_1d(height)). */
+WT_API int wt_dwt_levels_2d(size_t width, size_t height);
+
+/* ---- Plain periodic D6 transforms (lifting), in place, Mallat layout.
+ * `data` is float* or double* per `precision`. `levels` is a count, or
+ * WT_LEVELS_MAX; more levels than the rule allows is WT_ERR_INVALID_ARGUMENT.
+ * The inverse expects the same `levels`. No Eq. (8) projection here. */
+WT_API wt_status wt_dwt1d(wt_precision precision, wt_direction direction,
+                          void *data, size_t n, int levels);
+/* ctx may be NULL for WT_BACKEND_CPU; it receives detailed messages. */
+WT_API wt_status wt_dwt2d(wt_context *ctx, wt_backend backend, wt_precision precision,
+                          wt_direction direction, void *plane, size_t width,
+                          size_t height, int levels);
+
+/* ---- Initial projection, paper Eq. (8), periodic, separable, double:
+ * forward  T0[k] = sum_n T(k + n) phi(n)   (pixel samples -> V0 coefficients)
+ * inverse  its exact inverse (a circulant solve), coefficients -> samples. */
+WT_API wt_status wt_projection(wt_direction direction, double *plane,
+                               size_t width, size_t height);
+WT_API wt_status wt_projection_1d(wt_direction direction, double *x, size_t n);
+
+/* ---- Sparse CRS matrix (paper section 4). Rows are y, columns x.
+ * row_ptr is indexed by (row - start_row): row r's entries are
+ * [row_ptr[r - start_row], row_ptr[r - start_row + 1]); the last element
+ * row_ptr[end_row - start_row + 1] == nnz is the end marker Fig. 1 reads.
+ * vals holds `channels` floats per entry, the channels of one position
+ * together. An empty matrix has nnz == 0 and end_row == start_row - 1. */
+typedef struct wt_crs {
+    int32_t rows, cols;
+    int32_t start_row, end_row;
+    int32_t channels;
+    int32_t nnz;
+    int32_t *row_ptr;
+    int32_t *col_ind;
+    float *vals;
+} wt_crs;
+
+/* Index of the first entry of `row` with col_ind >= col, found by binary
+ * search (O(log n)); equals the row's end index when there is none. */
+WT_API int32_t wt_crs_row_lower_bound(const wt_crs *m, int32_t row, int32_t col);
+/* Bytes a CRS matrix occupies (arrays plus header). */
+WT_API size_t wt_crs_bytes(const wt_crs *m);
+
+/* ---- Texture: float pixels, 1-4 channels, any size >= 1 x 1. */
+typedef struct wt_texture wt_texture;
+
+typedef struct wt_texture_params {
+    wt_wrap wrap;      /* periodic (default) or mirror: mirror decomposes the
+                          symmetric 2w x 2h extension periodically */
+    int levels;        /* WT_LEVELS_MAX (default) or a count */
+    int project;       /* 1 (default): apply Eq. (8); 0: pixels are V0 coefficients */
+} wt_texture_params;
+
+WT_API void wt_texture_params_defaults(wt_texture_params *params);
+
+/* pixels: width*height*channels floats, interleaved, row-major. Non-finite
+ * pixels are rejected (WT_ERR_NON_FINITE, message names the first one). */
+WT_API wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width,
+                                   size_t height, int channels,
+                                   const wt_texture_params *params, wt_texture **out);
+WT_API void wt_texture_free(wt_texture *tex); /* accepts NULL */
+
+typedef struct wt_texture_info {
+    size_t width, height;        /* of the input */
+    size_t period_w, period_h;   /* of the represented periodic image */
+    int channels;
+    int levels;
+    wt_wrap wrap;
+    size_t coefficients;         /* positions in the full decomposition */
+    size_t kept;                 /* positions stored in the CRS matrices */
+    size_t bytes;                /* bytes of all CRS matrices */
+} wt_texture_info;
+
+WT_API wt_status wt_texture_get_info(const wt_texture *tex, wt_texture_info *info);
+
+/* CRS of one level and subband: s exists at level == levels only, h/v/d at
+ * 1..levels. Returns NULL otherwise. A texture with 0 levels has only s at 0. */
+WT_API const wt_crs *wt_texture_band(const wt_texture *tex, int level, wt_subband band);
+
+/* Compression of the stored representation, always from the full decomposition
+ * (so it can be redone at another budget). Magnitude of a position = L2 norm
+ * over its channels. */
+typedef enum wt_compress_mode {
+    WT_KEEP_ALL = 0,       /* every non-zero position */
+    WT_KEEP_COUNT = 1,     /* exactly min(keep_count, coefficients) largest */
+    WT_KEEP_FRACTION = 2,  /* round(keep_fraction * coefficients) largest */
+    WT_KEEP_THRESHOLD = 3  /* magnitude > threshold */
+} wt_compress_mode;
+
+typedef struct wt_compress_params {
+    wt_compress_mode mode;
+    size_t keep_count;
+    double keep_fraction;  /* in [0, 1] */
+    double threshold;      /* >= 0 */
+} wt_compress_params;
+
+WT_API void wt_compress_params_defaults(wt_compress_params *params);
+
+typedef struct wt_compress_report {
+    size_t coefficients;   /* positions in the full decomposition */
+    size_t kept;
+    size_t bytes;
+    int levels;
+    /* kept positions per level (0..levels) and subband; s only at [levels][S] */
+    size_t kept_per_band[WT_MAX_LEVELS + 1][4];
+} wt_compress_report;
+
+WT_API wt_status wt_texture_compress(wt_context *ctx, wt_texture *tex,
+                                     const wt_compress_params *params,
+                                     wt_compress_report *report);
+
+/* Pixels from the stored (possibly compressed) coefficients: inverse DWT,
+ * inverse projection, crop to width x height. out: width*height*channels. */
+WT_API wt_status wt_texture_reconstruct(const wt_texture *tex, float *out);
+
+/* PSNR in dB of `approx` against `reference` (n floats) for peak value
+ * `peak`; +inf when identical. */
+WT_API wt_status wt_psnr(const float *reference, const float *approx, size_t n,
+                         double peak, double *psnr_db);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* WAVETEX_H */

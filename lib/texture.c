@@ -1,0 +1,418 @@
+/* The sparse texture representation (paper section 4): Eq. (8) projection,
+ * full periodic D6 decomposition, and one CRS matrix per level and subband.
+ * The full decomposition is kept (float, Mallat layout, one plane per
+ * channel) so compression can always be redone from it. */
+#include "context.h"
+#include "crs.h"
+#include "dwt.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct wt_texture {
+    size_t width, height;      /* input size */
+    size_t pw, ph;             /* period of the represented image */
+    int channels, levels, project;
+    wt_wrap wrap;
+    float *coef;               /* channels planes of pw * ph, Mallat layout */
+    wt_crs bands[WT_MAX_LEVELS + 1][4];
+    size_t kept;
+};
+
+void wt_texture_params_defaults(wt_texture_params *params)
+{
+    if (!params)
+        return;
+    params->wrap = WT_WRAP_PERIODIC;
+    params->levels = WT_LEVELS_MAX;
+    params->project = 1;
+}
+
+void wt_compress_params_defaults(wt_compress_params *params)
+{
+    if (!params)
+        return;
+    params->mode = WT_KEEP_ALL;
+    params->keep_count = 0;
+    params->keep_fraction = 1.0;
+    params->threshold = 0.0;
+}
+
+/* Where a band sits in the Mallat layout and how big it is. Level 0 with no
+ * levels at all is the whole plane as s. */
+static void band_window(const wt_texture *t, int level, wt_subband band, size_t *x0,
+                        size_t *y0, size_t *w, size_t *h)
+{
+    size_t bw = t->pw >> level, bh = t->ph >> level;
+    *w = bw;
+    *h = bh;
+    *x0 = (band == WT_SUBBAND_V || band == WT_SUBBAND_D) ? bw : 0;
+    *y0 = (band == WT_SUBBAND_H || band == WT_SUBBAND_D) ? bh : 0;
+}
+
+static int band_exists(const wt_texture *t, int level, wt_subband band)
+{
+    if (level < 0 || level > t->levels || (int)band < 0 || band > WT_SUBBAND_D)
+        return 0;
+    if (band == WT_SUBBAND_S)
+        return level == t->levels;
+    return level >= 1;
+}
+
+static void free_bands(wt_texture *t)
+{
+    int j, b;
+    for (j = 0; j <= WT_MAX_LEVELS; j++)
+        for (b = 0; b < 4; b++)
+            wt_crs_free(&t->bands[j][b]);
+    t->kept = 0;
+}
+
+/* (Re)builds every CRS matrix from the dense coefficients; keep may be NULL
+ * (store every non-zero position). */
+static wt_status build_bands(wt_texture *t, const unsigned char *keep)
+{
+    size_t plane = t->pw * t->ph;
+    int j, b;
+    free_bands(t);
+    for (j = 0; j <= t->levels; j++) {
+        for (b = 0; b < 4; b++) {
+            size_t x0, y0, w, h;
+            wt_status st;
+            if (!band_exists(t, j, (wt_subband)b))
+                continue;
+            band_window(t, j, (wt_subband)b, &x0, &y0, &w, &h);
+            st = wt_crs_build(&t->bands[j][b], t->coef, plane, t->channels, t->pw, x0, y0,
+                              (int32_t)h, (int32_t)w, keep);
+            if (st != WT_OK) {
+                free_bands(t);
+                return st;
+            }
+            t->kept += (size_t)t->bands[j][b].nnz;
+        }
+    }
+    return WT_OK;
+}
+
+static wt_status check_pixels(wt_context *ctx, const float *pixels, size_t width, size_t height,
+                              int channels)
+{
+    size_t i, n = width * height * (size_t)channels;
+    for (i = 0; i < n; i++) {
+        if (!isfinite(pixels[i])) {
+            size_t p = i / (size_t)channels;
+            return wt_fail(ctx, WT_ERR_NON_FINITE,
+                           "texture: pixel (%zu, %zu) channel %d is %s; textures must be finite",
+                           p % width, p / width, (int)(i % (size_t)channels),
+                           isnan(pixels[i]) ? "NaN" : "infinite");
+        }
+    }
+    return WT_OK;
+}
+
+wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, size_t height,
+                            int channels, const wt_texture_params *params, wt_texture **out)
+{
+    wt_texture_params p;
+    wt_texture *t;
+    double *work;
+    size_t plane, x, y;
+    int ch, levels;
+    wt_status st;
+
+    wt_clear_error(ctx);
+    if (!out)
+        return wt_fail(ctx, WT_ERR_NULL, "texture: output pointer is NULL");
+    *out = NULL;
+    if (!pixels)
+        return wt_fail(ctx, WT_ERR_NULL, "texture: pixel pointer is NULL");
+    if (width == 0 || height == 0 || width > WT_MAX_SIDE || height > WT_MAX_SIDE ||
+        width * height > WT_MAX_PIXELS)
+        return wt_fail(ctx, WT_ERR_SIZE, "texture: size %zu x %zu is outside 1..%zu per side, "
+                       "%zu pixels", width, height, (size_t)WT_MAX_SIDE, (size_t)WT_MAX_PIXELS);
+    if (channels < 1 || channels > 4)
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "texture: %d channels; 1 to 4 supported",
+                       channels);
+    if (params)
+        p = *params;
+    else
+        wt_texture_params_defaults(&p);
+    if (p.wrap != WT_WRAP_PERIODIC && p.wrap != WT_WRAP_MIRROR)
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "texture: unknown wrap mode %d", (int)p.wrap);
+    st = check_pixels(ctx, pixels, width, height, channels);
+    if (st != WT_OK)
+        return st;
+
+    t = calloc(1, sizeof *t);
+    if (!t)
+        return wt_fail(ctx, WT_ERR_OUT_OF_MEMORY, "texture: out of memory");
+    t->width = width;
+    t->height = height;
+    t->channels = channels;
+    t->wrap = p.wrap;
+    t->project = p.project ? 1 : 0;
+    t->pw = p.wrap == WT_WRAP_MIRROR ? 2 * width : width;
+    t->ph = p.wrap == WT_WRAP_MIRROR ? 2 * height : height;
+    levels = wt_dwt_resolve_levels_2d(t->pw, t->ph, p.levels);
+    if (levels < 0) {
+        int max = wt_dwt_levels_2d(t->pw, t->ph);
+        wt_status fail = wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                       "texture: %d levels requested; the %zu x %zu%s image allows at most %d",
+                       p.levels, t->pw, t->ph,
+                       p.wrap == WT_WRAP_MIRROR ? " mirror-extended" : "", max);
+        free(t);
+        return fail;
+    }
+    t->levels = levels;
+    plane = t->pw * t->ph;
+    t->coef = malloc(plane * (size_t)channels * sizeof *t->coef);
+    work = malloc(plane * sizeof *work);
+    if (!t->coef || !work) {
+        free(work);
+        wt_texture_free(t);
+        return wt_fail(ctx, WT_ERR_OUT_OF_MEMORY, "texture: out of memory for %zu coefficients",
+                       plane * (size_t)channels);
+    }
+    for (ch = 0; ch < channels; ch++) {
+        /* Mirror: half-sample symmetric extension, period 2w x 2h. */
+        for (y = 0; y < t->ph; y++) {
+            size_t sy = y < height ? y : 2 * height - 1 - y;
+            for (x = 0; x < t->pw; x++) {
+                size_t sx = x < width ? x : 2 * width - 1 - x;
+                work[y * t->pw + x] = pixels[(sy * width + sx) * (size_t)channels + (size_t)ch];
+            }
+        }
+        if (t->project)
+            st = wt_projection(WT_FORWARD, work, t->pw, t->ph);
+        if (st == WT_OK)
+            st = wt_dwt2d(NULL, WT_BACKEND_CPU, WT_PRECISION_DOUBLE, WT_FORWARD, work, t->pw,
+                          t->ph, levels);
+        if (st != WT_OK) {
+            free(work);
+            wt_texture_free(t);
+            return wt_fail(ctx, st, "texture: decomposition failed: %s", wt_status_string(st));
+        }
+        for (x = 0; x < plane; x++)
+            t->coef[(size_t)ch * plane + x] = (float)work[x];
+    }
+    free(work);
+    st = build_bands(t, NULL);
+    if (st != WT_OK) {
+        wt_texture_free(t);
+        return wt_fail(ctx, st, "texture: out of memory for the CRS matrices");
+    }
+    *out = t;
+    return WT_OK;
+}
+
+void wt_texture_free(wt_texture *tex)
+{
+    if (!tex)
+        return;
+    free_bands(tex);
+    free(tex->coef);
+    free(tex);
+}
+
+const wt_crs *wt_texture_band(const wt_texture *tex, int level, wt_subband band)
+{
+    if (!tex || !band_exists(tex, level, band))
+        return NULL;
+    return &tex->bands[level][band];
+}
+
+static size_t bands_bytes(const wt_texture *t)
+{
+    size_t bytes = 0;
+    int j, b;
+    for (j = 0; j <= t->levels; j++)
+        for (b = 0; b < 4; b++)
+            if (band_exists(t, j, (wt_subband)b))
+                bytes += wt_crs_bytes(&t->bands[j][b]);
+    return bytes;
+}
+
+wt_status wt_texture_get_info(const wt_texture *tex, wt_texture_info *info)
+{
+    if (!tex || !info)
+        return WT_ERR_NULL;
+    info->width = tex->width;
+    info->height = tex->height;
+    info->period_w = tex->pw;
+    info->period_h = tex->ph;
+    info->channels = tex->channels;
+    info->levels = tex->levels;
+    info->wrap = tex->wrap;
+    info->coefficients = tex->pw * tex->ph;
+    info->kept = tex->kept;
+    info->bytes = bands_bytes(tex);
+    return WT_OK;
+}
+
+static int cmp_double_desc(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x < y) - (x > y);
+}
+
+/* Marks the `k` positions of largest squared magnitude; ties at the cut are
+ * taken in index order, so exactly k are marked. */
+static wt_status mark_largest(const double *mag2, size_t n, size_t k, unsigned char *keep)
+{
+    double *sorted, cut;
+    size_t i, above = 0, ties;
+    if (k == 0)
+        return WT_OK;
+    if (k >= n) {
+        memset(keep, 1, n);
+        return WT_OK;
+    }
+    sorted = malloc(n * sizeof *sorted);
+    if (!sorted)
+        return WT_ERR_OUT_OF_MEMORY;
+    memcpy(sorted, mag2, n * sizeof *sorted);
+    qsort(sorted, n, sizeof *sorted, cmp_double_desc);
+    cut = sorted[k - 1];
+    free(sorted);
+    for (i = 0; i < n; i++)
+        if (mag2[i] > cut) {
+            keep[i] = 1;
+            above++;
+        }
+    ties = k - above;
+    for (i = 0; i < n && ties > 0; i++)
+        if (mag2[i] == cut) {
+            keep[i] = 1;
+            ties--;
+        }
+    return WT_OK;
+}
+
+wt_status wt_texture_compress(wt_context *ctx, wt_texture *tex, const wt_compress_params *params,
+                              wt_compress_report *report)
+{
+    size_t n, i, k = 0;
+    double *mag2;
+    unsigned char *keep;
+    wt_status st = WT_OK;
+    int ch, j, b;
+
+    wt_clear_error(ctx);
+    if (!tex || !params)
+        return wt_fail(ctx, WT_ERR_NULL, "compress: texture or parameters are NULL");
+    n = tex->pw * tex->ph;
+    switch (params->mode) {
+    case WT_KEEP_ALL:
+        break;
+    case WT_KEEP_COUNT:
+        k = params->keep_count < n ? params->keep_count : n;
+        break;
+    case WT_KEEP_FRACTION:
+        if (!(params->keep_fraction >= 0.0 && params->keep_fraction <= 1.0))
+            return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                           "compress: keep fraction %g is outside [0, 1]", params->keep_fraction);
+        k = (size_t)floor(params->keep_fraction * (double)n + 0.5);
+        break;
+    case WT_KEEP_THRESHOLD:
+        if (!(params->threshold >= 0.0) || !isfinite(params->threshold))
+            return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                           "compress: threshold %g must be finite and >= 0", params->threshold);
+        break;
+    default:
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "compress: unknown mode %d",
+                       (int)params->mode);
+    }
+    mag2 = calloc(n, sizeof *mag2);
+    keep = calloc(n, 1);
+    if (!mag2 || !keep) {
+        free(mag2);
+        free(keep);
+        return wt_fail(ctx, WT_ERR_OUT_OF_MEMORY, "compress: out of memory");
+    }
+    for (ch = 0; ch < tex->channels; ch++)
+        for (i = 0; i < n; i++) {
+            double v = tex->coef[(size_t)ch * n + i];
+            mag2[i] += v * v;
+        }
+    if (params->mode == WT_KEEP_ALL) {
+        for (i = 0; i < n; i++)
+            keep[i] = mag2[i] > 0.0;
+    } else if (params->mode == WT_KEEP_THRESHOLD) {
+        double t2 = params->threshold * params->threshold;
+        for (i = 0; i < n; i++)
+            keep[i] = mag2[i] > t2 && mag2[i] > 0.0;
+    } else {
+        st = mark_largest(mag2, n, k, keep);
+    }
+    if (st == WT_OK)
+        st = build_bands(tex, keep);
+    free(mag2);
+    free(keep);
+    if (st != WT_OK)
+        return wt_fail(ctx, st, "compress: out of memory");
+    if (report) {
+        memset(report, 0, sizeof *report);
+        report->coefficients = n;
+        report->kept = tex->kept;
+        report->bytes = bands_bytes(tex);
+        report->levels = tex->levels;
+        for (j = 0; j <= tex->levels; j++)
+            for (b = 0; b < 4; b++)
+                if (band_exists(tex, j, (wt_subband)b))
+                    report->kept_per_band[j][b] = (size_t)tex->bands[j][b].nnz;
+    }
+    return WT_OK;
+}
+
+wt_status wt_texture_reconstruct(const wt_texture *tex, float *out)
+{
+    size_t plane, x, y;
+    double *dense;
+    int ch, j, b;
+    wt_status st = WT_OK;
+    if (!tex || !out)
+        return WT_ERR_NULL;
+    plane = tex->pw * tex->ph;
+    dense = calloc(plane * (size_t)tex->channels, sizeof *dense);
+    if (!dense)
+        return WT_ERR_OUT_OF_MEMORY;
+    for (j = 0; j <= tex->levels; j++)
+        for (b = 0; b < 4; b++) {
+            size_t x0, y0, w, h;
+            if (!band_exists(tex, j, (wt_subband)b))
+                continue;
+            band_window(tex, j, (wt_subband)b, &x0, &y0, &w, &h);
+            wt_crs_scatter(&tex->bands[j][b], dense, plane, tex->pw, x0, y0);
+        }
+    for (ch = 0; ch < tex->channels && st == WT_OK; ch++) {
+        double *p = dense + (size_t)ch * plane;
+        st = wt_dwt2d(NULL, WT_BACKEND_CPU, WT_PRECISION_DOUBLE, WT_INVERSE, p, tex->pw, tex->ph,
+                      tex->levels);
+        if (st == WT_OK && tex->project)
+            st = wt_projection(WT_INVERSE, p, tex->pw, tex->ph);
+        for (y = 0; y < tex->height && st == WT_OK; y++)
+            for (x = 0; x < tex->width; x++)
+                out[(y * tex->width + x) * (size_t)tex->channels + (size_t)ch] =
+                    (float)p[y * tex->pw + x];
+    }
+    free(dense);
+    return st;
+}
+
+wt_status wt_psnr(const float *reference, const float *approx, size_t n, double peak,
+                  double *psnr_db)
+{
+    double se = 0.0;
+    size_t i;
+    if (!reference || !approx || !psnr_db)
+        return WT_ERR_NULL;
+    if (n == 0 || !(peak > 0.0))
+        return WT_ERR_INVALID_ARGUMENT;
+    for (i = 0; i < n; i++) {
+        double d = (double)reference[i] - (double)approx[i];
+        se += d * d;
+    }
+    *psnr_db = se == 0.0 ? INFINITY : 10.0 * log10(peak * peak / (se / (double)n));
+    return WT_OK;
+}

@@ -1,0 +1,14 @@
+/* One Check suite per module; tests/check_main.c runs them all in one runner. */
+#ifndef WT_TEST_SUITES_H
+#define WT_TEST_SUITES_H
+#include <check.h>
+
+Suite *suite_status(void);
+Suite *suite_d6(void);
+Suite *suite_dwt(void);
+Suite *suite_projection(void);
+Suite *suite_crs(void);
+Suite *suite_texture(void);
+Suite *suite_opencl(void);   /* TCases tagged "opencl" */
+
+#endif
