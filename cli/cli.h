@@ -1,0 +1,98 @@
+/* Shared pieces of the wavetex command-line tool: exit codes, messages,
+ * strict option parsing, image helpers, progress bar, synthetic images. */
+#ifndef WAVETEX_CLI_H
+#define WAVETEX_CLI_H
+
+#include "image_io.h"
+#include "wavetex.h"
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+/* Exit status, documented in `wavetex --help`. */
+#define CLI_EXIT_OK 0
+#define CLI_EXIT_FAILURE 1 /* runtime: I/O, OpenCL device, bad image data */
+#define CLI_EXIT_USAGE 2   /* unknown option, bad number, missing argument */
+
+#if defined(__GNUC__)
+#define CLI_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define CLI_PRINTF(a, b)
+#endif
+
+/* ---- Messages (cli/options.c). Every message reads "wavetex: CMD: ...". */
+void cli_set_command(const char *name); /* NULL: messages read "wavetex: ..." */
+const char *cli_command(void);
+void cli_error(const char *fmt, ...) CLI_PRINTF(1, 2);
+/* Prints the message and the --help hint; returns CLI_EXIT_USAGE. */
+int cli_usage_error(const char *fmt, ...) CLI_PRINTF(1, 2);
+/* "WHAT: <status message> (NAME)[: <context detail>]"; returns CLI_EXIT_FAILURE. */
+int cli_status_error(const wt_context *ctx, wt_status st, const char *fmt, ...)
+    CLI_PRINTF(3, 4);
+
+/* ---- Strict parsing: the whole text must be the number, in [min, max].
+ * On failure print a usage message naming `option` and return -1. */
+int cli_parse_long(const char *option, const char *text, long min, long max, long *out);
+int cli_parse_double(const char *option, const char *text, double min, double max,
+                     double *out);
+/* One of `choices` (NULL-terminated); *out = its index. */
+int cli_parse_choice(const char *option, const char *text, const char *const *choices,
+                     int *out);
+
+/* getopt_long reported '?' or ':' (opterr = 0, optstring starting with ':'):
+ * print which option was unknown or lacks its argument; CLI_EXIT_USAGE. */
+int cli_getopt_error(int c, char **argv);
+
+/* ---- Images (cli/images.c). Each prints its own error and returns an exit
+ * status (0 when fine). */
+int cli_read_image(const char *path, wtio_image *img);
+/* Rejects channel counts outside 1..4 (the library's range). */
+int cli_check_channels(const char *path, const wtio_image *img);
+/* Rejects NaN/infinity, naming the first bad pixel (x, y, channel). */
+int cli_check_finite(const char *path, const wtio_image *img);
+/* Usage error when `out` names the same file as `in` (it would be replaced). */
+int cli_check_distinct(const char *in, const char *out);
+/* Usage error when OUT's format cannot hold `channels` (PFM: 1 or 3). */
+int cli_check_output_channels(const char *out, int channels);
+int cli_write_image(const char *path, const float *pixels, int width, int height,
+                    int channels);
+/* mkdir -p. */
+int cli_make_dirs(const char *path);
+
+/* ---- Levels: the rule, for messages. */
+#define CLI_LEVEL_RULE \
+    "a level is taken along an axis while its size is even and >= 6; a 2-D " \
+    "transform takes the smaller count of the two axes"
+
+/* ---- Progress bar on stderr, shown only when stderr is a terminal (cli/progress.c). */
+void cli_progress_begin(const char *label, int total);
+void cli_progress_step(int done);
+void cli_progress_end(void);
+
+/* ---- Synthetic images (cli/synth.c). */
+typedef struct cli_rng {
+    uint64_t state;
+} cli_rng;
+void cli_rng_seed(cli_rng *rng, uint64_t seed);
+double cli_rng_uniform(cli_rng *rng); /* [0, 1) */
+/* The demo scene: width x height RGB in [0, 1], deterministic. */
+void cli_demo_scene(float *rgb, size_t width, size_t height);
+
+/* ---- Time. */
+double cli_now_ms(void); /* CLOCK_MONOTONIC */
+
+/* ---- Commands: argv[0] is the command name. */
+int cmd_info(int argc, char **argv);
+int cmd_dwt(int argc, char **argv);
+int cmd_compress(int argc, char **argv);
+int cmd_bench(int argc, char **argv);
+int cmd_demo(int argc, char **argv);
+
+void cmd_info_help(FILE *f);
+void cmd_dwt_help(FILE *f);
+void cmd_compress_help(FILE *f);
+void cmd_bench_help(FILE *f);
+void cmd_demo_help(FILE *f);
+
+#endif

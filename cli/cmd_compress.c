@@ -1,0 +1,221 @@
+/* wavetex compress: decompose a texture, keep the largest coefficients,
+ * reconstruct, report what was kept and the PSNR. */
+#include "cli.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+
+void cmd_compress_help(FILE *f)
+{
+    fprintf(f,
+            "Usage: wavetex compress IN OUT (--keep FRACTION | --threshold T)\n"
+            "                        [--levels N] [--wrap periodic|mirror]\n"
+            "\n"
+            "Decomposes IN (1 to 4 channels) as a texture: the Eq. (8) initial projection,\n"
+            "then the periodic 2-D D6 decomposition of every channel. Keeps the largest\n"
+            "coefficient positions (magnitude = L2 norm over the channels), reconstructs\n"
+            "the image from them and writes it to OUT (any format: 8-bit formats such as\n"
+            "PNG get values clamped to [0, 1]). Prints the positions kept, their fraction\n"
+            "of all positions, the bytes of the sparse (CRS) storage, the PSNR against IN\n"
+            "(peak 1.0; \"inf\" when exact) and the positions kept per level and subband.\n"
+            "\n"
+            "Options (exactly one of --keep and --threshold):\n"
+            "  --keep FRACTION     keep round(FRACTION * positions) largest, FRACTION in [0, 1]\n"
+            "  --threshold T       keep positions of magnitude > T, T >= 0\n"
+            "  --levels N          levels (default: as many as the period allows; "
+            "a level\n"
+            "                      is taken along an axis while its size is even and >= 6)\n"
+            "  --wrap W            periodic (default): IN is one period; mirror: the\n"
+            "                      symmetric 2w x 2h extension of IN is decomposed\n"
+            "  -h, --help          show this help and exit\n"
+            "\n"
+            "Exit status: 0 ok; 1 I/O or bad image data (NaN, infinity, channel count);\n"
+            "2 usage error.\n");
+}
+
+enum { OPT_KEEP = 256, OPT_THRESHOLD, OPT_LEVELS, OPT_WRAP };
+
+static const char *const wrap_names[] = { "periodic", "mirror", NULL };
+static const char band_letters[4] = { 's', 'h', 'v', 'd' };
+
+static void print_report(const wt_compress_report *r)
+{
+    int j, b;
+    printf("kept per level and subband:\n");
+    printf("  level %10c %10c %10c %10c\n", band_letters[0], band_letters[1], band_letters[2],
+           band_letters[3]);
+    for (j = r->levels; j >= (r->levels == 0 ? 0 : 1) && j <= WT_MAX_LEVELS; --j) {
+        printf("  %5d", j);
+        for (b = 0; b < 4; ++b) {
+            const int exists = b == WT_SUBBAND_S ? j == r->levels : j >= 1;
+            if (exists)
+                printf(" %10zu", r->kept_per_band[j][b]);
+            else
+                printf(" %10s", "-");
+        }
+        printf("\n");
+    }
+}
+
+int cmd_compress(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        { "keep", required_argument, NULL, OPT_KEEP },
+        { "threshold", required_argument, NULL, OPT_THRESHOLD },
+        { "levels", required_argument, NULL, OPT_LEVELS },
+        { "wrap", required_argument, NULL, OPT_WRAP },
+        { "help", no_argument, NULL, 'h' },
+        { NULL, 0, NULL, 0 },
+    };
+    double keep = -1.0, threshold = -1.0, psnr = 0.0;
+    int have_keep = 0, have_threshold = 0, wrap = WT_WRAP_PERIODIC;
+    long levels_opt = -1;
+    const char *in, *out;
+    wtio_image img = { 0, 0, 0, NULL };
+    wt_context *ctx = NULL;
+    wt_texture *tex = NULL;
+    wt_texture_params tp;
+    wt_texture_info info;
+    wt_compress_params cp;
+    wt_compress_report report;
+    float *recon = NULL;
+    size_t w, h, n;
+    int c, rc, max_levels;
+    wt_status st;
+
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
+        switch (c) {
+        case OPT_KEEP:
+            if (cli_parse_double("--keep", optarg, 0.0, 1.0, &keep) != 0)
+                return CLI_EXIT_USAGE;
+            have_keep = 1;
+            break;
+        case OPT_THRESHOLD:
+            if (cli_parse_double("--threshold", optarg, 0.0, HUGE_VAL, &threshold) != 0)
+                return CLI_EXIT_USAGE;
+            have_threshold = 1;
+            break;
+        case OPT_LEVELS:
+            if (cli_parse_long("--levels", optarg, 0, WT_MAX_LEVELS, &levels_opt) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_WRAP:
+            if (cli_parse_choice("--wrap", optarg, wrap_names, &wrap) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'h':
+            cmd_compress_help(stdout);
+            return CLI_EXIT_OK;
+        default:
+            return cli_getopt_error(c, argv);
+        }
+    }
+    if (argc - optind < 2)
+        return cli_usage_error(argc - optind == 0 ? "missing IN and OUT" : "missing OUT");
+    if (argc - optind > 2)
+        return cli_usage_error("unexpected argument '%s'", argv[optind + 2]);
+    if (have_keep + have_threshold != 1)
+        return cli_usage_error("give exactly one of --keep FRACTION and --threshold T");
+    in = argv[optind];
+    out = argv[optind + 1];
+    if (wtio_output_kind(out) == WTIO_KIND_UNKNOWN) {
+        const char *ext = wtio_extension(out);
+        if (ext[0] == '\0')
+            return cli_usage_error("OUT '%s' has no extension to choose an image format", out);
+        return cli_usage_error("OUT '%s': no image format writes '%s' files", out, ext);
+    }
+    if ((rc = cli_check_distinct(in, out)) != CLI_EXIT_OK)
+        return rc;
+
+    if ((rc = cli_read_image(in, &img)) != CLI_EXIT_OK)
+        return rc;
+    if ((rc = cli_check_channels(in, &img)) != CLI_EXIT_OK ||
+        (rc = cli_check_output_channels(out, img.channels)) != CLI_EXIT_OK)
+        goto done;
+    w = (size_t)img.width;
+    h = (size_t)img.height;
+    /* The decomposed period: the image, or its 2w x 2h mirror extension. */
+    max_levels = wrap == WT_WRAP_MIRROR ? wt_dwt_levels_2d(2 * w, 2 * h) : wt_dwt_levels_2d(w, h);
+    if (levels_opt > max_levels) {
+        rc = cli_usage_error("--levels %ld: a %zux%zu period allows at most %d level%s (" CLI_LEVEL_RULE ")",
+                             levels_opt, wrap == WT_WRAP_MIRROR ? 2 * w : w,
+                             wrap == WT_WRAP_MIRROR ? 2 * h : h, max_levels,
+                             max_levels == 1 ? "" : "s");
+        goto done;
+    }
+    if ((rc = cli_check_finite(in, &img)) != CLI_EXIT_OK)
+        goto done;
+
+    if ((st = wt_context_create(&ctx)) != WT_OK) {
+        rc = cli_status_error(NULL, st, "creating a context");
+        goto done;
+    }
+    wt_texture_params_defaults(&tp);
+    tp.wrap = (wt_wrap)wrap;
+    tp.project = 1;
+    tp.levels = levels_opt >= 0 ? (int)levels_opt : WT_LEVELS_MAX;
+    if ((st = wt_texture_create(ctx, img.pixels, w, h, img.channels, &tp, &tex)) != WT_OK) {
+        rc = cli_status_error(ctx, st, "decomposing '%s'", in);
+        goto done;
+    }
+    wt_compress_params_defaults(&cp);
+    if (have_keep) {
+        cp.mode = WT_KEEP_FRACTION;
+        cp.keep_fraction = keep;
+    } else {
+        cp.mode = WT_KEEP_THRESHOLD;
+        cp.threshold = threshold;
+    }
+    if ((st = wt_texture_compress(ctx, tex, &cp, &report)) != WT_OK) {
+        rc = cli_status_error(ctx, st, "compressing");
+        goto done;
+    }
+    if ((st = wt_texture_get_info(tex, &info)) != WT_OK) {
+        rc = cli_status_error(ctx, st, "texture info");
+        goto done;
+    }
+    n = w * h * (size_t)img.channels;
+    recon = malloc(n * sizeof *recon);
+    if (recon == NULL) {
+        cli_error("out of memory for the reconstruction");
+        rc = CLI_EXIT_FAILURE;
+        goto done;
+    }
+    if ((st = wt_texture_reconstruct(tex, recon)) != WT_OK) {
+        rc = cli_status_error(ctx, st, "reconstructing");
+        goto done;
+    }
+    if ((st = wt_psnr(img.pixels, recon, n, 1.0, &psnr)) != WT_OK) {
+        rc = cli_status_error(ctx, st, "computing the PSNR");
+        goto done;
+    }
+    if ((rc = cli_write_image(out, recon, img.width, img.height, img.channels)) != CLI_EXIT_OK)
+        goto done;
+
+    printf("input: %s, %zux%zu, %d channel%s\n", in, w, h, img.channels,
+           img.channels == 1 ? "" : "s");
+    printf("levels: %d; wrap: %s; period: %zux%zu\n", report.levels, wrap_names[wrap],
+           info.period_w, info.period_h);
+    if (have_keep)
+        printf("budget: keep fraction %g\n", keep);
+    else
+        printf("budget: magnitude > %g\n", threshold);
+    printf("kept: %zu of %zu positions (%.4f%%)\n", report.kept, report.coefficients,
+           report.coefficients ? 100.0 * (double)report.kept / (double)report.coefficients : 0.0);
+    printf("bytes: %zu\n", report.bytes);
+    if (isinf(psnr))
+        printf("PSNR: inf dB\n");
+    else
+        printf("PSNR: %.2f dB\n", psnr);
+    print_report(&report);
+    printf("wrote: %s\n", out);
+    rc = CLI_EXIT_OK;
+done:
+    free(recon);
+    wt_texture_free(tex);
+    wt_context_free(ctx);
+    wtio_image_free(&img);
+    return rc;
+}

@@ -1,0 +1,166 @@
+/* wavetex demo: the main job on a built-in scene: decompose a texture once,
+ * compress it at several budgets, report size and PSNR, write the images. */
+#include "cli.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const double budgets[] = { 0.005, 0.01, 0.02, 0.05, 0.10, 0.25, 1.0 };
+#define BUDGET_COUNT (sizeof budgets / sizeof budgets[0])
+
+void cmd_demo_help(FILE *f)
+{
+    fprintf(f,
+            "Usage: wavetex demo [--out DIR] [--size N]\n"
+            "\n"
+            "Generates a deterministic N x N RGB scene (a checkerboard, smooth colour\n"
+            "ramps, a zone plate and rings, with a little seeded noise), decomposes it\n"
+            "as a periodic texture (Eq. (8) projection, full D6 decomposition) and keeps\n"
+            "0.5%%, 1%%, 2%%, 5%%, 10%%, 25%% and 100%% of the coefficient positions.\n"
+            "Prints keep %%, positions kept, bytes of the sparse storage and PSNR (peak\n"
+            "1.0), and writes DIR/original.png and DIR/keep-F.png per budget (F the kept\n"
+            "fraction, e.g. keep-0.010.png). DIR is created when missing.\n"
+            "\n"
+            "Options:\n"
+            "  --out DIR   output directory (default: demo-out)\n"
+            "  --size N    scene side, 8 to 8192 (default 512)\n"
+            "  -h, --help  show this help and exit\n"
+            "\n"
+            "Exit status: 0 ok; 1 I/O failure; 2 usage error.\n");
+}
+
+enum { OPT_OUT = 256, OPT_SIZE };
+
+static int join_path(char *buf, size_t cap, const char *dir, const char *name)
+{
+    const size_t len = strlen(dir);
+    const int n = snprintf(buf, cap, "%s%s%s", dir, len > 0 && dir[len - 1] == '/' ? "" : "/",
+                           name);
+    if (n < 0 || (size_t)n >= cap) {
+        cli_error("path too long: '%s/%s'", dir, name);
+        return -1;
+    }
+    return 0;
+}
+
+int cmd_demo(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        { "out", required_argument, NULL, OPT_OUT },
+        { "size", required_argument, NULL, OPT_SIZE },
+        { "help", no_argument, NULL, 'h' },
+        { NULL, 0, NULL, 0 },
+    };
+    const char *dir = "demo-out";
+    long size = 512;
+    float *scene = NULL, *recon = NULL;
+    wt_context *ctx = NULL;
+    wt_texture *tex = NULL;
+    wt_texture_params tp;
+    wt_texture_info info;
+    wt_compress_params cp;
+    wt_compress_report reports[BUDGET_COUNT];
+    double psnrs[BUDGET_COUNT];
+    char path[4096], name[64];
+    size_t n, b;
+    int c, rc = CLI_EXIT_FAILURE;
+    wt_status st;
+
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
+        switch (c) {
+        case OPT_OUT:
+            if (optarg[0] == '\0')
+                return cli_usage_error("--out: empty directory name");
+            dir = optarg;
+            break;
+        case OPT_SIZE:
+            if (cli_parse_long("--size", optarg, 8, 8192, &size) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'h':
+            cmd_demo_help(stdout);
+            return CLI_EXIT_OK;
+        default:
+            return cli_getopt_error(c, argv);
+        }
+    }
+    if (optind < argc)
+        return cli_usage_error("unexpected argument '%s'", argv[optind]);
+
+    n = (size_t)size * (size_t)size * 3;
+    scene = malloc(n * sizeof *scene);
+    recon = malloc(n * sizeof *recon);
+    if (scene == NULL || recon == NULL) {
+        cli_error("out of memory for a %ldx%ld scene", size, size);
+        goto done;
+    }
+    if (cli_make_dirs(dir) != CLI_EXIT_OK)
+        goto done;
+    cli_progress_begin("demo", (int)BUDGET_COUNT + 1);
+    cli_demo_scene(scene, (size_t)size, (size_t)size);
+    if (join_path(path, sizeof path, dir, "original.png") != 0 ||
+        cli_write_image(path, scene, (int)size, (int)size, 3) != CLI_EXIT_OK)
+        goto done_progress;
+
+    if ((st = wt_context_create(&ctx)) != WT_OK) {
+        cli_status_error(NULL, st, "creating a context");
+        goto done_progress;
+    }
+    wt_texture_params_defaults(&tp);
+    tp.project = 1;
+    if ((st = wt_texture_create(ctx, scene, (size_t)size, (size_t)size, 3, &tp, &tex)) != WT_OK ||
+        (st = wt_texture_get_info(tex, &info)) != WT_OK) {
+        cli_status_error(ctx, st, "decomposing the scene");
+        goto done_progress;
+    }
+    cli_progress_step(1);
+
+    for (b = 0; b < BUDGET_COUNT; ++b) {
+        wt_compress_params_defaults(&cp);
+        cp.mode = WT_KEEP_FRACTION;
+        cp.keep_fraction = budgets[b];
+        if ((st = wt_texture_compress(ctx, tex, &cp, &reports[b])) != WT_OK) {
+            cli_status_error(ctx, st, "compressing at %g", budgets[b]);
+            goto done_progress;
+        }
+        if ((st = wt_texture_reconstruct(tex, recon)) != WT_OK ||
+            (st = wt_psnr(scene, recon, n, 1.0, &psnrs[b])) != WT_OK) {
+            cli_status_error(ctx, st, "reconstructing at %g", budgets[b]);
+            goto done_progress;
+        }
+        snprintf(name, sizeof name, "keep-%.3f.png", budgets[b]);
+        if (join_path(path, sizeof path, dir, name) != 0 ||
+            cli_write_image(path, recon, (int)size, (int)size, 3) != CLI_EXIT_OK)
+            goto done_progress;
+        cli_progress_step((int)b + 2);
+    }
+    cli_progress_end();
+
+    printf("demo: %ldx%ld RGB scene, %d levels, periodic, %zu positions; images in %s\n", size,
+           size, info.levels, info.coefficients, dir);
+    printf("%8s %12s %12s %10s  %s\n", "keep %", "kept", "bytes", "PSNR dB", "file");
+    printf("%8s %12s %12s %10s  %s\n", "", "", "", "", "original.png");
+    for (b = 0; b < BUDGET_COUNT; ++b) {
+        char psnr_text[32];
+        if (isinf(psnrs[b]))
+            snprintf(psnr_text, sizeof psnr_text, "inf");
+        else
+            snprintf(psnr_text, sizeof psnr_text, "%.2f", psnrs[b]);
+        snprintf(name, sizeof name, "keep-%.3f.png", budgets[b]);
+        printf("%7.1f%% %12zu %12zu %10s  %s\n", 100.0 * budgets[b], reports[b].kept,
+               reports[b].bytes, psnr_text, name);
+    }
+    rc = CLI_EXIT_OK;
+    goto done;
+done_progress:
+    cli_progress_end();
+done:
+    wt_texture_free(tex);
+    wt_context_free(ctx);
+    free(scene);
+    free(recon);
+    return rc;
+}

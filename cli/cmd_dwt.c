@@ -1,0 +1,207 @@
+/* wavetex dwt: forward or inverse 2-D D6 transform of every channel of an image. */
+#include "cli.h"
+
+#include <getopt.h>
+#include <stdlib.h>
+#include <string.h>
+
+void cmd_dwt_help(FILE *f)
+{
+    fprintf(f,
+            "Usage: wavetex dwt IN OUT [--levels N] [--inverse] [--backend cpu|opencl]\n"
+            "                   [--precision float|double]\n"
+            "\n"
+            "Periodic 2-D Daubechies D6 (3 vanishing moments, orthonormal) wavelet\n"
+            "transform of each channel of IN, written to OUT as float32, all channels.\n"
+            "OUT must be a format that stores float32 exactly: .exr, .tif, .tiff or\n"
+            ".pfm (PFM holds 1 or 3 channels).\n"
+            "\n"
+            "Options:\n"
+            "  --levels N          levels to take (default: as many as the size allows;\n"
+            "                      a level is taken along an axis while its size is\n"
+            "                      even and >= 6, and a 2-D transform takes the smaller\n"
+            "                      count of the two axes)\n"
+            "  --inverse           read a layout written by 'wavetex dwt' (same --levels)\n"
+            "                      and write the image it came from\n"
+            "  --backend B         cpu (default) or opencl (device from WAVETEX_DEVICE)\n"
+            "  --precision P       float (default) or double: the plane is converted to\n"
+            "                      double, transformed and converted back to float\n"
+            "  -h, --help          show this help and exit\n"
+            "\n"
+            "Layout (Mallat): the coarsest scaling block s is at the top left. At level j,\n"
+            "with block size w_j x h_j (w_j = width / 2^j), the detail blocks are\n"
+            "  v = psi(x) phi(y)  at columns [w_j, 2 w_j), rows [0, h_j)       top right\n"
+            "  h = phi(x) psi(y)  at columns [0, w_j),     rows [h_j, 2 h_j)   bottom left\n"
+            "  d = psi(x) psi(y)  at columns [w_j, 2 w_j), rows [h_j, 2 h_j)   bottom right\n"
+            "Rows are numbered from the top of the image.\n"
+            "\n"
+            "Shift convention: coefficient k of a level-j block is <x, phi_{j,k}> with\n"
+            "phi_{j,k} supported on [2^j k, 2^j (k + 5)] (\"natural\" indexing).\n"
+            "PyWavelets relation: pywt.wavedec2(x, 'db3', mode='periodization', level=L)\n"
+            "arranged by pywt.coeffs_to_array equals the output of this command for\n"
+            "np.roll(x, (-2, -2), axis=(0, 1)), each block (s and every h, v, d) then\n"
+            "rolled by (+2, +2) in its own coordinates; pywt's cH, cV, cD are h, v, d.\n"
+            "In 1-D: pywt level-j coefficient o = ours(x shifted left by 2)[(o - 2) mod n_j].\n"
+            "\n"
+            "Input pixels must be finite; 1 to 4 channels.\n"
+            "\n"
+            "Exit status: 0 ok; 1 I/O, device or bad image data (NaN, infinity, channel\n"
+            "count); 2 usage error (bad option or number, too many levels, OUT format).\n");
+}
+
+enum { OPT_LEVELS = 256, OPT_INVERSE, OPT_BACKEND, OPT_PRECISION };
+
+static const char *const backend_names[] = { "cpu", "opencl", NULL };
+static const char *const precision_names[] = { "float", "double", NULL };
+
+/* Transforms channel `ch` of the interleaved image in place. */
+static wt_status transform_channel(wt_context *ctx, wt_backend backend, wt_precision prec,
+                                   wt_direction dir, float *pixels, size_t w, size_t h,
+                                   size_t channels, size_t ch, int levels, void *plane)
+{
+    const size_t n = w * h;
+    size_t i;
+    wt_status st;
+    if (prec == WT_PRECISION_FLOAT) {
+        float *p = plane;
+        for (i = 0; i < n; ++i)
+            p[i] = pixels[i * channels + ch];
+    } else {
+        double *p = plane;
+        for (i = 0; i < n; ++i)
+            p[i] = (double)pixels[i * channels + ch];
+    }
+    st = wt_dwt2d(ctx, backend, prec, dir, plane, w, h, levels);
+    if (st != WT_OK)
+        return st;
+    if (prec == WT_PRECISION_FLOAT) {
+        const float *p = plane;
+        for (i = 0; i < n; ++i)
+            pixels[i * channels + ch] = p[i];
+    } else {
+        const double *p = plane;
+        for (i = 0; i < n; ++i)
+            pixels[i * channels + ch] = (float)p[i];
+    }
+    return WT_OK;
+}
+
+int cmd_dwt(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        { "levels", required_argument, NULL, OPT_LEVELS },
+        { "inverse", no_argument, NULL, OPT_INVERSE },
+        { "backend", required_argument, NULL, OPT_BACKEND },
+        { "precision", required_argument, NULL, OPT_PRECISION },
+        { "help", no_argument, NULL, 'h' },
+        { NULL, 0, NULL, 0 },
+    };
+    long levels_opt = -1;
+    int inverse = 0, backend = WT_BACKEND_CPU, precision = WT_PRECISION_FLOAT;
+    const char *in, *out;
+    wtio_image img = { 0, 0, 0, NULL };
+    wt_context *ctx = NULL;
+    void *plane = NULL;
+    int c, max_levels, levels, rc;
+    size_t ch, w, h;
+    wt_status st;
+
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
+        switch (c) {
+        case OPT_LEVELS:
+            if (cli_parse_long("--levels", optarg, 0, WT_MAX_LEVELS, &levels_opt) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_INVERSE:
+            inverse = 1;
+            break;
+        case OPT_BACKEND:
+            if (cli_parse_choice("--backend", optarg, backend_names, &backend) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_PRECISION:
+            if (cli_parse_choice("--precision", optarg, precision_names, &precision) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'h':
+            cmd_dwt_help(stdout);
+            return CLI_EXIT_OK;
+        default:
+            return cli_getopt_error(c, argv);
+        }
+    }
+    if (argc - optind < 2)
+        return cli_usage_error(argc - optind == 0 ? "missing IN and OUT" : "missing OUT");
+    if (argc - optind > 2)
+        return cli_usage_error("unexpected argument '%s'", argv[optind + 2]);
+    in = argv[optind];
+    out = argv[optind + 1];
+    if (wtio_output_kind(out) != WTIO_KIND_FLOAT) {
+        const char *ext = wtio_extension(out);
+        if (ext[0] == '\0')
+            return cli_usage_error("OUT '%s' has no extension; use .exr, .tif, .tiff or .pfm "
+                                   "(formats that hold float32)",
+                                   out);
+        return cli_usage_error("OUT '%s': format '%s' cannot hold float32 coefficients; use "
+                               ".exr, .tif, .tiff or .pfm",
+                               out, ext);
+    }
+    if ((rc = cli_check_distinct(in, out)) != CLI_EXIT_OK)
+        return rc;
+
+    if ((rc = cli_read_image(in, &img)) != CLI_EXIT_OK)
+        return rc;
+    if ((rc = cli_check_channels(in, &img)) != CLI_EXIT_OK ||
+        (rc = cli_check_output_channels(out, img.channels)) != CLI_EXIT_OK)
+        goto done;
+    w = (size_t)img.width;
+    h = (size_t)img.height;
+    max_levels = wt_dwt_levels_2d(w, h);
+    if (levels_opt > max_levels) {
+        rc = cli_usage_error("--levels %ld: a %zux%zu image allows at most %d level%s (" CLI_LEVEL_RULE ")",
+                             levels_opt, w, h, max_levels, max_levels == 1 ? "" : "s");
+        goto done;
+    }
+    levels = levels_opt >= 0 ? (int)levels_opt : max_levels;
+    if ((rc = cli_check_finite(in, &img)) != CLI_EXIT_OK)
+        goto done;
+
+    if ((st = wt_context_create(&ctx)) != WT_OK) {
+        rc = cli_status_error(NULL, st, "creating a context");
+        goto done;
+    }
+    if (backend == WT_BACKEND_OPENCL && (st = wt_context_opencl(ctx)) != WT_OK) {
+        rc = cli_status_error(ctx, st, "OpenCL backend unavailable");
+        goto done;
+    }
+    plane = malloc(w * h * (precision == WT_PRECISION_DOUBLE ? sizeof(double) : sizeof(float)));
+    if (plane == NULL) {
+        cli_error("out of memory for a %zux%zu plane", w, h);
+        rc = CLI_EXIT_FAILURE;
+        goto done;
+    }
+    for (ch = 0; ch < (size_t)img.channels; ++ch) {
+        st = transform_channel(ctx, (wt_backend)backend, (wt_precision)precision,
+                               inverse ? WT_INVERSE : WT_FORWARD, img.pixels, w, h,
+                               (size_t)img.channels, ch, levels, plane);
+        if (st != WT_OK) {
+            rc = cli_status_error(ctx, st, "%s transform of channel %zu",
+                                  inverse ? "inverse" : "forward", ch);
+            goto done;
+        }
+    }
+    if ((rc = cli_write_image(out, img.pixels, img.width, img.height, img.channels)) !=
+        CLI_EXIT_OK)
+        goto done;
+    printf("%s: %zux%zu, %d channel%s, %d level%s, %s, %s, %s -> %s\n",
+           inverse ? "inverse" : "forward", w, h, img.channels, img.channels == 1 ? "" : "s",
+           levels, levels == 1 ? "" : "s", backend_names[backend], precision_names[precision],
+           in, out);
+    rc = CLI_EXIT_OK;
+done:
+    free(plane);
+    wt_context_free(ctx);
+    wtio_image_free(&img);
+    return rc;
+}

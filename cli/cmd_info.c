@@ -1,0 +1,106 @@
+/* wavetex info: version, OpenCL platforms and devices, the device selected. */
+#include "cli.h"
+
+#include <getopt.h>
+#include <stdlib.h>
+
+void cmd_info_help(FILE *f)
+{
+    fprintf(f,
+            "Usage: wavetex info [--help]\n"
+            "\n"
+            "Prints the wavetex version, every OpenCL device of every platform (index,\n"
+            "type, name, platform, OpenCL version, double precision, compute units,\n"
+            "global memory) and the device that WAVETEX_DEVICE selects (an index in\n"
+            "this list or a case-insensitive part of a device or platform name;\n"
+            "default: the first CPU device, else the first device).\n"
+            "\n"
+            "Without any OpenCL platform it says so and exits 0: the CPU path works.\n"
+            "\n"
+            "Exit status: 0 ok; 1 WAVETEX_DEVICE matches no device or the device\n"
+            "cannot be opened; 2 usage error.\n");
+}
+
+static void print_device(const wt_device_info *d)
+{
+    printf("  [%d] %-5s %s\n", d->index, d->type, d->device_name);
+    printf("      platform %d: %s\n", d->platform_index, d->platform_name);
+    printf("      version: %s; driver: %s\n", d->device_version, d->driver_version);
+    printf("      fp64: %s; compute units: %d; global memory: %.1f MiB; max work-group: %zu\n",
+           d->has_fp64 ? "yes" : "no", d->compute_units,
+           (double)d->global_mem_bytes / (1024.0 * 1024.0), d->max_work_group_size);
+}
+
+int cmd_info(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        { "help", no_argument, NULL, 'h' },
+        { NULL, 0, NULL, 0 },
+    };
+    wt_device_info first[16];
+    wt_device_info *infos = first;
+    wt_device_info selected;
+    wt_context *ctx = NULL;
+    wt_status st;
+    const char *env;
+    int count = 0, shown, i, c, rc = CLI_EXIT_OK;
+
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'h':
+            cmd_info_help(stdout);
+            return CLI_EXIT_OK;
+        default:
+            return cli_getopt_error(c, argv);
+        }
+    }
+    if (optind < argc)
+        return cli_usage_error("unexpected argument '%s'", argv[optind]);
+
+    printf("wavetex %s (libwavetex %s)\n", WT_VERSION_STRING, wt_version_string());
+
+    st = wt_opencl_devices(first, (int)(sizeof first / sizeof first[0]), &count);
+    if (st == WT_ERR_NO_OPENCL || (st == WT_OK && count == 0)) {
+        printf("OpenCL: no platform or device found; the CPU path is available "
+               "(--backend cpu)\n");
+        return CLI_EXIT_OK;
+    }
+    if (st != WT_OK)
+        return cli_status_error(NULL, st, "listing OpenCL devices");
+    shown = count;
+    if (count > (int)(sizeof first / sizeof first[0])) {
+        infos = malloc((size_t)count * sizeof *infos);
+        if (infos == NULL) {
+            infos = first;
+            shown = (int)(sizeof first / sizeof first[0]);
+        } else if ((st = wt_opencl_devices(infos, count, &shown)) != WT_OK) {
+            free(infos);
+            return cli_status_error(NULL, st, "listing OpenCL devices");
+        }
+        if (shown > count)
+            shown = count;
+    }
+    printf("OpenCL devices: %d\n", count);
+    for (i = 0; i < shown; ++i)
+        print_device(&infos[i]);
+    if (infos != first)
+        free(infos);
+
+    env = getenv("WAVETEX_DEVICE");
+    if ((st = wt_context_create(&ctx)) != WT_OK)
+        return cli_status_error(NULL, st, "creating a context");
+    st = wt_context_opencl(ctx);
+    if (st == WT_OK)
+        st = wt_context_device(ctx, &selected);
+    if (st != WT_OK) {
+        rc = cli_status_error(ctx, st, "selecting a device (WAVETEX_DEVICE=%s)",
+                              env != NULL ? env : "unset");
+    } else {
+        printf("selected: [%d] %s (%s); WAVETEX_DEVICE=%s\n", selected.index,
+               selected.device_name, selected.platform_name,
+               env != NULL ? env : "unset");
+    }
+    wt_context_free(ctx);
+    return rc;
+}

@@ -1,0 +1,475 @@
+// Image files for the CLI over OpenImageIO; see image_io.h. Every entry point
+// catches all C++ exceptions, so none reaches the C code that calls it.
+#include "image_io.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace {
+
+void set_err(char *err, size_t errlen, const std::string &msg)
+{
+    if (err == nullptr || errlen == 0)
+        return;
+    std::snprintf(err, errlen, "%s", msg.c_str());
+}
+
+// OpenImageIO messages may end in a newline or hold several lines; keep them
+// on one line, the lines joined by "; ".
+std::string tidy(const std::string &s)
+{
+    std::string out;
+    size_t start = 0;
+    while (start <= s.size()) {
+        size_t end = s.find('\n', start);
+        if (end == std::string::npos)
+            end = s.size();
+        std::string line = s.substr(start, end - start);
+        while (!line.empty() && (line.back() == '\r' || line.back() == ' '))
+            line.pop_back();
+        if (!line.empty())
+            out += (out.empty() ? "" : "; ") + line;
+        start = end + 1;
+    }
+    return out;
+}
+
+// Codec libraries (libpng, libjpeg) print their own complaints on stderr;
+// OpenImageIO's error text repeats them. While one of these is alive, fd 2
+// goes to a temporary file; release() restores it and returns what was said.
+class StderrCapture {
+public:
+    StderrCapture()
+    {
+        std::fflush(stderr);
+        tmp_ = std::tmpfile();
+        if (tmp_ == nullptr)
+            return;
+        saved_ = ::dup(STDERR_FILENO);
+        if (saved_ < 0 || ::dup2(::fileno(tmp_), STDERR_FILENO) < 0) {
+            if (saved_ >= 0)
+                ::close(saved_);
+            saved_ = -1;
+            std::fclose(tmp_);
+            tmp_ = nullptr;
+        }
+    }
+    ~StderrCapture() { release(); }
+    StderrCapture(const StderrCapture &) = delete;
+    StderrCapture &operator=(const StderrCapture &) = delete;
+
+    std::string release()
+    {
+        std::string text;
+        if (tmp_ == nullptr)
+            return text;
+        std::fflush(stderr);
+        ::dup2(saved_, STDERR_FILENO);
+        ::close(saved_);
+        saved_ = -1;
+        std::rewind(tmp_);
+        char buf[512];
+        size_t got;
+        while ((got = std::fread(buf, 1, sizeof buf, tmp_)) > 0 && text.size() < 65536)
+            text.append(buf, got);
+        std::fclose(tmp_);
+        tmp_ = nullptr;
+        return text;
+    }
+
+private:
+    std::FILE *tmp_ = nullptr;
+    int saved_ = -1;
+};
+
+// After a successful call, pass on what the codec said (warnings).
+void replay(const std::string &text)
+{
+    if (!text.empty())
+        std::fwrite(text.data(), 1, text.size(), stderr);
+}
+
+std::string with_detail(const std::string &what, const std::string &detail)
+{
+    std::string d = tidy(detail);
+    return d.empty() ? what : what + ": " + d;
+}
+
+std::string lower(std::string s)
+{
+    for (char &c : s)
+        c = (char)std::tolower((unsigned char)c);
+    return s;
+}
+
+bool is_float_extension(const std::string &ext)
+{
+    const std::string e = lower(ext);
+    return e == ".exr" || e == ".tif" || e == ".tiff" || e == ".pfm";
+}
+
+bool is_8bit_extension(const std::string &ext)
+{
+    static const char *const list[] = { ".png", ".jpg", ".jpeg", ".bmp", ".tga", ".gif",
+                                        ".webp", ".ppm", ".pgm", ".pnm", ".ico" };
+    const std::string e = lower(ext);
+    for (const char *x : list)
+        if (e == x)
+            return true;
+    return false;
+}
+
+int read_impl(const char *path, wtio_image *out, char *err, size_t errlen)
+{
+    struct stat st;
+    if (::stat(path, &st) != 0) {
+        set_err(err, errlen, std::string("cannot read '") + path + "': " + std::strerror(errno));
+        return -1;
+    }
+    if (S_ISDIR(st.st_mode)) {
+        set_err(err, errlen, std::string("cannot read '") + path + "': is a directory");
+        return -1;
+    }
+    if (::access(path, R_OK) != 0) {
+        set_err(err, errlen, std::string("cannot read '") + path + "': " + std::strerror(errno));
+        return -1;
+    }
+
+    // Alpha as stored: OpenImageIO would otherwise premultiply PNG's alpha.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    StderrCapture capture;
+    auto in = OIIO::ImageInput::open(path, &config);
+    if (!in) {
+        const std::string said = capture.release();
+        std::string detail = OIIO::geterror();
+        set_err(err, errlen, with_detail(std::string("cannot read '") + path + "'",
+                                         detail.empty() ? said : detail));
+        return -1;
+    }
+    const OIIO::ImageSpec spec = in->spec(); // a copy: `in` is closed before the end
+    if (spec.deep) {
+        set_err(err, errlen, std::string("cannot read '") + path + "': deep images are not supported");
+        return -1;
+    }
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1) {
+        set_err(err, errlen, std::string("cannot read '") + path + "': unsupported image size " +
+                std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
+                std::to_string(spec.depth) + " with " + std::to_string(spec.nchannels) +
+                " channels");
+        return -1;
+    }
+    const size_t w = (size_t)spec.width, h = (size_t)spec.height, c = (size_t)spec.nchannels;
+    const size_t limit = std::numeric_limits<size_t>::max() / sizeof(float);
+    if (w > limit / h || w * h > limit / c) {
+        set_err(err, errlen, std::string("cannot read '") + path + "': image too large");
+        return -1;
+    }
+    // Owned here until handed over, so an exception cannot leak it.
+    std::unique_ptr<float, void (*)(void *)> pixels(
+        (float *)std::malloc(w * h * c * sizeof(float)), std::free);
+    if (!pixels) {
+        set_err(err, errlen, std::string("cannot read '") + path + "': out of memory");
+        return -1;
+    }
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.get())) {
+        std::string detail = in->geterror();
+        if (detail.empty())
+            detail = OIIO::geterror();
+        in.reset(); // closing may say more; still captured
+        const std::string said = capture.release();
+        if (detail.empty())
+            detail = said;
+        set_err(err, errlen, with_detail(std::string("cannot read '") + path + "'", detail));
+        return -1;
+    }
+    in.reset();
+    replay(capture.release());
+    out->width = spec.width;
+    out->height = spec.height;
+    out->channels = spec.nchannels;
+    out->pixels = pixels.release();
+    return 0;
+}
+
+// dir + "/.wavetex-PID-" + name: same directory and extension as path.
+std::string temp_path_for(const std::string &path)
+{
+    const size_t slash = path.find_last_of('/');
+    const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+    const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+    return dir + ".wavetex-" + std::to_string((long)::getpid()) + "-" + name;
+}
+
+// Replaces every mention of the temporary file in a message by the target.
+std::string mention_target(std::string msg, const std::string &tmp, const std::string &target)
+{
+    const size_t slash = tmp.find_last_of('/');
+    const std::string tmp_name = slash == std::string::npos ? tmp : tmp.substr(slash + 1);
+    const size_t tslash = target.find_last_of('/');
+    const std::string target_name =
+        tslash == std::string::npos ? target : target.substr(tslash + 1);
+    for (const auto &pair : { std::make_pair(tmp, target), std::make_pair(tmp_name, target_name) }) {
+        size_t at = 0;
+        while ((at = msg.find(pair.first, at)) != std::string::npos) {
+            msg.replace(at, pair.first.size(), pair.second);
+            at += pair.second.size();
+        }
+    }
+    return msg;
+}
+
+// PFM (OpenImageIO 2.4 reads it but has no writer): "Pf" grey or "PF" RGB,
+// "W H", a negative scale for little-endian data, rows bottom to top.
+bool write_pfm(const std::string &file, const float *pixels, int width, int height,
+               int channels, std::string &detail)
+{
+    if (channels != 1 && channels != 3) {
+        detail = "PFM holds 1 or 3 channels, not " + std::to_string(channels) +
+                 "; use .exr or .tif";
+        return false;
+    }
+    const uint16_t probe = 1;
+    unsigned char first;
+    std::memcpy(&first, &probe, 1);
+    const bool little = first == 1;
+    std::FILE *f = std::fopen(file.c_str(), "wb");
+    if (f == nullptr) {
+        detail = std::string("cannot create the file: ") + std::strerror(errno);
+        return false;
+    }
+    bool ok = std::fprintf(f, "%s\n%d %d\n%s\n", channels == 1 ? "Pf" : "PF", width, height,
+                           little ? "-1.0" : "1.0") > 0;
+    const size_t row = (size_t)width * (size_t)channels;
+    for (int y = height - 1; ok && y >= 0; --y)
+        ok = std::fwrite(pixels + (size_t)y * row, sizeof(float), row, f) == row;
+    if (std::fclose(f) != 0)
+        ok = false;
+    if (!ok)
+        detail = std::string("write failed: ") + std::strerror(errno);
+    return ok;
+}
+
+int write_impl(const char *path, const float *pixels, int width, int height, int channels,
+               char *err, size_t errlen)
+{
+    const std::string target(path);
+    if (width <= 0 || height <= 0 || channels <= 0 || pixels == nullptr) {
+        set_err(err, errlen, "cannot write '" + target + "': empty image");
+        return -1;
+    }
+    const size_t slash = target.find_last_of('/');
+    if (target.empty() || slash == target.size() - 1) {
+        set_err(err, errlen, "cannot write '" + target + "': not a file name");
+        return -1;
+    }
+    struct stat st;
+    if (::stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+        set_err(err, errlen, "cannot write '" + target + "': is a directory");
+        return -1;
+    }
+    const std::string dir = slash == std::string::npos ? std::string(".")
+                            : slash == 0                 ? std::string("/")
+                                                         : target.substr(0, slash);
+    if (::stat(dir.c_str(), &st) != 0) {
+        set_err(err, errlen, "cannot write '" + target + "': directory '" + dir + "': " +
+                std::strerror(errno));
+        return -1;
+    }
+    if (!S_ISDIR(st.st_mode)) {
+        set_err(err, errlen, "cannot write '" + target + "': '" + dir + "' is not a directory");
+        return -1;
+    }
+    const wtio_kind kind = wtio_output_kind(path);
+    if (kind == WTIO_KIND_UNKNOWN) {
+        set_err(err, errlen, "cannot write '" + target + "': no image format for the extension '" +
+                wtio_extension(path) + "'");
+        return -1;
+    }
+
+    const std::string tmp = temp_path_for(target);
+    if (lower(wtio_extension(path)) == ".pfm") {
+        std::string detail;
+        if (!write_pfm(tmp, pixels, width, height, channels, detail)) {
+            std::remove(tmp.c_str());
+            set_err(err, errlen, "cannot write '" + target + "': " + detail);
+            return -1;
+        }
+        if (std::rename(tmp.c_str(), path) != 0) {
+            const int e = errno;
+            std::remove(tmp.c_str());
+            set_err(err, errlen, "cannot write '" + target + "': " + std::strerror(e));
+            return -1;
+        }
+        return 0;
+    }
+    auto out = OIIO::ImageOutput::create(tmp);
+    if (!out) {
+        set_err(err, errlen, with_detail("cannot write '" + target + "'",
+                                         mention_target(OIIO::geterror(), tmp, target)));
+        return -1;
+    }
+
+    const size_t n = (size_t)width * (size_t)height * (size_t)channels;
+    OIIO::ImageSpec spec;
+    std::vector<unsigned char> bytes;
+    const void *data = pixels;
+    OIIO::TypeDesc data_type = OIIO::TypeDesc::FLOAT;
+    if (kind != WTIO_KIND_INTEGER) {
+        spec = OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::FLOAT);
+    } else {
+        spec = OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::UINT8);
+        bytes.resize(n);
+        for (size_t i = 0; i < n; ++i) {
+            float v = pixels[i];
+            if (!(v > 0.0f)) // also maps NaN to 0
+                v = 0.0f;
+            if (v > 1.0f)
+                v = 1.0f;
+            bytes[i] = (unsigned char)std::lround(v * 255.0f);
+        }
+        data = bytes.data();
+        data_type = OIIO::TypeDesc::UINT8;
+    }
+    // Write alpha as given, without un-premultiplying it.
+    spec.attribute("oiio:UnassociatedAlpha", 1);
+
+    StderrCapture capture;
+    bool ok = out->open(tmp, spec);
+    std::string detail;
+    if (ok) {
+        ok = out->write_image(data_type, data);
+        if (!ok)
+            detail = out->geterror();
+        if (!out->close() && ok) {
+            ok = false;
+            detail = out->geterror();
+        }
+    } else {
+        detail = out->geterror();
+    }
+    out.reset();
+    const std::string said = capture.release();
+    if (!ok) {
+        if (detail.empty())
+            detail = OIIO::geterror();
+        if (detail.empty())
+            detail = said;
+        std::remove(tmp.c_str());
+        set_err(err, errlen,
+                with_detail("cannot write '" + target + "'", mention_target(detail, tmp, target)));
+        return -1;
+    }
+    if (std::rename(tmp.c_str(), path) != 0) {
+        const int e = errno;
+        std::remove(tmp.c_str());
+        set_err(err, errlen, "cannot write '" + target + "': " + std::strerror(e));
+        return -1;
+    }
+    replay(said);
+    return 0;
+}
+
+} // namespace
+
+extern "C" {
+
+int wtio_read(const char *path, wtio_image *out, char *err, size_t errlen)
+{
+    if (out == nullptr || path == nullptr) {
+        set_err(err, errlen, "internal error: NULL argument");
+        return -1;
+    }
+    out->width = out->height = out->channels = 0;
+    out->pixels = nullptr;
+    try {
+        return read_impl(path, out, err, errlen);
+    } catch (const std::exception &e) {
+        set_err(err, errlen, std::string("cannot read '") + path + "': " + e.what());
+    } catch (...) {
+        set_err(err, errlen, std::string("cannot read '") + path + "': unknown error");
+    }
+    std::free(out->pixels);
+    out->pixels = nullptr;
+    return -1;
+}
+
+void wtio_image_free(wtio_image *img)
+{
+    if (img == nullptr)
+        return;
+    std::free(img->pixels);
+    img->pixels = nullptr;
+    img->width = img->height = img->channels = 0;
+}
+
+const char *wtio_extension(const char *path)
+{
+    if (path == nullptr)
+        return "";
+    const char *slash = std::strrchr(path, '/');
+    const char *name = slash ? slash + 1 : path;
+    const char *dot = std::strrchr(name, '.');
+    if (dot == nullptr || dot == name)
+        return "";
+    return dot;
+}
+
+wtio_kind wtio_output_kind(const char *path)
+{
+    try {
+        const std::string ext = wtio_extension(path);
+        if (ext.empty())
+            return WTIO_KIND_UNKNOWN;
+        if (is_float_extension(ext))
+            return WTIO_KIND_FLOAT;
+        // Ask OpenImageIO whether some writer claims the extension.
+        auto out = OIIO::ImageOutput::create("x" + ext);
+        if (!out) {
+            (void)OIIO::geterror(); // consume it, or OpenImageIO prints it at exit
+            return WTIO_KIND_UNKNOWN;
+        }
+        return is_8bit_extension(ext) ? WTIO_KIND_INTEGER : WTIO_KIND_OTHER;
+    } catch (...) {
+        return WTIO_KIND_UNKNOWN;
+    }
+}
+
+int wtio_write(const char *path, const float *pixels, int width, int height, int channels,
+               char *err, size_t errlen)
+{
+    if (path == nullptr) {
+        set_err(err, errlen, "internal error: NULL path");
+        return -1;
+    }
+    try {
+        return write_impl(path, pixels, width, height, channels, err, errlen);
+    } catch (const std::exception &e) {
+        set_err(err, errlen, std::string("cannot write '") + path + "': " + e.what());
+    } catch (...) {
+        set_err(err, errlen, std::string("cannot write '") + path + "': unknown error");
+    }
+    // The temporary file may exist if the exception came after it was opened.
+    try {
+        std::remove(temp_path_for(path).c_str());
+    } catch (...) {
+    }
+    return -1;
+}
+
+} // extern "C"

@@ -1,0 +1,124 @@
+/* Image helpers shared by the commands: read, check, write, with messages. */
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+
+int cli_read_image(const char *path, wtio_image *img)
+{
+    char err[1024];
+    if (wtio_read(path, img, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        return CLI_EXIT_FAILURE;
+    }
+    return CLI_EXIT_OK;
+}
+
+int cli_check_channels(const char *path, const wtio_image *img)
+{
+    if (img->channels < 1 || img->channels > 4) {
+        cli_error("'%s' has %d channels; wavetex handles 1 to 4", path, img->channels);
+        return CLI_EXIT_FAILURE;
+    }
+    return CLI_EXIT_OK;
+}
+
+int cli_check_finite(const char *path, const wtio_image *img)
+{
+    const size_t c = (size_t)img->channels;
+    const size_t n = (size_t)img->width * (size_t)img->height * c;
+    size_t i;
+    for (i = 0; i < n; ++i) {
+        const float v = img->pixels[i];
+        if (!isfinite(v)) {
+            const size_t pixel = i / c;
+            cli_error("'%s': pixel (x=%zu, y=%zu) channel %zu is %s; only finite values "
+                      "can be transformed",
+                      path, pixel % (size_t)img->width, pixel / (size_t)img->width, i % c,
+                      isnan(v) ? "NaN" : (v > 0 ? "+infinity" : "-infinity"));
+            return CLI_EXIT_FAILURE;
+        }
+    }
+    return CLI_EXIT_OK;
+}
+
+int cli_check_distinct(const char *in, const char *out)
+{
+    struct stat a, b;
+    if (strcmp(in, out) == 0 ||
+        (stat(in, &a) == 0 && stat(out, &b) == 0 && a.st_dev == b.st_dev &&
+         a.st_ino == b.st_ino))
+        return cli_usage_error("OUT '%s' is the input file; choose another output", out);
+    return CLI_EXIT_OK;
+}
+
+int cli_check_output_channels(const char *out, int channels)
+{
+    const char *ext = wtio_extension(out);
+    if ((strcmp(ext, ".pfm") == 0 || strcmp(ext, ".PFM") == 0) && channels != 1 &&
+        channels != 3)
+        return cli_usage_error("OUT '%s': PFM holds 1 or 3 channels, the image has %d; use "
+                               ".exr or .tif",
+                               out, channels);
+    return CLI_EXIT_OK;
+}
+
+int cli_write_image(const char *path, const float *pixels, int width, int height,
+                    int channels)
+{
+    char err[1024];
+    if (wtio_write(path, pixels, width, height, channels, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        return CLI_EXIT_FAILURE;
+    }
+    return CLI_EXIT_OK;
+}
+
+static int make_one_dir(const char *path)
+{
+    struct stat st;
+    if (mkdir(path, 0777) == 0)
+        return 0;
+    if (errno == EEXIST && stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+        return 0;
+    if (errno == EEXIST)
+        errno = ENOTDIR;
+    return -1;
+}
+
+int cli_make_dirs(const char *path)
+{
+    size_t len = strlen(path);
+    char *buf;
+    size_t i;
+    if (len == 0) {
+        cli_error("empty directory name");
+        return CLI_EXIT_FAILURE;
+    }
+    buf = malloc(len + 1);
+    if (buf == NULL) {
+        cli_error("out of memory");
+        return CLI_EXIT_FAILURE;
+    }
+    memcpy(buf, path, len + 1);
+    for (i = 1; i <= len; ++i) {
+        if (buf[i] == '/' || buf[i] == '\0') {
+            const char saved = buf[i];
+            if (i > 0 && buf[i - 1] == '/')
+                continue; /* "a//b" */
+            buf[i] = '\0';
+            if (make_one_dir(buf) != 0) {
+                cli_error("cannot create directory '%s': %s", buf, strerror(errno));
+                free(buf);
+                return CLI_EXIT_FAILURE;
+            }
+            buf[i] = saved;
+        }
+    }
+    free(buf);
+    return CLI_EXIT_OK;
+}

@@ -1,0 +1,470 @@
+#!/bin/sh
+# Golden tests of the wavetex command-line tool.
+#
+# Usage: sh tests/cli/run.sh build/wavetex
+#        WAVETEX_UPDATE_GOLDEN=1 sh tests/cli/run.sh build/wavetex   (rewrite goldens)
+#
+# Each test runs the CLI in a scratch directory with relative file names, so
+# messages do not depend on where it runs. Golden files are
+# tests/cli/expected/NAME.out and NAME.err; a missing one means "empty".
+# Every failure case also asserts: the documented exit status, a message on
+# stderr starting "wavetex: ", nothing on stdout, OUT not created, a
+# pre-existing OUT unchanged, IN unchanged, and no temporary file left behind.
+# Prints PASS/FAIL/SKIP lines and last `cli: N passed, M failed`.
+set -u
+
+if [ $# -ne 1 ]; then
+    echo "usage: sh tests/cli/run.sh path/to/wavetex" >&2
+    exit 2
+fi
+BIN=$1
+case $BIN in
+/*) ;;
+*) BIN=$(pwd)/$BIN ;;
+esac
+if [ ! -x "$BIN" ]; then
+    echo "run.sh: $BIN is not an executable" >&2
+    exit 2
+fi
+
+HERE=$(cd "$(dirname "$0")" && pwd)
+EXP=$HERE/expected
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/wavetex-cli.XXXXXX") || exit 2
+trap 'rm -rf "$TMP"' EXIT
+trap 'exit 130' INT TERM
+WORK=$TMP/work # where commands run
+RES=$TMP/res   # their stdout/stderr
+mkdir -p "$WORK" "$RES"
+UPDATE=${WAVETEX_UPDATE_GOLDEN:-}
+
+# Python (standard library only) writes the float test images and compares PFMs.
+if [ -x /usr/bin/python3 ]; then
+    PY=/usr/bin/python3
+elif command -v python3 >/dev/null 2>&1; then
+    PY=python3
+else
+    echo "run.sh: python3 is needed to write the float test images" >&2
+    exit 2
+fi
+OIIOTOOL=
+if command -v oiiotool >/dev/null 2>&1; then OIIOTOOL=oiiotool; fi
+
+pass=0
+fail=0
+T=
+WHY=
+
+t_begin() { T=$1; WHY=; }
+t_why() { WHY="${WHY}${WHY:+; }$1"; }
+t_end() {
+    if [ -z "$WHY" ]; then
+        pass=$((pass + 1))
+        echo "PASS $T"
+    else
+        fail=$((fail + 1))
+        echo "FAIL $T: $WHY"
+    fi
+}
+skip() { echo "SKIP $1: $2"; }
+
+# run NAME CMD...: runs CMD in $WORK; stdout/stderr in $RES/NAME.{out,err}; status in RC.
+run() {
+    _n=$1
+    shift
+    (cd "$WORK" && "$@") >"$RES/$_n.out" 2>"$RES/$_n.err"
+    RC=$?
+}
+
+# golden NAME [GOLDEN]: compare $RES/NAME.{out,err} with expected/GOLDEN.{out,err}.
+golden() {
+    _n=$1
+    _g=${2:-$1}
+    for _s in out err; do
+        _got=$RES/$_n.$_s
+        _want=$EXP/$_g.$_s
+        if [ -n "$UPDATE" ]; then
+            if [ -s "$_got" ]; then cp "$_got" "$_want"; else rm -f "$_want"; fi
+            continue
+        fi
+        if [ -f "$_want" ]; then
+            if ! cmp -s "$_got" "$_want"; then
+                t_why "std$_s differs from expected/$_g.$_s"
+                diff "$_want" "$_got" | sed -n '1,12s/^/    /p'
+            fi
+        elif [ -s "$_got" ]; then
+            t_why "unexpected std$_s: $(head -n 2 "$_got" | tr '\n' ' ')"
+        fi
+    done
+}
+
+sum_of() {
+    if [ -e "$WORK/$1" ]; then cksum <"$WORK/$1"; else echo absent; fi
+}
+
+no_temp_files() {
+    _left=$(find "$WORK" -name '.wavetex-*' 2>/dev/null)
+    if [ -n "$_left" ]; then
+        t_why "temporary file left: $_left"
+        find "$WORK" -name '.wavetex-*' -exec rm -f {} +
+    fi
+}
+
+# expect_failure NAME CODE IN OUT PATTERN CMD...
+#   IN, OUT: paths relative to $WORK, or - for none. PATTERN: empty to compare
+#   stderr with the golden file, else an extended regex stderr must match
+#   (for messages that quote third-party libraries).
+expect_failure() {
+    _name=$1 _code=$2 _in=$3 _out=$4 _pat=$5
+    shift 5
+    t_begin "$_name"
+    _insum=-
+    [ "$_in" != - ] && _insum=$(sum_of "$_in")
+    [ "$_out" != - ] && rm -f "$WORK/$_out"
+    run "$_name" "$@"
+    [ "$RC" = "$_code" ] || t_why "exit $RC, expected $_code"
+    [ -s "$RES/$_name.err" ] || t_why "no message on stderr"
+    head -n 1 "$RES/$_name.err" | grep -q '^wavetex: ' || t_why "message does not start with 'wavetex: '"
+    [ -s "$RES/$_name.out" ] && t_why "output on stdout"
+    if [ -z "$_pat" ]; then
+        golden "$_name"
+    elif ! grep -Eq "$_pat" "$RES/$_name.err"; then
+        t_why "stderr does not match /$_pat/: $(head -n 1 "$RES/$_name.err")"
+    fi
+    [ "$_out" != - ] && [ -e "$WORK/$_out" ] && t_why "OUT was created"
+    if [ "$_out" != - ] && [ -d "$(dirname "$WORK/$_out")" ]; then
+        # Again with OUT already there: it must stay as it was.
+        printf 'pre-existing output\n' >"$WORK/$_out"
+        _before=$(sum_of "$_out")
+        run "$_name.again" "$@"
+        [ "$RC" = "$_code" ] || t_why "with OUT present: exit $RC, expected $_code"
+        [ "$(sum_of "$_out")" = "$_before" ] || t_why "pre-existing OUT was changed"
+        rm -f "$WORK/$_out"
+    fi
+    [ "$_in" != - ] && [ "$(sum_of "$_in")" != "$_insum" ] && t_why "IN was changed"
+    no_temp_files
+    t_end
+}
+
+# expect_ok NAME CMD...: exit 0, nothing on stderr (stdout checked by the caller).
+expect_ok() {
+    _name=$1
+    shift
+    t_begin "$_name"
+    run "$_name" "$@"
+    [ "$RC" = 0 ] || t_why "exit $RC: $(head -n 2 "$RES/$_name.err" | tr '\n' ' ')"
+    [ -s "$RES/$_name.err" ] && [ "$RC" = 0 ] && t_why "stderr: $(head -n 2 "$RES/$_name.err" | tr '\n' ' ')"
+}
+
+# pfm_max_diff A B: largest absolute difference of two PFM files ("shape" if
+# they differ in size); Python standard library only.
+pfm_max_diff() {
+    "$PY" - "$WORK/$1" "$WORK/$2" <<'EOF'
+import struct, sys
+def read(path):
+    data = open(path, "rb").read()
+    tokens, pos = [], 0
+    while len(tokens) < 4:
+        while data[pos:pos + 1].isspace():
+            pos += 1
+        start = pos
+        while not data[pos:pos + 1].isspace():
+            pos += 1
+        tokens.append(data[start:pos])
+    pos += 1
+    ch = {b"Pf": 1, b"PF": 3}[tokens[0]]
+    w, h, scale = int(tokens[1]), int(tokens[2]), float(tokens[3])
+    n = w * h * ch
+    vals = struct.unpack(("<" if scale < 0 else ">") + "%df" % n, data[pos:pos + 4 * n])
+    return (w, h, ch), vals
+sa, a = read(sys.argv[1])
+sb, b = read(sys.argv[2])
+if sa != sb:
+    print("shape")
+else:
+    print("%.9g" % max(abs(x - y) for x, y in zip(a, b)))
+EOF
+}
+
+# lt A B: true when the number A < B.
+lt() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a + 0 < b + 0) }'; }
+
+# ---------------------------------------------------------------- inputs
+make_inputs() {
+    # Random PFMs (1 and 3 channels), one with a NaN, one with -inf, an odd size.
+    "$PY" - "$WORK" <<'EOF'
+import math, random, struct, sys, os
+d = sys.argv[1]
+def pfm(name, w, h, ch, bad=None):
+    rnd = random.Random(name)
+    px = [rnd.random() for _ in range(w * h * ch)]
+    if bad is not None:
+        x, y, c, v = bad
+        px[(y * w + x) * ch + c] = v
+    rows = [px[y * w * ch:(y + 1) * w * ch] for y in range(h)]
+    with open(os.path.join(d, name), "wb") as f:
+        f.write(b"%s\n%d %d\n-1.0\n" % (b"Pf" if ch == 1 else b"PF", w, h))
+        for row in reversed(rows):
+            f.write(struct.pack("<%df" % len(row), *row))
+pfm("gray.pfm", 64, 48, 1)
+pfm("rgb.pfm", 40, 104, 3)
+pfm("nan.pfm", 12, 8, 3, (7, 5, 1, float("nan")))
+pfm("inf.pfm", 16, 16, 1, (0, 3, 0, -math.inf))
+pfm("odd.pfm", 33, 17, 1)
+EOF
+}
+
+make_inputs
+# A real PNG, written by the CLI itself, and a truncated copy of it.
+(cd "$WORK" && "$BIN" demo --size 32 --out png >/dev/null 2>&1)
+if [ -f "$WORK/png/original.png" ]; then
+    cp "$WORK/png/original.png" "$WORK/image.png"
+    head -c 600 "$WORK/image.png" >"$WORK/trunc.png"
+fi
+if [ -n "$OIIOTOOL" ]; then
+    "$OIIOTOOL" --pattern constant:color=0.1,0.2,0.3,0.4,0.5 16x16 5 -d float -o "$WORK/five.exr" >/dev/null 2>&1
+    "$OIIOTOOL" --pattern fill:top=0.1,0.2,0.3,1:bottom=0.9,0.8,0.7,0.5 24x24 4 -d float -o "$WORK/rgba.exr" >/dev/null 2>&1
+fi
+
+# ---------------------------------------------------------------- help, version
+for t in "help:--help" "help-short:-h" "version:--version"; do
+    name=${t%%:*}
+    expect_ok "$name" "$BIN" "${t#*:}"
+    golden "$name" "$([ "$name" = help-short ] && echo help || echo "$name")"
+    t_end
+done
+for cmd in info dwt compress bench demo; do
+    expect_ok "$cmd-help" "$BIN" "$cmd" --help
+    golden "$cmd-help"
+    t_end
+    expect_ok "help-$cmd" "$BIN" help "$cmd"
+    golden "help-$cmd" "$cmd-help"
+    t_end
+done
+expect_ok "bench-dwt-help" "$BIN" bench dwt --help
+golden "bench-dwt-help" "bench-help"
+t_end
+
+# ---------------------------------------------------------------- usage errors (exit 2)
+expect_failure no-command 2 - - "" "$BIN"
+expect_failure unknown-command 2 - - "" "$BIN" frobnicate
+expect_failure unknown-top-option 2 - - "" "$BIN" --frobnicate
+expect_failure help-unknown-command 2 - - "" "$BIN" help frobnicate
+expect_failure dwt-unknown-option 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm --frobnicate
+expect_failure dwt-unknown-short-option 2 gray.pfm out.pfm "" "$BIN" dwt -x gray.pfm out.pfm
+expect_failure dwt-option-with-value 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm --inverse=yes
+expect_failure dwt-levels-missing-value 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm --levels
+expect_failure dwt-levels-abc 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm --levels abc
+expect_failure dwt-levels-3x 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm --levels 3x
+expect_failure dwt-levels-empty 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm --levels=
+expect_failure dwt-levels-1e999 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm --levels 1e999
+expect_failure dwt-levels-negative 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm --levels -1
+expect_failure dwt-levels-huge 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm --levels 99999999999999999999
+expect_failure dwt-levels-space 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm --levels " 3"
+expect_failure dwt-too-many-levels 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm --levels 5
+expect_failure dwt-odd-size-levels 2 odd.pfm out.pfm "" "$BIN" dwt odd.pfm out.pfm --levels 1
+expect_failure dwt-bad-backend 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm --backend gpu
+expect_failure dwt-bad-precision 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm --precision half
+expect_failure dwt-missing-in-out 2 - - "" "$BIN" dwt
+expect_failure dwt-missing-out 2 gray.pfm - "" "$BIN" dwt gray.pfm
+expect_failure dwt-extra-argument 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm extra
+expect_failure dwt-png-output 2 gray.pfm out.png "" "$BIN" dwt gray.pfm out.png
+expect_failure dwt-jpeg-output 2 gray.pfm out.jpg "" "$BIN" dwt gray.pfm out.jpg
+expect_failure dwt-no-extension 2 gray.pfm out "" "$BIN" dwt gray.pfm out
+expect_failure dwt-out-is-in 2 gray.pfm - "" "$BIN" dwt gray.pfm gray.pfm
+expect_failure dwt-out-is-in-other-name 2 gray.pfm - "" "$BIN" dwt gray.pfm ./gray.pfm
+if [ -f "$WORK/rgba.exr" ]; then
+    expect_failure dwt-pfm-four-channels 2 rgba.exr out.pfm "" "$BIN" dwt rgba.exr out.pfm
+else
+    skip dwt-pfm-four-channels "no oiiotool to make a 4-channel image"
+fi
+expect_failure compress-no-budget 2 image.png out.png "" "$BIN" compress image.png out.png
+expect_failure compress-both-budgets 2 image.png out.png "" "$BIN" compress image.png out.png --keep 0.1 --threshold 0.1
+expect_failure compress-keep-abc 2 image.png out.png "" "$BIN" compress image.png out.png --keep abc
+expect_failure compress-keep-1e999 2 image.png out.png "" "$BIN" compress image.png out.png --keep 1e999
+expect_failure compress-keep-above-1 2 image.png out.png "" "$BIN" compress image.png out.png --keep 1.5
+expect_failure compress-keep-negative 2 image.png out.png "" "$BIN" compress image.png out.png --keep -0.1
+expect_failure compress-keep-nan 2 image.png out.png "" "$BIN" compress image.png out.png --keep nan
+expect_failure compress-keep-empty 2 image.png out.png "" "$BIN" compress image.png out.png --keep ""
+expect_failure compress-threshold-negative 2 image.png out.png "" "$BIN" compress image.png out.png --threshold -1
+expect_failure compress-bad-wrap 2 image.png out.png "" "$BIN" compress image.png out.png --keep 0.1 --wrap clamp
+expect_failure compress-too-many-levels 2 image.png out.png "" "$BIN" compress image.png out.png --keep 0.1 --levels 4
+expect_failure compress-unknown-format 2 image.png out.xyz "" "$BIN" compress image.png out.xyz --keep 0.1
+expect_failure bench-no-subcommand 2 - - "" "$BIN" bench
+expect_failure bench-unknown 2 - - "" "$BIN" bench fft --size 64
+expect_failure bench-no-size 2 - - "" "$BIN" bench dwt
+expect_failure bench-size-abc 2 - - "" "$BIN" bench dwt --size abc
+expect_failure bench-size-zero 2 - - "" "$BIN" bench dwt --size 0
+expect_failure bench-size-3x 2 - - "" "$BIN" bench dwt --size 3x
+expect_failure bench-runs-zero 2 - - "" "$BIN" bench dwt --size 64 --runs 0
+expect_failure bench-too-many-levels 2 - - "" "$BIN" bench dwt --size 64 --levels 5
+expect_failure demo-size-abc 2 - - "" "$BIN" demo --size abc --out demo-bad
+expect_failure demo-size-small 2 - - "" "$BIN" demo --size 4 --out demo-bad
+expect_failure info-extra-argument 2 - - "" "$BIN" info extra
+[ -e "$WORK/demo-bad" ] && echo "FAIL demo-bad-size: created demo-bad" && fail=$((fail + 1))
+
+# ---------------------------------------------------------------- runtime errors (exit 1)
+expect_failure dwt-missing-input 1 - out.pfm "" "$BIN" dwt missing.pfm out.pfm
+expect_failure dwt-input-is-directory 1 - out.pfm "" "$BIN" dwt png out.pfm
+expect_failure compress-missing-input 1 - out.png "" "$BIN" compress missing.png out.png --keep 0.1
+if [ -f "$WORK/trunc.png" ]; then
+    expect_failure dwt-truncated-png 1 trunc.png out.pfm "^wavetex: dwt: cannot read 'trunc.png': .+" \
+        "$BIN" dwt trunc.png out.pfm
+    expect_failure compress-truncated-png 1 trunc.png out.png "^wavetex: compress: cannot read 'trunc.png': .+" \
+        "$BIN" compress trunc.png out.png --keep 0.5
+else
+    skip truncated-png "the demo wrote no PNG"
+fi
+expect_failure dwt-nan-pixel 1 nan.pfm out.pfm "" "$BIN" dwt nan.pfm out.pfm
+expect_failure dwt-inf-pixel 1 inf.pfm out.pfm "" "$BIN" dwt inf.pfm out.pfm
+expect_failure dwt-inverse-nan-pixel 1 nan.pfm out.pfm "" "$BIN" dwt --inverse nan.pfm out.pfm
+expect_failure compress-nan-pixel 1 nan.pfm out.png "" "$BIN" compress nan.pfm out.png --keep 0.5
+if [ -f "$WORK/five.exr" ]; then
+    expect_failure dwt-five-channels 1 five.exr out.exr "" "$BIN" dwt five.exr out.exr
+    expect_failure compress-five-channels 1 five.exr out.exr "" "$BIN" compress five.exr out.exr --keep 1
+else
+    skip five-channels "no oiiotool to make a 5-channel image"
+fi
+expect_failure dwt-output-dir-missing 1 gray.pfm no/such/dir/out.exr "" "$BIN" dwt gray.pfm no/such/dir/out.exr
+expect_failure compress-output-dir-missing 1 image.png no/such/dir/out.png "" "$BIN" compress image.png no/such/dir/out.png --keep 0.1
+mkdir -p "$WORK/adir.exr"
+expect_failure dwt-output-is-directory 1 gray.pfm - "" "$BIN" dwt gray.pfm adir.exr
+expect_failure demo-out-is-file 1 - - "" "$BIN" demo --size 16 --out image.png/sub
+
+# ---------------------------------------------------------------- dwt success
+# round_trip NAME IN MID TOL ARGS...: dwt IN MID ARGS, dwt --inverse MID back.pfm ARGS,
+# then max |IN - back| < TOL, IN unchanged.
+round_trip() {
+    _name=$1 _in=$2 _mid=$3 _tol=$4
+    shift 4
+    _insum=$(sum_of "$_in")
+    rm -f "$WORK/$_mid" "$WORK/back.pfm"
+    expect_ok "$_name" "$BIN" dwt "$_in" "$_mid" "$@"
+    golden "$_name"
+    if [ "$RC" = 0 ]; then
+        run "$_name.inverse" "$BIN" dwt --inverse "$_mid" back.pfm "$@"
+        if [ "$RC" != 0 ]; then
+            t_why "inverse: exit $RC: $(head -n 1 "$RES/$_name.inverse.err")"
+        else
+            _d=$(pfm_max_diff "$_in" back.pfm)
+            if [ "$_d" = shape ] || ! lt "$_d" "$_tol"; then
+                t_why "round trip differs: max |diff| = $_d (tolerance $_tol)"
+            fi
+        fi
+    fi
+    [ "$(sum_of "$_in")" = "$_insum" ] || t_why "IN was changed"
+    no_temp_files
+    t_end
+}
+
+# Values are in [0, 1): float32 rounding over the levels stays near 1e-6.
+round_trip dwt-roundtrip-gray-pfm gray.pfm coef.pfm 1e-5
+round_trip dwt-roundtrip-rgb-exr rgb.pfm coef.exr 1e-5
+round_trip dwt-roundtrip-rgb-tif rgb.pfm coef.tif 1e-5 --levels 2
+round_trip dwt-roundtrip-double gray.pfm coef.tiff 1e-6 --precision double
+round_trip dwt-roundtrip-zero-levels odd.pfm coef.pfm 1e-30
+round_trip dwt-roundtrip-one-level rgb.pfm coef.pfm 1e-5 --levels 1
+
+# On success a pre-existing OUT is replaced.
+printf 'old\n' >"$WORK/replace.pfm"
+expect_ok dwt-replaces-existing-out "$BIN" dwt gray.pfm replace.pfm
+[ "$(head -c 2 "$WORK/replace.pfm")" = Pf ] || t_why "OUT was not replaced"
+t_end
+
+# ---------------------------------------------------------------- compress success
+expect_ok compress-keep-all "$BIN" compress image.png recon.exr --keep 1
+psnr=$(sed -n 's/^PSNR: \([^ ]*\) dB$/\1/p' "$RES/compress-keep-all.out")
+case $psnr in
+inf) ;;
+'') t_why "no PSNR line" ;;
+*) lt 100 "$psnr" || t_why "PSNR $psnr dB, expected > 100" ;;
+esac
+grep -q '^kept: 1024 of 1024 positions (100.0000%)$' "$RES/compress-keep-all.out" || t_why "kept line wrong"
+grep -q '^  level          s          h          v          d$' "$RES/compress-keep-all.out" || t_why "no per-band table"
+[ -f "$WORK/recon.exr" ] || t_why "OUT not written"
+t_end
+
+expect_ok compress-keep-png "$BIN" compress image.png recon.png --keep 0.05
+grep -q '^kept: 51 of 1024 positions' "$RES/compress-keep-png.out" || t_why "expected round(0.05 * 1024) = 51 kept"
+[ -f "$WORK/recon.png" ] || t_why "OUT not written"
+t_end
+
+expect_ok compress-threshold-mirror "$BIN" compress image.png recon-m.png --threshold 0.01 --wrap mirror --levels 2
+grep -q '^levels: 2; wrap: mirror; period: 64x64$' "$RES/compress-threshold-mirror.out" || t_why "levels/wrap line wrong"
+[ -f "$WORK/recon-m.png" ] || t_why "OUT not written"
+t_end
+
+# ---------------------------------------------------------------- bench, demo
+expect_ok bench-cpu "$BIN" bench dwt --size 64 --runs 3
+tail -n 1 "$RES/bench-cpu.out" | grep -Eq '^median_ms=[0-9]+(\.[0-9]+)?$' || t_why "last line is not median_ms=<number>"
+[ "$(grep -c '^run [0-9]*: ' "$RES/bench-cpu.out")" = 3 ] || t_why "expected 3 run lines"
+grep -q '^backend: cpu$' "$RES/bench-cpu.out" || t_why "no backend line"
+t_end
+
+expect_ok demo-small "$BIN" demo --size 32 --out demo/nested
+for f in original keep-0.005 keep-0.010 keep-0.020 keep-0.050 keep-0.100 keep-0.250 keep-1.000; do
+    [ -f "$WORK/demo/nested/$f.png" ] || t_why "missing $f.png"
+done
+[ "$(grep -c 'keep-[0-9.]*\.png$' "$RES/demo-small.out")" = 7 ] || t_why "expected 7 budget rows"
+t_end
+
+# ---------------------------------------------------------------- OpenCL present or not
+expect_ok info "$BIN" info
+head -n 1 "$RES/info.out" | grep -q '^wavetex [0-9]' || t_why "no version line"
+if grep -q '^OpenCL: no platform' "$RES/info.out"; then
+    have_opencl=no
+else
+    have_opencl=yes
+    grep -Eq '^OpenCL devices: [1-9]' "$RES/info.out" || t_why "no device count"
+    grep -Eq '^  \[0\] (CPU|GPU|ACCEL|OTHER) ' "$RES/info.out" || t_why "no device line"
+    grep -Eq '^selected: \[[0-9]+\] ' "$RES/info.out" || t_why "no selected line"
+fi
+t_end
+
+if [ "$have_opencl" = yes ]; then
+    # The device list goes to stdout first; only the error is checked here.
+    t_begin info-bad-device
+    run info-bad-device env WAVETEX_DEVICE=no-such-device-xyz "$BIN" info
+    [ "$RC" = 1 ] || t_why "exit $RC, expected 1"
+    grep -Eq "^wavetex: info: selecting a device \(WAVETEX_DEVICE=no-such-device-xyz\): " \
+        "$RES/info-bad-device.err" || t_why "stderr: $(head -n 1 "$RES/info-bad-device.err")"
+    t_end
+fi
+
+if [ "$have_opencl" = yes ]; then
+    # OpenCL forward, CPU inverse: the two backends compute the same transform.
+    rm -f "$WORK/ocl.pfm" "$WORK/back.pfm"
+    expect_ok dwt-opencl-forward "$BIN" dwt rgb.pfm ocl.pfm --backend opencl
+    golden dwt-opencl-forward
+    run dwt-opencl-cpu-inverse "$BIN" dwt --inverse ocl.pfm back.pfm
+    d=$(pfm_max_diff rgb.pfm back.pfm)
+    { [ "$d" != shape ] && lt "$d" 1e-5; } || t_why "OpenCL forward + CPU inverse differs: $d"
+    run dwt-cpu-forward "$BIN" dwt rgb.pfm cpu.pfm
+    d=$(pfm_max_diff cpu.pfm ocl.pfm)
+    { [ "$d" != shape ] && lt "$d" 1e-5; } || t_why "OpenCL and CPU coefficients differ: $d"
+    t_end
+
+    expect_ok bench-opencl "$BIN" bench dwt --size 64 --runs 2 --backend opencl
+    tail -n 1 "$RES/bench-opencl.out" | grep -Eq '^median_ms=[0-9]+(\.[0-9]+)?$' || t_why "last line is not median_ms=<number>"
+    grep -q '^backend: opencl, device \[' "$RES/bench-opencl.out" || t_why "no device line"
+    t_end
+else
+    skip dwt-opencl "no OpenCL device"
+fi
+
+# Without any OpenCL platform: info says so and exits 0, the CPU path works,
+# the OpenCL backend fails with exit 1 and a clear message.
+NOCL=/nonexistent-dir
+expect_ok info-no-opencl env OCL_ICD_VENDORS=$NOCL "$BIN" info
+golden info-no-opencl
+t_end
+expect_ok dwt-no-opencl-cpu env OCL_ICD_VENDORS=$NOCL "$BIN" dwt gray.pfm nocl.pfm --backend cpu
+golden dwt-no-opencl-cpu
+[ -f "$WORK/nocl.pfm" ] || t_why "OUT not written"
+t_end
+expect_failure dwt-no-opencl-opencl 1 gray.pfm out.pfm "" \
+    env OCL_ICD_VENDORS=$NOCL "$BIN" dwt gray.pfm out.pfm --backend opencl
+expect_failure bench-no-opencl-opencl 1 - - "" \
+    env OCL_ICD_VENDORS=$NOCL "$BIN" bench dwt --size 64 --backend opencl
+
+echo "cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
