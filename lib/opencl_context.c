@@ -333,7 +333,7 @@ static wt_status enumerate(wt_context *ctx, dev_list *out)
             memset(info, 0, sizeof *info);
             err = fill_info(devs[i], info);
             if (err != CL_SUCCESS) {
-                char what[160];
+                char what[320];
                 snprintf(what, sizeof what, "querying OpenCL device %u of platform %u (%s)",
                          (unsigned)i, (unsigned)p, pname);
                 st = wt_cl_check(ctx, err, what);
