@@ -79,7 +79,16 @@ WT_API const char *wt_status_name(wt_status status);
 typedef enum wt_precision { WT_PRECISION_FLOAT = 0, WT_PRECISION_DOUBLE = 1 } wt_precision;
 typedef enum wt_backend { WT_BACKEND_CPU = 0, WT_BACKEND_OPENCL = 1 } wt_backend;
 typedef enum wt_direction { WT_FORWARD = 0, WT_INVERSE = 1 } wt_direction;
-typedef enum wt_wrap { WT_WRAP_PERIODIC = 0, WT_WRAP_MIRROR = 1 } wt_wrap;
+/* How the texture continues outside [0, w) x [0, h). Periodic and mirror are
+ * decomposed as periodic images (mirror: the 2w x 2h symmetric extension);
+ * clamp repeats the edge texels, border is a constant colour (warp params);
+ * both decompose the texture itself periodically. */
+typedef enum wt_wrap {
+    WT_WRAP_PERIODIC = 0,
+    WT_WRAP_MIRROR = 1,
+    WT_WRAP_CLAMP = 2,
+    WT_WRAP_BORDER = 3
+} wt_wrap;
 typedef enum wt_subband {
     WT_SUBBAND_S = 0, /* scaling (average) coefficients, coarsest level only */
     WT_SUBBAND_H = 1, /* phi(x) psi(y): horizontal edges */
@@ -257,6 +266,127 @@ WT_API wt_status wt_texture_reconstruct(const wt_texture *tex, float *out);
  * `peak`; +inf when identical. */
 WT_API wt_status wt_psnr(const float *reference, const float *approx, size_t n,
                          double peak, double *psnr_db);
+
+
+/* ==== Resampling (paper sections 5 and 6) ================================
+ * Conventions (docs/resampling.md):
+ *   - texture coordinates (u, v): texel (i, j) covers [i, i+1) x [j, j+1),
+ *     its sample at the centre (i + 1/2, j + 1/2);
+ *   - output pixel (x, y) is evaluated at its centre x0 = (x + 1/2, y + 1/2);
+ *   - the mapping tau goes from texture to output coordinates;
+ *   - output = ( integral of F(u) T(u) du over the visible plane
+ *                + background * (weight of h beyond the horizon) ) / integral of h,
+ *     with F(u) = |det D tau(u)| h(tau(u) - x0), the exact warped prefilter. */
+
+/* ---- Mapping tau: texture (u, v) -> output (x, y). */
+typedef struct wt_mapping {
+    /* Homography (row-major 3x3, used when `forward` is NULL):
+     * (X, Y, W) = H (u, v, 1), output point (X / W, Y / W); the visible
+     * plane is where W > 0 (wt_mapping_perspective chooses the sign so). */
+    double h[9];
+    /* Filled by wt_mapping_homography / wt_mapping_perspective (and
+     * recomputed from h by wt_warp): H^-1 and det H. */
+    double hinv[9];
+    double det;
+    /* User warp: all three callbacks, or none. Each returns 1 on success and
+     * 0 where the point has no image (behind the camera / beyond the horizon). */
+    int (*forward)(void *user, double u, double v, double *x, double *y);
+    /* |det D tau(u, v)| */
+    int (*jacobian_det)(void *user, double u, double v, double *det);
+    int (*inverse)(void *user, double x, double y, double *u, double *v);
+    void *user;
+} wt_mapping;
+
+/* A homography mapping, taken as given (the visible plane is W > 0); refused
+ * when an entry is not finite or H is singular (|det H| <= 1e-12 |H|^3). */
+WT_API wt_status wt_mapping_homography(wt_context *ctx, const double h[9], wt_mapping *out);
+/* The homography taking texture point (src[2i], src[2i+1]) to output point
+ * (dst[2i], dst[2i+1]), i = 0..3, as ImageMagick's -distort Perspective; its
+ * sign is chosen so that W > 0 at the four source points. Degenerate point
+ * sets (three collinear) are refused. */
+WT_API wt_status wt_mapping_perspective(wt_context *ctx, const double src[8], const double dst[8],
+                                        wt_mapping *out);
+/* User callbacks (all three required). */
+WT_API wt_status wt_mapping_callbacks(wt_context *ctx,
+                                      int (*forward)(void *, double, double, double *, double *),
+                                      int (*jacobian_det)(void *, double, double, double *),
+                                      int (*inverse)(void *, double, double, double *, double *),
+                                      void *user, wt_mapping *out);
+
+/* ---- Screen-space prefilter h, in output pixels. */
+typedef enum wt_filter_kind {
+    WT_FILTER_GAUSSIAN = 0,       /* exp(-r^2 / (2 sigma^2)), r < radius   */
+    WT_FILTER_BOX = 1,            /* separable: |dx|, |dy| < radius        */
+    WT_FILTER_TENT = 2,           /* separable: (1 - |dx|/R)(1 - |dy|/R)   */
+    WT_FILTER_RAISED_COSINE = 3,  /* radial: (1 + cos(pi r / R)) / 2       */
+    WT_FILTER_MITCHELL = 4,       /* radial Mitchell-Netravali B = C = 1/3, r scaled by 2/R */
+    WT_FILTER_LANCZOS3 = 5,       /* radial sinc(r') sinc(r'/3), r' = 3 r / R */
+    WT_FILTER_DISC = 6,           /* radial: 1 for r < radius              */
+    WT_FILTER_USER = 7            /* radial user function h(r), r < radius */
+} wt_filter_kind;
+
+typedef struct wt_prefilter {
+    wt_filter_kind kind;
+    double sigma;     /* gaussian only (default 0.5) */
+    double radius;    /* support radius (defaults: gaussian 2, box 0.5, tent 1,
+                         raised cosine 1, mitchell 2, lanczos3 3, disc 0.5) */
+    double (*eval)(void *user, double r);   /* WT_FILTER_USER */
+    void *user;
+} wt_prefilter;
+
+/* Defaults for a kind. */
+WT_API void wt_prefilter_defaults(wt_prefilter *filter, wt_filter_kind kind);
+/* "gaussian", "box", "tent", "raised-cosine", "mitchell", "lanczos3", "disc". */
+WT_API wt_status wt_prefilter_by_name(const char *name, wt_prefilter *filter);
+WT_API const char *wt_prefilter_name(wt_filter_kind kind);
+/* h at offset (dx, dy) from the pixel centre, unnormalised. */
+WT_API double wt_prefilter_eval(const wt_prefilter *filter, double dx, double dy);
+
+/* ---- Methods and parameters. */
+typedef enum wt_method {
+    WT_METHOD_WAVELET = 0,      /* the paper's method */
+    WT_METHOD_DIRECT = 1,       /* ground truth: texel-centre sum, sum_n T(n) F(n + 1/2) */
+    WT_METHOD_DIRECT_D6 = 2     /* ground truth: integral of F against the D6
+                                   reconstruction sum_k T0[k] Phi_{0,k}(u - 1/2) */
+} wt_method;
+
+typedef struct wt_warp_params {
+    wt_method method;
+    float background[4];     /* beyond the horizon (default 0) */
+    float border[4];         /* WT_WRAP_BORDER colour (default 0) */
+    double tol;              /* the quality knob (default 1e-3); sets the four below */
+    double refine_tol;       /* refinement: |F - approximation| / max F (default tol) */
+    int patch_levels;        /* truncation of rho's representation (default 3) */
+    double filter_threshold; /* drop filter coefficients below this * max (default tol/10) */
+    int max_depth;           /* quadtree depth bound (default 8) */
+    double horizon_periods;  /* horizon rule: an output pixel covering more than
+                                this many texture periods (or texture areas) is
+                                averaged (default 4) */
+    void (*progress)(void *user, double fraction);   /* optional, per output row */
+    void *progress_user;
+} wt_warp_params;
+
+/* Defaults for tol = 1e-3. */
+WT_API void wt_warp_params_defaults(wt_warp_params *params);
+/* Sets tol and the settings it controls (refine_tol, filter_threshold). */
+WT_API void wt_warp_params_set_tol(wt_warp_params *params, double tol);
+
+typedef struct wt_warp_stats {
+    size_t pixels;
+    double patches_mean, patches_max;            /* wavelet: quadtree patches */
+    double filter_coefs_mean, filter_coefs_max;  /* wavelet: filter coefficients */
+    double merge_pairs_mean, merge_pairs_max;    /* wavelet: both non-zero */
+    double texels_mean, texels_max;              /* direct: texels summed */
+    double build_seconds, merge_seconds, total_seconds;
+} wt_warp_stats;
+
+/* Resamples `tex` through `map` with prefilter `filter` into an out_w x out_h
+ * image of tex's channel count (interleaved floats in `out`). `params` may be
+ * NULL (the defaults); `stats` may be NULL. On failure the contents of `out`
+ * are unspecified. */
+WT_API wt_status wt_warp(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
+                         const wt_prefilter *filter, size_t out_w, size_t out_h,
+                         const wt_warp_params *params, float *out, wt_warp_stats *stats);
 
 #ifdef __cplusplus
 }

@@ -5,6 +5,7 @@
 #include "context.h"
 #include "crs.h"
 #include "dwt.h"
+#include "texture.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -16,6 +17,9 @@ struct wt_texture {
     int channels, levels, project;
     wt_wrap wrap;
     float *coef;               /* channels planes of pw * ph, Mallat layout */
+    float *pixels;             /* the input texels, interleaved */
+    float *v0;                 /* channels planes of pw * ph: V0 coefficients */
+    double mean[4];
     wt_crs bands[WT_MAX_LEVELS + 1][4];
     size_t kept;
 };
@@ -138,7 +142,7 @@ wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, 
         p = *params;
     else
         wt_texture_params_defaults(&p);
-    if (p.wrap != WT_WRAP_PERIODIC && p.wrap != WT_WRAP_MIRROR)
+    if ((int)p.wrap < 0 || p.wrap > WT_WRAP_BORDER)
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "texture: unknown wrap mode %d", (int)p.wrap);
     st = check_pixels(ctx, pixels, width, height, channels);
     if (st != WT_OK)
@@ -167,8 +171,10 @@ wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, 
     t->levels = levels;
     plane = t->pw * t->ph;
     t->coef = malloc(plane * (size_t)channels * sizeof *t->coef);
+    t->v0 = malloc(plane * (size_t)channels * sizeof *t->v0);
+    t->pixels = malloc(width * height * (size_t)channels * sizeof *t->pixels);
     work = malloc(plane * sizeof *work);
-    if (!t->coef || !work) {
+    if (!t->coef || !t->v0 || !t->pixels || !work) {
         free(work);
         wt_texture_free(t);
         return wt_fail(ctx, WT_ERR_OUT_OF_MEMORY, "texture: out of memory for %zu coefficients",
@@ -185,6 +191,8 @@ wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, 
         }
         if (t->project)
             st = wt_projection(WT_FORWARD, work, t->pw, t->ph);
+        for (x = 0; x < plane; x++)
+            t->v0[(size_t)ch * plane + x] = (float)work[x];
         if (st == WT_OK)
             st = wt_dwt2d(NULL, WT_BACKEND_CPU, WT_PRECISION_DOUBLE, WT_FORWARD, work, t->pw,
                           t->ph, levels);
@@ -197,6 +205,13 @@ wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, 
             t->coef[(size_t)ch * plane + x] = (float)work[x];
     }
     free(work);
+    memcpy(t->pixels, pixels, width * height * (size_t)channels * sizeof *t->pixels);
+    for (ch = 0; ch < channels; ch++) {
+        double sum = 0;
+        for (x = 0; x < width * height; x++)
+            sum += pixels[x * (size_t)channels + (size_t)ch];
+        t->mean[ch] = sum / (double)(width * height);
+    }
     st = build_bands(t, NULL);
     if (st != WT_OK) {
         wt_texture_free(t);
@@ -212,7 +227,26 @@ void wt_texture_free(wt_texture *tex)
         return;
     free_bands(tex);
     free(tex->coef);
+    free(tex->v0);
+    free(tex->pixels);
     free(tex);
+}
+
+void wt_texture_get_view(const wt_texture *tex, wt_texture_view *view)
+{
+    int ch;
+    view->width = tex->width;
+    view->height = tex->height;
+    view->pw = tex->pw;
+    view->ph = tex->ph;
+    view->channels = tex->channels;
+    view->levels = tex->levels;
+    view->project = tex->project;
+    view->wrap = tex->wrap;
+    view->pixels = tex->pixels;
+    view->v0 = tex->v0;
+    for (ch = 0; ch < 4; ch++)
+        view->mean[ch] = ch < tex->channels ? tex->mean[ch] : 0.0;
 }
 
 const wt_crs *wt_texture_band(const wt_texture *tex, int level, wt_subband band)

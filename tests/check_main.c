@@ -13,6 +13,11 @@ int main(void)
     srunner_add_suite(sr, suite_projection());
     srunner_add_suite(sr, suite_crs());
     srunner_add_suite(sr, suite_texture());
+    srunner_add_suite(sr, suite_wavelet());
+    srunner_add_suite(sr, suite_mapping());
+    srunner_add_suite(sr, suite_prefilter());
+    srunner_add_suite(sr, suite_phi());
+    srunner_add_suite(sr, suite_direct());
     srunner_add_suite(sr, suite_opencl());
     srunner_run_all(sr, CK_NORMAL);
     failed = srunner_ntests_failed(sr);

@@ -9,6 +9,11 @@ Suite *suite_dwt(void);
 Suite *suite_projection(void);
 Suite *suite_crs(void);
 Suite *suite_texture(void);
+Suite *suite_wavelet(void);
+Suite *suite_mapping(void);
+Suite *suite_prefilter(void);
+Suite *suite_phi(void);
+Suite *suite_direct(void);
 Suite *suite_opencl(void);   /* TCases tagged "opencl" */
 
 #endif

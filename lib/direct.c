@@ -1,0 +1,235 @@
+/* The direct (ground truth) methods for the near part of one pixel: the
+ * texel-centre sum (d6 = 0) and the integral against the D6 reconstruction
+ * (d6 = 1). Both cost in proportion to the footprint's area. */
+#include "texel.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+/* Work bound per pixel (texels or quadrature points): 2^32 evaluations of
+ * the warped filter take minutes; beyond it a warp is refused rather than
+ * left running for hours (lower horizon_periods to shrink footprints). */
+#define DIRECT_MAX_WORK 4294967296.0
+/* Coordinates beyond 2^50 texels leave no fractional precision. */
+#define DIRECT_MAX_COORD 1125899906842624.0
+
+/* The footprint box without its fixed one-texel pad (which serves the D6
+ * support of the wavelet method): the sampled hull plus 2 % per side. F_near
+ * vanishes outside it up to the bisection error (2^-12 of a screen grid
+ * step), far inside the 2 %. */
+static void tight_box(const wt_footprint *fp, double *u0, double *v0, double *u1, double *v1)
+{
+    /* padded = hull +- (PAD + FRAC side), so hull +- FRAC side = padded -+ PAD. */
+    *u0 = fp->u0 + WT_FP_PAD_TEXELS;
+    *u1 = fp->u1 - WT_FP_PAD_TEXELS;
+    *v0 = fp->v0 + WT_FP_PAD_TEXELS;
+    *v1 = fp->v1 - WT_FP_PAD_TEXELS;
+    if (*u1 < *u0) *u0 = *u1 = 0.5 * (fp->u0 + fp->u1);
+    if (*v1 < *v0) *v0 = *v1 = 0.5 * (fp->v0 + fp->v1);
+}
+
+/* Integral of h over its support square, by the footprint's screen
+ * quadrature (so that it matches sky_weight and far_weight). */
+static double screen_integral(const wt_scene *sc)
+{
+    const double s = sc->filter_half_side, cell = 2 * s / WT_FP_QUAD;
+    double sum = 0;
+    int i, j;
+    for (j = 0; j < WT_FP_QUAD; j++)
+        for (i = 0; i < WT_FP_QUAD; i++)
+            sum += wt_prefilter_eval(&sc->filter, -s + (i + 0.5) * cell, -s + (j + 0.5) * cell);
+    return sum * cell * cell;
+}
+
+/* Magnification fallback of the texel-centre sum: no texel centre falls
+ * where F_near is non-zero, so the near part is represented by the texel
+ * containing tau^-1(x0), carrying the whole near weight: 1 when h's support
+ * is all near (the output is then that texel), else the screen integral of h
+ * less the sky and far weights, so that it mixes with them in proportion. */
+static void nearest_texel(const wt_scene *sc, const wt_footprint *fp, double x0, double y0,
+                          double sum[4], double *weight)
+{
+    double u, v, det, t[4], wn;
+    int c;
+    if (!wt_map_inverse(&sc->map, x0, y0, &u, &v) || !wt_map_jacobian(&sc->map, u, v, &det) ||
+        det < sc->far_det)
+        return;   /* x0 itself is not near: the near part is a sliver; drop it */
+    if (fp->sky_weight == 0 && fp->far_weight == 0)
+        wn = 1.0;
+    else
+        wn = screen_integral(sc) - fp->sky_weight - fp->far_weight;
+    if (!(wn > 0))
+        return;
+    wt_texel_fetch(sc, wt_floor64(u), wt_floor64(v), t);
+    for (c = 0; c < sc->tex.channels; c++)
+        sum[c] = t[c] * wn;
+    *weight = wn;
+}
+
+static wt_status texel_centre_sum(const wt_scene *sc, const wt_footprint *fp, double x0, double y0,
+                                  double sum[4], double *weight, wt_pixel_stats *st)
+{
+    double bu0, bv0, bu1, bv1, fx0, fx1, fy0, fy1, work, wsum = 0, acc[4] = { 0, 0, 0, 0 };
+    int64_t ix, iy, ix0, ix1, iy0, iy1;
+    const int nc = sc->tex.channels;
+    int c;
+    tight_box(fp, &bu0, &bv0, &bu1, &bv1);
+    /* Centres n + 1/2 inside [u0, u1]. */
+    fx0 = ceil(bu0 - 0.5);
+    fx1 = floor(bu1 - 0.5);
+    fy0 = ceil(bv0 - 0.5);
+    fy1 = floor(bv1 - 0.5);
+    work = (fx1 >= fx0 ? fx1 - fx0 + 1 : 0) * (fy1 >= fy0 ? fy1 - fy0 + 1 : 0);
+    if (work > DIRECT_MAX_WORK)
+        return WT_ERR_SIZE;
+    st->texels += (size_t)work;
+    ix0 = (int64_t)fx0;
+    ix1 = (int64_t)fx1;
+    iy0 = (int64_t)fy0;
+    iy1 = (int64_t)fy1;
+    for (iy = iy0; iy <= iy1; iy++)
+        for (ix = ix0; ix <= ix1; ix++) {
+            double f = wt_warped_filter_near(sc, x0, y0, (double)ix + 0.5, (double)iy + 0.5), t[4];
+            if (f == 0)
+                continue;
+            wt_texel_fetch(sc, ix, iy, t);
+            for (c = 0; c < nc; c++)
+                acc[c] += f * t[c];
+            wsum += f;
+        }
+    if (wsum == 0) {
+        nearest_texel(sc, fp, x0, y0, sum, weight);
+        return WT_OK;
+    }
+    for (c = 0; c < nc; c++)
+        sum[c] = acc[c];
+    *weight = wsum;
+    return WT_OK;
+}
+
+/* Per quadrature column or row: the five D6 indices k (wrapped onto the
+ * period) and weights phi(t - k) with t = u - 1/2. */
+typedef struct d6_taps {
+    size_t k[5];
+    double w[5];
+} d6_taps;
+
+static void taps_at(double t, size_t period, d6_taps *tp)
+{
+    double kb = floor(t), f = t - kb;
+    int a;
+    /* phi(t - k) != 0 for k = kb - 4 .. kb, argument f + a in [a, a + 1). */
+    for (a = 0; a < 5; a++) {
+        tp->k[a] = (size_t)wt_mod64((int64_t)kb - a, (int64_t)period);
+        tp->w[a] = wt_phi(f + a);
+    }
+}
+
+/* T_rec at the point the taps describe: sum_k T0[k] phi(.) phi(.), channel c. */
+static double d6_value(const float *plane, size_t pw, const d6_taps *tx, const d6_taps *ty)
+{
+    double s = 0;
+    int a, b;
+    for (b = 0; b < 5; b++) {
+        const float *row = plane + ty->k[b] * pw;
+        double r = 0;
+        for (a = 0; a < 5; a++)
+            r += tx->w[a] * row[tx->k[a]];
+        s += ty->w[b] * r;
+    }
+    return s;
+}
+
+/* Where T_rec is read for the point u of the plane: itself for periodic and
+ * mirror (periodic images), clamped onto the texture for clamp; border
+ * returns 0 (outside: the border colour). */
+static int d6_coord(wt_wrap wrap, double u, double side, double *uc)
+{
+    if (wrap == WT_WRAP_CLAMP) {
+        *uc = u < 0 ? 0 : u > side ? side : u;
+        return 1;
+    }
+    *uc = u;
+    return wrap != WT_WRAP_BORDER || (u >= 0 && u < side);
+}
+
+static wt_status d6_integral(const wt_scene *sc, const wt_footprint *fp, double x0, double y0,
+                             double sum[4], double *weight, wt_pixel_stats *st)
+{
+    const wt_texture_view *tv = &sc->tex;
+    const int nc = tv->channels;
+    const size_t plane = tv->pw * tv->ph;
+    double bu0, bv0, bu1, bv1, su, sv, hu, hv, du, dv, work, wsum = 0;
+    double acc[4] = { 0, 0, 0, 0 };
+    size_t nu, nv, i, j;
+    d6_taps *cols, rowt;
+    int *col_in;
+    int c;
+    tight_box(fp, &bu0, &bv0, &bu1, &bv1);
+    su = bu1 - bu0;
+    sv = bv1 - bv0;
+    if (!(su > 0 && sv > 0))
+        return WT_OK;   /* a box of no area holds no integral */
+    /* Steps of at most 1/8 texel resolve T_rec (phi varies on that scale)
+     * and at most 1/64 of the box resolve F under magnification. */
+    hu = fmin(0.125, su / 64);
+    hv = fmin(0.125, sv / 64);
+    work = ceil(su / hu) * ceil(sv / hv);
+    if (work > DIRECT_MAX_WORK)
+        return WT_ERR_SIZE;
+    nu = (size_t)ceil(su / hu);
+    nv = (size_t)ceil(sv / hv);
+    du = su / (double)nu;
+    dv = sv / (double)nv;
+    st->texels += (size_t)(ceil(bu1) - floor(bu0)) * (size_t)(ceil(bv1) - floor(bv0));
+    cols = malloc(nu * sizeof *cols);
+    col_in = malloc(nu * sizeof *col_in);
+    if (!cols || !col_in) {
+        free(cols);
+        free(col_in);
+        return WT_ERR_OUT_OF_MEMORY;
+    }
+    for (i = 0; i < nu; i++) {
+        double uc;
+        col_in[i] = d6_coord(tv->wrap, bu0 + ((double)i + 0.5) * du, (double)tv->pw, &uc);
+        taps_at(uc - 0.5, tv->pw, &cols[i]);
+    }
+    for (j = 0; j < nv; j++) {
+        double v = bv0 + ((double)j + 0.5) * dv, vc;
+        int row_in = d6_coord(tv->wrap, v, (double)tv->ph, &vc);
+        taps_at(vc - 0.5, tv->ph, &rowt);
+        for (i = 0; i < nu; i++) {
+            double u = bu0 + ((double)i + 0.5) * du;
+            double f = wt_warped_filter_near(sc, x0, y0, u, v);
+            if (f == 0)
+                continue;
+            wsum += f;
+            for (c = 0; c < nc; c++)
+                acc[c] += f * (row_in && col_in[i]
+                                   ? d6_value(tv->v0 + (size_t)c * plane, tv->pw, &cols[i], &rowt)
+                                   : (double)sc->params.border[c]);
+        }
+    }
+    free(cols);
+    free(col_in);
+    for (c = 0; c < nc; c++)
+        sum[c] = acc[c] * du * dv;
+    *weight = wsum * du * dv;
+    return WT_OK;
+}
+
+wt_status wt_pixel_direct(const wt_scene *sc, const wt_footprint *fp, double x0, double y0,
+                          int d6, double sum[4], double *weight, wt_pixel_stats *st)
+{
+    int c;
+    for (c = 0; c < 4; c++)
+        sum[c] = 0;
+    *weight = 0;
+    if (!fp->has_near)
+        return WT_OK;
+    if (!(fabs(fp->u0) < DIRECT_MAX_COORD && fabs(fp->u1) < DIRECT_MAX_COORD &&
+          fabs(fp->v0) < DIRECT_MAX_COORD && fabs(fp->v1) < DIRECT_MAX_COORD))
+        return WT_ERR_SIZE;
+    return d6 ? d6_integral(sc, fp, x0, y0, sum, weight, st)
+              : texel_centre_sum(sc, fp, x0, y0, sum, weight, st);
+}

@@ -1,0 +1,212 @@
+/* The warped filter's near part and the footprint of one output pixel:
+ * which part of h's support square maps to the near plane, to the far
+ * plane (the horizon rule) or beyond the horizon, and the texture-space box
+ * that holds the near part. docs/resampling.md states the rule. */
+#include "texel.h"
+
+#include <math.h>
+#include <string.h>
+
+/* Samples per side of the support square; 16 intervals. */
+#define GRID 17
+/* Bisection steps on a segment between a near and a non-near sample:
+ * 2^-12 of a grid interval is far below the box's 2 % padding. */
+#define BISECT 12
+
+enum { SKY = 0, FAR_ = 1, NEAR_ = 2 };
+
+double wt_warped_filter_near(const wt_scene *sc, double x0, double y0, double u, double v)
+{
+    double x, y, det;
+    if (!sc->map.forward) {
+        const double *h = sc->map.h;
+        double w = h[6] * u + h[7] * v + h[8];
+        if (!(w > 0))
+            return 0.0;
+        det = fabs(sc->map.det) / (w * w * w);
+        if (det < sc->far_det)
+            return 0.0;
+        x = (h[0] * u + h[1] * v + h[2]) / w;
+        y = (h[3] * u + h[4] * v + h[5]) / w;
+    } else {
+        if (!wt_map_jacobian(&sc->map, u, v, &det) || det < sc->far_det)
+            return 0.0;
+        if (!wt_map_forward(&sc->map, u, v, &x, &y))
+            return 0.0;
+    }
+    return det * wt_prefilter_eval(&sc->filter, x - x0, y - y0);
+}
+
+/* Sky: no visible preimage; far: preimage where |det D tau| < far_det. */
+static int classify(const wt_scene *sc, double x, double y, double *u, double *v)
+{
+    double det;
+    if (!wt_map_inverse(&sc->map, x, y, u, v))
+        return SKY;
+    if (!wt_map_jacobian(&sc->map, *u, *v, &det))
+        return SKY;
+    return det < sc->far_det ? FAR_ : NEAR_;
+}
+
+typedef struct box {
+    double u0, v0, u1, v1;
+} box;
+
+static void box_add(box *b, double u, double v)
+{
+    if (u < b->u0) b->u0 = u;
+    if (u > b->u1) b->u1 = u;
+    if (v < b->v0) b->v0 = v;
+    if (v > b->v1) b->v1 = v;
+}
+
+/* Moves from near screen point a towards non-near b and adds the last near
+ * preimage found: the boundary of the near part to 2^-BISECT of |a - b|. */
+static void bisect(const wt_scene *sc, double ax, double ay, double bx, double by, box *b)
+{
+    double u = 0, v = 0, best_u = 0, best_v = 0;
+    int i, found = 0;
+    for (i = 0; i < BISECT; i++) {
+        double mx = 0.5 * (ax + bx), my = 0.5 * (ay + by);
+        if (classify(sc, mx, my, &u, &v) == NEAR_) {
+            ax = mx;
+            ay = my;
+            best_u = u;
+            best_v = v;
+            found = 1;
+        } else {
+            bx = mx;
+            by = my;
+        }
+    }
+    if (found)
+        box_add(b, best_u, best_v);
+}
+
+typedef struct sample {
+    double x, y, u, v;
+    int cls;
+} sample;
+
+/* The sky and far weights (and the far part's integral against the far
+ * texture) by midpoint quadrature of h over the support square. */
+static void far_quadrature(const wt_scene *sc, double x0, double y0, wt_footprint *fp)
+{
+    const double s = sc->filter_half_side, cell = 2 * s / WT_FP_QUAD, area = cell * cell;
+    const int clamp = sc->tex.wrap == WT_WRAP_CLAMP;
+    int i, j, c;
+    for (j = 0; j < WT_FP_QUAD; j++) {
+        double dy = -s + (j + 0.5) * cell;
+        for (i = 0; i < WT_FP_QUAD; i++) {
+            double dx = -s + (i + 0.5) * cell, u, v;
+            double w = wt_prefilter_eval(&sc->filter, dx, dy) * area;
+            int k;
+            if (w == 0)
+                continue;
+            k = classify(sc, x0 + dx, y0 + dy, &u, &v);
+            if (k == SKY) {
+                fp->sky_weight += w;
+            } else if (k == FAR_) {
+                fp->far_weight += w;
+                if (clamp) {
+                    /* Point sample of the clamped texture at the preimage. */
+                    double t[4];
+                    wt_texel_fetch(sc, wt_floor64(u), wt_floor64(v), t);
+                    for (c = 0; c < sc->tex.channels; c++)
+                        fp->far_sum[c] += w * t[c];
+                }
+            }
+        }
+    }
+    if (!clamp)
+        for (c = 0; c < sc->tex.channels; c++)
+            fp->far_sum[c] = sc->far_value[c] * fp->far_weight;
+}
+
+wt_status wt_footprint_of(const wt_scene *sc, double x0, double y0, wt_footprint *fp)
+{
+    /* 17 x 17 grid including the square's edges, then 16 midpoints per side
+     * between the edge samples: the boundary ring has 4 * 32 points. */
+    sample grid[GRID * GRID], ring[4 * 2 * (GRID - 1)];
+    const double s = sc->filter_half_side, step = 2 * s / (GRID - 1);
+    box b = { INFINITY, INFINITY, -INFINITY, -INFINITY };
+    int i, j, k, n_ring = 0, any_other = 0;
+    memset(fp, 0, sizeof *fp);
+    for (j = 0; j < GRID; j++)
+        for (i = 0; i < GRID; i++) {
+            sample *p = &grid[j * GRID + i];
+            p->x = x0 - s + i * step;
+            p->y = y0 - s + j * step;
+            p->cls = classify(sc, p->x, p->y, &p->u, &p->v);
+            if (p->cls == NEAR_) {
+                fp->has_near = 1;
+                box_add(&b, p->u, p->v);
+            } else {
+                any_other = 1;
+            }
+        }
+    /* The ring runs around the square: bottom edge left to right, right
+     * edge upwards, top edge right to left, left edge downwards. */
+    for (k = 0; k < 4; k++)
+        for (i = 0; i < GRID - 1; i++) {
+            int gi, gj;
+            double mx, my;
+            switch (k) {
+            case 0: gi = i; gj = 0; mx = 0.5; my = 0; break;
+            case 1: gi = GRID - 1; gj = i; mx = 0; my = 0.5; break;
+            case 2: gi = GRID - 1 - i; gj = GRID - 1; mx = -0.5; my = 0; break;
+            default: gi = 0; gj = GRID - 1 - i; mx = 0; my = -0.5; break;
+            }
+            ring[n_ring++] = grid[gj * GRID + gi];
+            {
+                sample *p = &ring[n_ring++];
+                p->x = x0 - s + (gi + mx) * step;
+                p->y = y0 - s + (gj + my) * step;
+                p->cls = classify(sc, p->x, p->y, &p->u, &p->v);
+                if (p->cls == NEAR_) {
+                    fp->has_near = 1;
+                    box_add(&b, p->u, p->v);
+                } else {
+                    any_other = 1;
+                }
+            }
+        }
+    if (fp->has_near && any_other) {
+        /* Edges of the near part: bisect every grid edge and ring segment
+         * that joins a near sample to a non-near one. */
+        for (j = 0; j < GRID; j++)
+            for (i = 0; i < GRID; i++) {
+                const sample *p = &grid[j * GRID + i];
+                const sample *q[2] = { i + 1 < GRID ? p + 1 : NULL,
+                                       j + 1 < GRID ? p + GRID : NULL };
+                for (k = 0; k < 2; k++) {
+                    if (!q[k] || (p->cls == NEAR_) == (q[k]->cls == NEAR_))
+                        continue;
+                    if (p->cls == NEAR_)
+                        bisect(sc, p->x, p->y, q[k]->x, q[k]->y, &b);
+                    else
+                        bisect(sc, q[k]->x, q[k]->y, p->x, p->y, &b);
+                }
+            }
+        for (i = 0; i < n_ring; i++) {
+            const sample *p = &ring[i], *q = &ring[(i + 1) % n_ring];
+            if ((p->cls == NEAR_) == (q->cls == NEAR_))
+                continue;
+            if (p->cls == NEAR_)
+                bisect(sc, p->x, p->y, q->x, q->y, &b);
+            else
+                bisect(sc, q->x, q->y, p->x, p->y, &b);
+        }
+    }
+    if (fp->has_near) {
+        double pu = WT_FP_PAD_TEXELS + WT_FP_PAD_FRAC * (b.u1 - b.u0);
+        double pv = WT_FP_PAD_TEXELS + WT_FP_PAD_FRAC * (b.v1 - b.v0);
+        fp->u0 = b.u0 - pu;
+        fp->u1 = b.u1 + pu;
+        fp->v0 = b.v0 - pv;
+        fp->v1 = b.v1 + pv;
+    }
+    if (any_other)
+        far_quadrature(sc, x0, y0, fp);
+    return WT_OK;
+}

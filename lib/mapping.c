@@ -1,0 +1,304 @@
+/* The mapping tau (texture -> output): homographies, the four-point
+ * perspective solve, user callbacks, and the helpers the resampler uses. */
+#include "context.h"
+#include "resample.h"
+
+#include <math.h>
+#include <string.h>
+
+static double det3(const double *a)
+{
+    return a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6]) +
+           a[2] * (a[3] * a[7] - a[4] * a[6]);
+}
+
+wt_status wt_mapping_homography(wt_context *ctx, const double h[9], wt_mapping *out)
+{
+    double hmax = 0, det;
+    wt_mapping m;
+    int i;
+    if (!h || !out)
+        return wt_fail(ctx, WT_ERR_NULL, "mapping: %s pointer is NULL", !h ? "matrix" : "output");
+    for (i = 0; i < 9; i++) {
+        if (!isfinite(h[i]))
+            return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                           "mapping: homography entry h[%d] (row %d, column %d) is not finite",
+                           i, i / 3, i % 3);
+        if (fabs(h[i]) > hmax)
+            hmax = fabs(h[i]);
+    }
+    det = det3(h);
+    /* Scale-invariant test: det scales as the cube of the entries. */
+    if (!(fabs(det) > 1e-12 * hmax * hmax * hmax))
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                       "mapping: homography is singular (|det H| = %g <= 1e-12 * max|h|^3 = %g)",
+                       fabs(det), 1e-12 * hmax * hmax * hmax);
+    memset(&m, 0, sizeof m);
+    memcpy(m.h, h, sizeof m.h);
+    m.det = det;
+    /* Inverse by the adjugate: well defined since det is not tiny relative
+     * to the entries. */
+    m.hinv[0] = (h[4] * h[8] - h[5] * h[7]) / det;
+    m.hinv[1] = (h[2] * h[7] - h[1] * h[8]) / det;
+    m.hinv[2] = (h[1] * h[5] - h[2] * h[4]) / det;
+    m.hinv[3] = (h[5] * h[6] - h[3] * h[8]) / det;
+    m.hinv[4] = (h[0] * h[8] - h[2] * h[6]) / det;
+    m.hinv[5] = (h[2] * h[3] - h[0] * h[5]) / det;
+    m.hinv[6] = (h[3] * h[7] - h[4] * h[6]) / det;
+    m.hinv[7] = (h[1] * h[6] - h[0] * h[7]) / det;
+    m.hinv[8] = (h[0] * h[4] - h[1] * h[3]) / det;
+    *out = m;
+    return WT_OK;
+}
+
+/* Twice the signed area of triangle (a, b, c). */
+static double cross3(const double *p, int a, int b, int c)
+{
+    return (p[2 * b] - p[2 * a]) * (p[2 * c + 1] - p[2 * a + 1]) -
+           (p[2 * b + 1] - p[2 * a + 1]) * (p[2 * c] - p[2 * a]);
+}
+
+/* Refuses non-finite points and collinear triples; the test is relative to
+ * the squared extent of the points so it does not depend on their units. */
+static wt_status check_quad(wt_context *ctx, const double *p, const char *which)
+{
+    static const int tri[4][3] = { { 0, 1, 2 }, { 0, 1, 3 }, { 0, 2, 3 }, { 1, 2, 3 } };
+    double ext = 0;
+    int i, t;
+    for (i = 0; i < 8; i++)
+        if (!isfinite(p[i]))
+            return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                           "perspective: %s point %d has a non-finite coordinate", which, i / 2);
+    for (i = 0; i < 4; i++) {
+        int j;
+        for (j = i + 1; j < 4; j++) {
+            double dx = p[2 * i] - p[2 * j], dy = p[2 * i + 1] - p[2 * j + 1];
+            double d = sqrt(dx * dx + dy * dy);
+            if (d > ext)
+                ext = d;
+        }
+    }
+    for (t = 0; t < 4; t++)
+        if (!(fabs(cross3(p, tri[t][0], tri[t][1], tri[t][2])) > 1e-10 * ext * ext))
+            return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                           "perspective: %s points %d, %d, %d are collinear (or coincide)", which,
+                           tri[t][0], tri[t][1], tri[t][2]);
+    return WT_OK;
+}
+
+/* Solves a (8 x 8, row-major) x = b in place by Gaussian elimination with
+ * partial pivoting; returns 0 when a pivot vanishes relative to the
+ * matrix's largest entry. */
+static int solve8(double a[64], double b[8])
+{
+    double amax = 0;
+    int i, j, k;
+    for (i = 0; i < 64; i++)
+        if (fabs(a[i]) > amax)
+            amax = fabs(a[i]);
+    for (k = 0; k < 8; k++) {
+        int p = k;
+        for (i = k + 1; i < 8; i++)
+            if (fabs(a[i * 8 + k]) > fabs(a[p * 8 + k]))
+                p = i;
+        if (!(fabs(a[p * 8 + k]) > 1e-13 * amax))
+            return 0;
+        if (p != k) {
+            double t;
+            for (j = 0; j < 8; j++) {
+                t = a[k * 8 + j];
+                a[k * 8 + j] = a[p * 8 + j];
+                a[p * 8 + j] = t;
+            }
+            t = b[k];
+            b[k] = b[p];
+            b[p] = t;
+        }
+        for (i = k + 1; i < 8; i++) {
+            double f = a[i * 8 + k] / a[k * 8 + k];
+            if (f == 0)
+                continue;
+            for (j = k; j < 8; j++)
+                a[i * 8 + j] -= f * a[k * 8 + j];
+            b[i] -= f * b[k];
+        }
+    }
+    for (k = 7; k >= 0; k--) {
+        double s = b[k];
+        for (j = k + 1; j < 8; j++)
+            s -= a[k * 8 + j] * b[j];
+        b[k] = s / a[k * 8 + k];
+    }
+    return 1;
+}
+
+static void mul3(const double *a, const double *b, double *c)
+{
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            c[i * 3 + j] = a[i * 3] * b[j] + a[i * 3 + 1] * b[3 + j] + a[i * 3 + 2] * b[6 + j];
+}
+
+/* Similarity moving the points' centroid to 0 and their mean distance to
+ * sqrt 2 (Hartley's normalisation), and its inverse. In the normalised
+ * source frame the centroid is the origin, where W is the mean of W at the
+ * four points: positive for any valid configuration, so h22 = 1 there
+ * never excludes a solution. */
+static void normaliser(const double *p, double t[9], double tinv[9])
+{
+    double cx = 0, cy = 0, d = 0, s;
+    int i;
+    for (i = 0; i < 4; i++) {
+        cx += p[2 * i] / 4;
+        cy += p[2 * i + 1] / 4;
+    }
+    for (i = 0; i < 4; i++)
+        d += hypot(p[2 * i] - cx, p[2 * i + 1] - cy) / 4;
+    s = sqrt(2.0) / d;
+    memset(t, 0, 9 * sizeof *t);
+    memset(tinv, 0, 9 * sizeof *tinv);
+    t[0] = t[4] = s;
+    t[2] = -s * cx;
+    t[5] = -s * cy;
+    t[8] = 1;
+    tinv[0] = tinv[4] = 1 / s;
+    tinv[2] = cx;
+    tinv[5] = cy;
+    tinv[8] = 1;
+}
+
+wt_status wt_mapping_perspective(wt_context *ctx, const double src[8], const double dst[8],
+                                 wt_mapping *out)
+{
+    double ts[9], tsinv[9], td[9], tdinv[9], a[64], b[8], hn[9], tmp[9], h[9];
+    double ns[8], nd[8];
+    int i, pos = 0, neg = 0;
+    wt_status st;
+    if (!src || !dst || !out)
+        return wt_fail(ctx, WT_ERR_NULL, "perspective: %s pointer is NULL",
+                       !src ? "source points" : !dst ? "destination points" : "output");
+    st = check_quad(ctx, src, "source");
+    if (st == WT_OK)
+        st = check_quad(ctx, dst, "destination");
+    if (st != WT_OK)
+        return st;
+    normaliser(src, ts, tsinv);
+    normaliser(dst, td, tdinv);
+    for (i = 0; i < 4; i++) {
+        ns[2 * i] = ts[0] * src[2 * i] + ts[2];
+        ns[2 * i + 1] = ts[4] * src[2 * i + 1] + ts[5];
+        nd[2 * i] = td[0] * dst[2 * i] + td[2];
+        nd[2 * i + 1] = td[4] * dst[2 * i + 1] + td[5];
+    }
+    /* x (h6 u + h7 v + 1) = h0 u + h1 v + h2, likewise for y. */
+    memset(a, 0, sizeof a);
+    for (i = 0; i < 4; i++) {
+        double u = ns[2 * i], v = ns[2 * i + 1], x = nd[2 * i], y = nd[2 * i + 1];
+        double *r0 = a + (2 * i) * 8, *r1 = a + (2 * i + 1) * 8;
+        r0[0] = u; r0[1] = v; r0[2] = 1; r0[6] = -u * x; r0[7] = -v * x;
+        r1[3] = u; r1[4] = v; r1[5] = 1; r1[6] = -u * y; r1[7] = -v * y;
+        b[2 * i] = x;
+        b[2 * i + 1] = y;
+    }
+    if (!solve8(a, b))
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                       "perspective: the point pairs determine no homography (singular system)");
+    for (i = 0; i < 8; i++)
+        hn[i] = b[i];
+    hn[8] = 1;
+    mul3(hn, ts, tmp);
+    mul3(tdinv, tmp, h);
+    for (i = 0; i < 4; i++) {
+        double w = h[6] * src[2 * i] + h[7] * src[2 * i + 1] + h[8];
+        if (w > 0)
+            pos++;
+        else if (w < 0)
+            neg++;
+    }
+    if (pos != 4 && neg != 4)
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                       "perspective: no homography maps all four source points to the "
+                       "destination points in front of the camera (W changes sign between them)");
+    if (neg == 4)
+        for (i = 0; i < 9; i++)
+            h[i] = -h[i];
+    st = wt_mapping_homography(ctx, h, out);
+    if (st != WT_OK)
+        return wt_fail(ctx, st, "perspective: the solved homography is singular");
+    return WT_OK;
+}
+
+wt_status wt_mapping_callbacks(wt_context *ctx,
+                               int (*forward)(void *, double, double, double *, double *),
+                               int (*jacobian_det)(void *, double, double, double *),
+                               int (*inverse)(void *, double, double, double *, double *),
+                               void *user, wt_mapping *out)
+{
+    if (!out)
+        return wt_fail(ctx, WT_ERR_NULL, "mapping: output pointer is NULL");
+    if (!forward || !jacobian_det || !inverse)
+        return wt_fail(ctx, WT_ERR_NULL,
+                       "mapping: the %s callback is NULL; forward, jacobian_det and inverse are "
+                       "all required", !forward ? "forward" : !jacobian_det ? "jacobian_det"
+                                                                            : "inverse");
+    memset(out, 0, sizeof *out);
+    out->forward = forward;
+    out->jacobian_det = jacobian_det;
+    out->inverse = inverse;
+    out->user = user;
+    return WT_OK;
+}
+
+int wt_map_forward(const wt_mapping *m, double u, double v, double *x, double *y)
+{
+    if (m->forward) {
+        if (!m->forward(m->user, u, v, x, y))
+            return 0;
+        return isfinite(*x) && isfinite(*y);
+    } else {
+        const double *h = m->h;
+        double w = h[6] * u + h[7] * v + h[8];
+        if (!(w > 0))
+            return 0;
+        *x = (h[0] * u + h[1] * v + h[2]) / w;
+        *y = (h[3] * u + h[4] * v + h[5]) / w;
+        return 1;
+    }
+}
+
+int wt_map_inverse(const wt_mapping *m, double x, double y, double *u, double *v)
+{
+    if (m->inverse) {
+        if (!m->inverse(m->user, x, y, u, v))
+            return 0;
+        return isfinite(*u) && isfinite(*v);
+    } else {
+        /* H^-1 (x, y, 1) = (u, v, 1) / W(u, v): the preimage is in front
+         * of the camera exactly when the third component is positive. */
+        const double *g = m->hinv;
+        double w = g[6] * x + g[7] * y + g[8];
+        if (!(w > 0))
+            return 0;
+        *u = (g[0] * x + g[1] * y + g[2]) / w;
+        *v = (g[3] * x + g[4] * y + g[5]) / w;
+        return isfinite(*u) && isfinite(*v);
+    }
+}
+
+int wt_map_jacobian(const wt_mapping *m, double u, double v, double *det)
+{
+    if (m->forward) {
+        if (!m->jacobian_det(m->user, u, v, det))
+            return 0;
+        *det = fabs(*det);
+        return isfinite(*det);
+    } else {
+        const double *h = m->h;
+        double w = h[6] * u + h[7] * v + h[8];
+        if (!(w > 0))
+            return 0;
+        *det = fabs(m->det) / (w * w * w);
+        return 1;
+    }
+}

@@ -1,0 +1,82 @@
+/* Internal interfaces of the resampler: the scene of one warp call, the
+ * footprint of one output pixel, and the per-pixel methods. See
+ * docs/resampling.md for the conventions and the horizon rule. */
+#ifndef WT_RESAMPLE_H
+#define WT_RESAMPLE_H
+
+#include "texture.h"
+#include "wavetex.h"
+
+/* Everything a warp call fixes once (lib/warp.c fills it). */
+typedef struct wt_scene {
+    const wt_texture *texture;
+    wt_texture_view tex;
+    wt_mapping map;
+    wt_prefilter filter;
+    double filter_half_side;   /* h vanishes outside [-s, s]^2 around the pixel centre */
+    wt_warp_params params;
+    size_t out_w, out_h;
+    /* Horizon rule: texture points with |det D tau| below this are "far";
+     * = 1 / (horizon_periods * pw * ph). */
+    double far_det;
+    /* Texture value used for the far part, per channel (docs/resampling.md). */
+    double far_value[4];
+    struct wt_wavelet_tables *wavelet;   /* lib/wavelet_*.c, NULL for direct */
+} wt_scene;
+
+/* ---- Mapping helpers (lib/mapping.c). Return 1 when the point is visible. */
+int wt_map_forward(const wt_mapping *m, double u, double v, double *x, double *y);
+int wt_map_inverse(const wt_mapping *m, double x, double y, double *u, double *v);
+int wt_map_jacobian(const wt_mapping *m, double u, double v, double *det);
+
+/* ---- Prefilter helpers (lib/prefilter.c). */
+/* Half side of the square outside which h is zero. */
+double wt_prefilter_half_side(const wt_prefilter *f);
+
+/* The near part of the warped filter at texture point (u, v) for the pixel
+ * centred at (x0, y0): |det D tau| h(tau(u) - x0) where the point is visible
+ * and not far (|det D tau| >= far_det), else 0 (lib/footprint.c). */
+double wt_warped_filter_near(const wt_scene *sc, double x0, double y0, double u, double v);
+
+/* ---- Footprint of one output pixel (lib/footprint.c). */
+typedef struct wt_footprint {
+    int has_near;              /* some of h's support maps to the near plane */
+    double u0, v0, u1, v1;     /* texture-space box holding the near part */
+    double sky_weight;         /* integral of h beyond the horizon (screen quadrature) */
+    double far_weight;         /* integral of h over the far part (screen quadrature) */
+    double far_sum[4];         /* integral of h * texture over the far part (clamp: point
+                                  samples; other wraps: far_value * far_weight) */
+} wt_footprint;
+
+wt_status wt_footprint_of(const wt_scene *sc, double x0, double y0, wt_footprint *fp);
+
+/* ---- Per-pixel methods: the near part only. Each returns, per channel, the
+ * integral of F_near against its texture model in sum[], and the same
+ * integral against the constant 1 in *weight, so that the combination in
+ * lib/warp.c returns constants exactly. */
+typedef struct wt_pixel_stats {
+    size_t patches, filter_coefs, merge_pairs, texels;
+    double build_seconds, merge_seconds;
+} wt_pixel_stats;
+
+/* Texel-centre sum (d6 = 0) or the integral against the D6 reconstruction
+ * (d6 = 1) (lib/direct.c). */
+wt_status wt_pixel_direct(const wt_scene *sc, const wt_footprint *fp, double x0, double y0,
+                          int d6, double sum[4], double *weight, wt_pixel_stats *st);
+
+/* The wavelet method (lib/wavelet_*.c). Work buffers are per thread. */
+typedef struct wt_wavelet_work wt_wavelet_work;
+wt_status wt_wavelet_prepare(wt_scene *sc);            /* builds sc->wavelet */
+void wt_wavelet_release(wt_scene *sc);
+wt_wavelet_work *wt_wavelet_work_create(const wt_scene *sc);
+void wt_wavelet_work_free(wt_wavelet_work *w);
+wt_status wt_pixel_wavelet(const wt_scene *sc, wt_wavelet_work *w, const wt_footprint *fp,
+                           double x0, double y0, double sum[4], double *weight,
+                           wt_pixel_stats *st);
+
+/* ---- D6 scaling function at arbitrary points (lib/phi_table.c): phi(t),
+ * exact at dyadic points of step 2^-WT_PHI_TABLE_BITS, linear between. */
+#define WT_PHI_TABLE_BITS 12
+double wt_phi(double t);
+
+#endif

@@ -1,0 +1,126 @@
+/* The wavelet method for one output pixel: build the filter's sparse
+ * representation (lib/wavelet_filter.c), then merge it with the texture's
+ * CRS matrices level by level and subband by subband (Eq. 11, Fig. 1). */
+#include "context.h"
+#include "crs.h"
+#include "merge.h"
+#include "resample.h"
+#include "wavelet.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+struct wt_wavelet_tables {
+    wt_rho_tables *rho;
+    double h_integral;     /* integral of the prefilter over its support */
+};
+
+/* Midpoint rule on a 512 x 512 grid over the support square: the filters
+ * are at worst discontinuous on a curve, so ~1e-5 relative. */
+static double prefilter_integral(const wt_prefilter *f)
+{
+    enum { N = 512 };
+    double s = wt_prefilter_half_side(f), step = 2 * s / N, sum = 0;
+    int i, k;
+    for (k = 0; k < N; k++)
+        for (i = 0; i < N; i++)
+            sum += wt_prefilter_eval(f, -s + (i + 0.5) * step, -s + (k + 0.5) * step);
+    return sum * step * step;
+}
+
+struct wt_wavelet_work {
+    wt_filter_build *build;
+    wt_filter_rep rep;
+};
+
+static double seconds_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+wt_status wt_wavelet_prepare(wt_scene *sc)
+{
+    struct wt_wavelet_tables *t;
+    if (sc->tex.wrap != WT_WRAP_PERIODIC && sc->tex.wrap != WT_WRAP_MIRROR)
+        return WT_ERR_INVALID_ARGUMENT;
+    t = calloc(1, sizeof *t);
+    if (!t)
+        return WT_ERR_OUT_OF_MEMORY;
+    t->rho = wt_rho_tables_create(sc->params.patch_levels);
+    if (!t->rho) {
+        free(t);
+        return WT_ERR_OUT_OF_MEMORY;
+    }
+    t->h_integral = prefilter_integral(&sc->filter);
+    sc->wavelet = t;
+    return WT_OK;
+}
+
+void wt_wavelet_release(wt_scene *sc)
+{
+    if (!sc || !sc->wavelet)
+        return;
+    wt_rho_tables_free(sc->wavelet->rho);
+    free(sc->wavelet);
+    sc->wavelet = NULL;
+}
+
+wt_wavelet_work *wt_wavelet_work_create(const wt_scene *sc)
+{
+    wt_wavelet_work *w = calloc(1, sizeof *w);
+    (void)sc;
+    if (!w)
+        return NULL;
+    w->build = wt_filter_build_create();
+    if (!w->build) {
+        free(w);
+        return NULL;
+    }
+    return w;
+}
+
+void wt_wavelet_work_free(wt_wavelet_work *w)
+{
+    int j, b;
+    if (!w)
+        return;
+    wt_filter_build_free(w->build);
+    for (j = 0; j <= WT_MAX_LEVELS; j++)
+        for (b = 0; b < 4; b++)
+            wt_crs_free(&w->rep.bands[j][b]);
+    free(w);
+}
+
+wt_status wt_pixel_wavelet(const wt_scene *sc, wt_wavelet_work *w, const wt_footprint *fp,
+                           double x0, double y0, double sum[4], double *weight,
+                           wt_pixel_stats *st)
+{
+    double t0 = seconds_now(), t1;
+    int depth, j, b, L = sc->tex.levels;
+    size_t pairs = 0;
+    double near = sc->wavelet->h_integral - fp->sky_weight - fp->far_weight;
+    wt_status s = wt_filter_build_run(w->build, sc, sc->wavelet->rho, fp, x0, y0,
+                                      near > 0 ? near : 0.0, &w->rep, &depth);
+    if (s != WT_OK)
+        return s;
+    t1 = seconds_now();
+    memset(sum, 0, 4 * sizeof *sum);
+    for (j = 0; j <= L; j++)
+        for (b = 0; b < 4; b++) {
+            const wt_crs *tb = wt_texture_band(sc->texture, j, (wt_subband)b);
+            if (tb)
+                pairs += wt_crs_merge(&w->rep.bands[j][b], tb, sum);
+        }
+    *weight = w->rep.integral;
+    if (st) {
+        st->patches = w->rep.patches;
+        st->filter_coefs = w->rep.coefficients;
+        st->merge_pairs = pairs;
+        st->build_seconds = t1 - t0;
+        st->merge_seconds = seconds_now() - t1;
+    }
+    return WT_OK;
+}
