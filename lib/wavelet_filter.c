@@ -176,6 +176,25 @@ static double eval_f(wt_filter_build *b, double tx, double ty)
     return f;
 }
 
+/* cos(pi w) for w in [0, 1): -sin(pi z), z = w - 1/2 in [-1/2, 1/2), by its
+ * Taylor series to z^19 (error < 5e-14): the hot path of the refinement,
+ * several times faster than libm's cos. */
+static double cos_pi_unit(double w)
+{
+    double x = WT_PI * (w - 0.5), x2 = x * x, s;
+    s = 1.0 / 121645100408832000.0;                 /* 1/19! */
+    s = 1.0 / 355687428096000.0 - x2 * s;           /* 1/17! */
+    s = 1.0 / 1307674368000.0 - x2 * s;
+    s = 1.0 / 6227020800.0 - x2 * s;
+    s = 1.0 / 39916800.0 - x2 * s;
+    s = 1.0 / 362880.0 - x2 * s;
+    s = 1.0 / 5040.0 - x2 * s;
+    s = 1.0 / 120.0 - x2 * s;
+    s = 1.0 / 6.0 - x2 * s;
+    s = 1.0 - x2 * s;
+    return -x * s;
+}
+
 /* Sum of the patches of levels >= min_level at (tx, ty): on each level only
  * the four vertices around the point can be non-zero. */
 static double approx_at(const wt_filter_build *b, double tx, double ty, int min_level)
@@ -189,7 +208,7 @@ static double approx_at(const wt_filter_build *b, double tx, double ty, int min_
         double wx[2], wy[2];
         int i, k;
         /* rho(w) = (1 + cos(pi w)) / 2 and rho(w - 1) = (1 - cos(pi w)) / 2 */
-        double cx = cos(WT_PI * (gx - fx)), cy = cos(WT_PI * (gy - fy));
+        double cx = cos_pi_unit(gx - fx), cy = cos_pi_unit(gy - fy);
         wx[0] = 0.5 * (1.0 + cx);
         wx[1] = 0.5 * (1.0 - cx);
         wy[0] = 0.5 * (1.0 + cy);
