@@ -354,9 +354,12 @@ typedef struct wt_warp_params {
     wt_method method;
     float background[4];     /* beyond the horizon (default 0) */
     float border[4];         /* WT_WRAP_BORDER colour (default 0) */
-    double tol;              /* the quality knob (default 1e-3); sets the four below */
-    double refine_tol;       /* refinement: |F - approximation| / max F (default tol) */
-    int patch_levels;        /* truncation of rho's representation (default 3) */
+    double tol;              /* the quality knob (default 1e-3); sets the next three */
+    double refine_tol;       /* refinement: a cell is refined while its largest
+                                |F - approximation| times its area exceeds this
+                                times the integral of F (default tol) */
+    int patch_levels;        /* truncation of rho's representation: 2 for tol >
+                                3e-3, 3 (the paper's) down to 3e-4, else 4 */
     double filter_threshold; /* drop filter coefficients below this * max (default tol/10) */
     int max_depth;           /* quadtree depth bound (default 8) */
     double horizon_periods;  /* horizon rule: an output pixel covering more than
@@ -368,7 +371,8 @@ typedef struct wt_warp_params {
 
 /* Defaults for tol = 1e-3. */
 WT_API void wt_warp_params_defaults(wt_warp_params *params);
-/* Sets tol and the settings it controls (refine_tol, filter_threshold). */
+/* Sets tol and the settings it controls (refine_tol, filter_threshold,
+ * patch_levels); set any of them afterwards to override it. */
 WT_API void wt_warp_params_set_tol(wt_warp_params *params, double tol);
 
 typedef struct wt_warp_stats {

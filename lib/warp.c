@@ -14,7 +14,6 @@ void wt_warp_params_defaults(wt_warp_params *params)
         return;
     memset(params, 0, sizeof *params);
     params->method = WT_METHOD_WAVELET;
-    params->patch_levels = 3;   /* the paper's truncation of rho */
     params->max_depth = 8;
     params->horizon_periods = 4;
     wt_warp_params_set_tol(params, 1e-3);
@@ -28,6 +27,9 @@ void wt_warp_params_set_tol(wt_warp_params *params, double tol)
     params->refine_tol = tol;
     /* Dropped filter coefficients then cost an order below the refinement. */
     params->filter_threshold = tol / 10;
+    /* Truncation of rho's representation: the paper's three levels around
+     * the default, one fewer for coarse work, one more for fine. */
+    params->patch_levels = tol > 3e-3 ? 2 : tol > 3e-4 ? 3 : 4;
 }
 
 static double now_seconds(void)
