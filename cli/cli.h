@@ -39,6 +39,15 @@ int cli_parse_double(const char *option, const char *text, double min, double ma
 /* One of `choices` (NULL-terminated); *out = its index. */
 int cli_parse_choice(const char *option, const char *text, const char *const *choices,
                      int *out);
+/* A number in (0, max] (max_inclusive) or (0, max). */
+int cli_parse_positive(const char *option, const char *text, double max, int max_inclusive,
+                       double *out);
+/* 1 to `capacity` comma-separated numbers, each in [min, max]; *count = how many.
+ * Messages name value i as names[i] (capacity entries) or, names NULL, "value i+1". */
+int cli_parse_double_list(const char *option, const char *text, double min, double max,
+                          const char *const *names, double *out, int capacity, int *count);
+/* "WIDTHxHEIGHT", each side 1 .. WT_MAX_SIDE, at most WT_MAX_PIXELS pixels. */
+int cli_parse_size(const char *option, const char *text, size_t *width, size_t *height);
 
 /* getopt_long reported '?' or ':' (opterr = 0, optstring starting with ':'):
  * print which option was unknown or lacks its argument; CLI_EXIT_USAGE. */
@@ -78,6 +87,26 @@ void cli_rng_seed(cli_rng *rng, uint64_t seed);
 double cli_rng_uniform(cli_rng *rng); /* [0, 1) */
 /* The demo scene: width x height RGB in [0, 1], deterministic. */
 void cli_demo_scene(float *rgb, size_t width, size_t height);
+/* A side x side RGB checkerboard of cells x cells squares (cells even: it tiles
+ * periodically); each square a seeded colour, light and dark squares
+ * alternating. Deterministic for a seed. */
+void cli_checker_texture(float *rgb, size_t side, size_t cells, uint64_t seed);
+
+/* ---- Resampling helpers shared by warp and bench warp (cli/cmd_warp.c). */
+/* "wavelet", "direct", "direct-d6", NULL: indexed by wt_method. */
+extern const char *const cli_method_names[];
+/* params.progress for wt_warp: draws cli/progress.c's bar in output rows.
+ * user points to a cli_warp_bar from cli_warp_bar_begin(); end the bar with
+ * cli_progress_end(). */
+typedef struct cli_warp_bar {
+    int rows, last;
+} cli_warp_bar;
+void cli_warp_bar_begin(cli_warp_bar *bar, const char *label, size_t rows);
+void cli_warp_progress(void *user, double fraction);
+/* The per-pixel counts and time split of one wt_warp call, lines indented by
+ * `indent`: quadtree patches, filter coefficients, merge pairs and the
+ * build/merge split for the wavelet method, texels for the direct ones. */
+void cli_print_warp_stats(const char *indent, wt_method method, const wt_warp_stats *s);
 
 /* ---- Time. */
 double cli_now_ms(void); /* CLOCK_MONOTONIC */
@@ -88,11 +117,13 @@ int cmd_dwt(int argc, char **argv);
 int cmd_compress(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 int cmd_demo(int argc, char **argv);
+int cmd_warp(int argc, char **argv);
 
 void cmd_info_help(FILE *f);
 void cmd_dwt_help(FILE *f);
 void cmd_compress_help(FILE *f);
 void cmd_bench_help(FILE *f);
 void cmd_demo_help(FILE *f);
+void cmd_warp_help(FILE *f);
 
 #endif

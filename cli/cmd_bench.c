@@ -1,24 +1,31 @@
-/* wavetex bench dwt: times the full forward 2-D decomposition. */
+/* wavetex bench: bench dwt times the full forward 2-D decomposition, bench
+ * warp the resampler on a built-in checkerboard. */
 #include "cli.h"
 
 #include <getopt.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 void cmd_bench_help(FILE *f)
 {
+    wt_warp_params d;
+    wt_warp_params_defaults(&d);
     fprintf(f,
             "Usage: wavetex bench dwt --size N [--backend cpu|opencl]\n"
             "                         [--precision float|double] [--runs R] [--levels L]\n"
+            "       wavetex bench warp [--method wavelet|direct|direct-d6]\n"
+            "                          [--scene minify|horizon] [--scale S] [--size N]\n"
+            "                          [--texture N] [--tol T] [--horizon-periods K]\n"
             "\n"
-            "Times wt_dwt2d forward on a seeded synthetic N x N plane (uniform noise in\n"
-            "[0, 1)): one untimed warm-up run (for OpenCL it builds the kernels), then R\n"
-            "timed runs, each on a fresh copy of the plane (the copy is not timed). The\n"
-            "time is wall clock (CLOCK_MONOTONIC) around the call, host-to-host for\n"
+            "bench dwt: times wt_dwt2d forward on a seeded synthetic N x N plane (uniform\n"
+            "noise in [0, 1)): one untimed warm-up run (for OpenCL it builds the kernels),\n"
+            "then R timed runs, each on a fresh copy of the plane (the copy is not timed).\n"
+            "The time is wall clock (CLOCK_MONOTONIC) around the call, host-to-host for\n"
             "OpenCL. Prints the levels, backend and device, each run, and last a line\n"
             "'median_ms=<number>'.\n"
             "\n"
-            "Options:\n"
+            "Options of bench dwt:\n"
             "  --size N        plane side, 1 to 16384 (required)\n"
             "  --backend B     cpu (default) or opencl (device from WAVETEX_DEVICE)\n"
             "  --precision P   float (default) or double\n"
@@ -26,7 +33,31 @@ void cmd_bench_help(FILE *f)
             "  --levels L      levels (default: as many as the size allows)\n"
             "  -h, --help      show this help and exit\n"
             "\n"
-            "Exit status: 0 ok; 1 device failure; 2 usage error.\n");
+            "bench warp: times one wt_warp call (gaussian prefilter, sigma 0.5, radius 2)\n"
+            "of a seeded RGB checkerboard texture (8 x 8 squares, periodic, decomposed\n"
+            "with all levels; the decomposition is not timed) onto an N x N output.\n"
+            "Scene minify: uniform minification by S, homography diag(1/S, 1/S, 1), so an\n"
+            "output pixel covers S^2 texels. Scene horizon: a plane receding to a horizon\n"
+            "at a quarter of the height from the top, S texels per pixel at the bottom\n"
+            "row, sky (background 0) above. Prints the scene, pixels, the time, the time\n"
+            "per pixel and the per-pixel counts of wt_warp_stats, and last a line\n"
+            "'us_per_pixel=<number>' (microseconds of wall clock per output pixel).\n"
+            "\n"
+            "Options of bench warp:\n"
+            "  --method M      wavelet (default), direct or direct-d6\n"
+            "  --scene S       minify (default) or horizon\n"
+            "  --scale S       texels per output pixel along an axis, 0.01 to 100000\n"
+            "                  (default 1)\n"
+            "  --size N        output side, 1 to 4096 (default 64)\n"
+            "  --texture N     texture side, 8 to 8192 (default 256)\n"
+            "  --tol T         wavelet quality knob, 0 < T < 1 (default %g)\n"
+            "  --horizon-periods K\n"
+            "                  an output pixel covering more than K texture periods gets\n"
+            "                  the texture's average (default %g); a large K makes\n"
+            "                  minify integrate the whole S^2 footprint at every S\n"
+            "\n"
+            "Exit status: 0 ok; 1 device or resampler failure; 2 usage error.\n",
+            d.tol, d.horizon_periods);
 }
 
 enum { OPT_SIZE = 256, OPT_BACKEND, OPT_PRECISION, OPT_RUNS, OPT_LEVELS };
@@ -178,17 +209,187 @@ done:
     return rc;
 }
 
+enum { OPT_METHOD = 300, OPT_SCENE, OPT_SCALE, OPT_WSIZE, OPT_TEXTURE, OPT_TOL, OPT_HORIZON };
+
+static const char *const scene_names[] = { "minify", "horizon", NULL };
+
+/* The horizon scene on an n x n output: with W = 1 + v / D, texture (u, v) goes
+ * to x = n/2 + (u - uc) / (S W), y = yh + (n - yh) / W: v = 0 is the bottom
+ * edge, v -> infinity the horizon row yh = n / 4; D = (n - yh) S makes the
+ * bottom row isotropic at S texels per pixel. uc centres the texture. */
+static void horizon_homography(double n, double scale, double texture, double hm[9])
+{
+    const double yh = 0.25 * n, d = (n - yh) * scale, uc = 0.5 * texture;
+    hm[0] = 1.0 / scale;
+    hm[1] = 0.5 * n / d;
+    hm[2] = 0.5 * n - uc / scale;
+    hm[3] = 0.0;
+    hm[4] = yh / d;
+    hm[5] = n;
+    hm[6] = 0.0;
+    hm[7] = 1.0 / d;
+    hm[8] = 1.0;
+}
+
+static int bench_warp(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        { "method", required_argument, NULL, OPT_METHOD },
+        { "scene", required_argument, NULL, OPT_SCENE },
+        { "scale", required_argument, NULL, OPT_SCALE },
+        { "size", required_argument, NULL, OPT_WSIZE },
+        { "texture", required_argument, NULL, OPT_TEXTURE },
+        { "tol", required_argument, NULL, OPT_TOL },
+        { "horizon-periods", required_argument, NULL, OPT_HORIZON },
+        { "help", no_argument, NULL, 'h' },
+        { NULL, 0, NULL, 0 },
+    };
+    int method = WT_METHOD_WAVELET, scene = 0, c, rc = CLI_EXIT_FAILURE;
+    long size = 64, side = 256;
+    double scale = 1.0, tol = -1.0, horizon = -1.0, hm[9], t0, ms, pixels;
+    float *texels = NULL, *out = NULL;
+    wt_context *ctx = NULL;
+    wt_texture *tex = NULL;
+    wt_texture_params tp;
+    wt_texture_info info;
+    wt_mapping map;
+    wt_prefilter filter;
+    wt_warp_params params;
+    wt_warp_stats stats;
+    cli_warp_bar bar;
+    wt_status st;
+
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
+        switch (c) {
+        case OPT_METHOD:
+            if (cli_parse_choice("--method", optarg, cli_method_names, &method) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_SCENE:
+            if (cli_parse_choice("--scene", optarg, scene_names, &scene) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_SCALE:
+            if (cli_parse_double("--scale", optarg, 0.01, 100000.0, &scale) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_WSIZE:
+            if (cli_parse_long("--size", optarg, 1, 4096, &size) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_TEXTURE:
+            if (cli_parse_long("--texture", optarg, 8, 8192, &side) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_TOL:
+            if (cli_parse_positive("--tol", optarg, 1.0, 0, &tol) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_HORIZON:
+            if (cli_parse_positive("--horizon-periods", optarg, HUGE_VAL, 1, &horizon) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case 'h':
+            cmd_bench_help(stdout);
+            return CLI_EXIT_OK;
+        default:
+            return cli_getopt_error(c, argv);
+        }
+    }
+    if (optind < argc)
+        return cli_usage_error("unexpected argument '%s'", argv[optind]);
+
+    texels = malloc((size_t)side * (size_t)side * 3 * sizeof *texels);
+    out = malloc((size_t)size * (size_t)size * 3 * sizeof *out);
+    if (texels == NULL || out == NULL) {
+        cli_error("out of memory for the texture or the output");
+        goto done;
+    }
+    cli_checker_texture(texels, (size_t)side, 8, 20240611u);
+    if ((st = wt_context_create(&ctx)) != WT_OK) {
+        rc = cli_status_error(NULL, st, "creating a context");
+        goto done;
+    }
+    wt_texture_params_defaults(&tp);
+    tp.wrap = WT_WRAP_PERIODIC;
+    tp.project = 1;
+    if ((st = wt_texture_create(ctx, texels, (size_t)side, (size_t)side, 3, &tp, &tex)) != WT_OK ||
+        (st = wt_texture_get_info(tex, &info)) != WT_OK) {
+        rc = cli_status_error(ctx, st, "decomposing the texture");
+        goto done;
+    }
+    if (scene == 0) {
+        memset(hm, 0, sizeof hm);
+        hm[0] = hm[4] = 1.0 / scale;
+        hm[8] = 1.0;
+    } else {
+        horizon_homography((double)size, scale, (double)side, hm);
+    }
+    if ((st = wt_mapping_homography(ctx, hm, &map)) != WT_OK) {
+        rc = cli_status_error(ctx, st, "the %s mapping", scene_names[scene]);
+        goto done;
+    }
+    wt_prefilter_defaults(&filter, WT_FILTER_GAUSSIAN);
+    wt_warp_params_defaults(&params);
+    if (tol > 0.0)
+        wt_warp_params_set_tol(&params, tol);
+    if (horizon > 0.0)
+        params.horizon_periods = horizon;
+    params.method = (wt_method)method;
+    params.progress = cli_warp_progress;
+    params.progress_user = &bar;
+
+    printf("bench warp: method %s, scene %s, scale %g, output %ldx%ld, texture %ldx%ld "
+           "checkerboard (periodic, %d levels)",
+           cli_method_names[method], scene_names[scene], scale, size, size, side, side,
+           info.levels);
+    if (method == WT_METHOD_WAVELET)
+        printf(", tol %g", params.tol);
+    printf(", horizon periods %g\n", params.horizon_periods);
+    printf("homography: %.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", map.h[0], map.h[1],
+           map.h[2], map.h[3], map.h[4], map.h[5], map.h[6], map.h[7], map.h[8]);
+    if (scene == 0)
+        printf("footprint: %g texels per output pixel\n", scale * scale);
+    fflush(stdout);
+
+    cli_warp_bar_begin(&bar, "bench", (size_t)size);
+    t0 = cli_now_ms();
+    st = wt_warp(ctx, tex, &map, &filter, (size_t)size, (size_t)size, &params, out, &stats);
+    ms = cli_now_ms() - t0;
+    cli_progress_end();
+    if (st != WT_OK) {
+        rc = cli_status_error(ctx, st, "warping (%s method)", cli_method_names[method]);
+        goto done;
+    }
+    pixels = (double)size * (double)size;
+    printf("pixels: %.0f\n", pixels);
+    printf("wall time: %.3f ms\n", ms);
+    printf("wall time per pixel: %.3f us\n", 1e3 * ms / pixels);
+    cli_print_warp_stats("", (wt_method)method, &stats);
+    printf("us_per_pixel=%.3f\n", 1e3 * ms / pixels);
+    rc = CLI_EXIT_OK;
+done:
+    free(texels);
+    free(out);
+    wt_texture_free(tex);
+    wt_context_free(ctx);
+    return rc;
+}
+
 int cmd_bench(int argc, char **argv)
 {
     if (argc < 2)
-        return cli_usage_error("missing what to benchmark (dwt)");
+        return cli_usage_error("missing what to benchmark (dwt or warp)");
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
         cmd_bench_help(stdout);
         return CLI_EXIT_OK;
     }
     if (strcmp(argv[1], "dwt") == 0)
         return bench_dwt(argc - 1, argv + 1);
+    if (strcmp(argv[1], "warp") == 0)
+        return bench_warp(argc - 1, argv + 1);
     if (argv[1][0] == '-')
-        return cli_usage_error("unknown option '%s' (expected 'dwt' first)", argv[1]);
-    return cli_usage_error("unknown benchmark '%s' (expected dwt)", argv[1]);
+        return cli_usage_error("unknown option '%s' (expected 'dwt' or 'warp' first)", argv[1]);
+    return cli_usage_error("unknown benchmark '%s' (expected dwt or warp)", argv[1]);
 }

@@ -18,7 +18,10 @@ static const command commands[] = {
       "forward or inverse 2-D D6 wavelet transform of an image (Mallat layout)" },
     { "compress", cmd_compress, cmd_compress_help,
       "keep the largest coefficients of a texture and write its reconstruction" },
-    { "bench", cmd_bench, cmd_bench_help, "time the 2-D transform: bench dwt --size N" },
+    { "warp", cmd_warp, cmd_warp_help,
+      "resample a texture through a perspective mapping (wavelet method)" },
+    { "bench", cmd_bench, cmd_bench_help,
+      "time the 2-D transform (bench dwt) or the resampler (bench warp)" },
     { "demo", cmd_demo, cmd_demo_help,
       "compress a built-in scene at several budgets and write PNGs" },
 };
@@ -31,8 +34,9 @@ static void main_help(FILE *f)
             "Usage: wavetex COMMAND [OPTION]... [ARG]...\n"
             "       wavetex --help | --version\n"
             "\n"
-            "Wavelet (Daubechies D6) decomposition, compression and reconstruction of\n"
-            "textures, after Borac & Fiume, \"Wavelet Based Texture Resampling\".\n"
+            "Wavelet (Daubechies D6) decomposition, compression, reconstruction and\n"
+            "space-variant resampling of textures, after Borac & Fiume, \"Wavelet Based\n"
+            "Texture Resampling\".\n"
             "\n"
             "Commands:\n");
     for (i = 0; i < COMMAND_COUNT; ++i)
@@ -94,7 +98,7 @@ int main(int argc, char **argv)
     const char *first;
     int rc;
     if (argc < 2)
-        return cli_usage_error("missing command (one of: info, dwt, compress, bench, demo)");
+        return cli_usage_error("missing command (one of: info, dwt, compress, warp, bench, demo)");
     first = argv[1];
     if (strcmp(first, "--help") == 0 || strcmp(first, "-h") == 0) {
         main_help(stdout);

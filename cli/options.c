@@ -187,3 +187,93 @@ double cli_now_ms(void)
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
+
+int cli_parse_positive(const char *option, const char *text, double max, int max_inclusive,
+                       double *out)
+{
+    double v;
+    if (cli_parse_double(option, text, -HUGE_VAL, HUGE_VAL, &v) != 0)
+        return -1;
+    if (!(v > 0.0) || v > max || (!max_inclusive && v == max)) {
+        if (isinf(max))
+            cli_usage_error("%s: %s is out of range (must be > 0)", option, text);
+        else
+            cli_usage_error("%s: %s is out of range (must be > 0 and %s %g)", option, text,
+                            max_inclusive ? "<=" : "<", max);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int cli_parse_double_list(const char *option, const char *text, double min, double max,
+                          const char *const *names, double *out, int capacity, int *count)
+{
+    const size_t len = strlen(text);
+    char *buf = malloc(len + 1);
+    char label[160];
+    char *item;
+    int n = 0, rc = 0;
+    if (buf == NULL) {
+        cli_error("out of memory");
+        return -1;
+    }
+    memcpy(buf, text, len + 1);
+    item = buf;
+    for (;;) {
+        char *comma = strchr(item, ',');
+        if (comma != NULL)
+            *comma = '\0';
+        if (n == capacity) {
+            cli_usage_error("%s: more than %d comma-separated values in '%s'", option,
+                            capacity, text);
+            rc = -1;
+            break;
+        }
+        if (names != NULL)
+            snprintf(label, sizeof label, "%s (%s)", option, names[n]);
+        else
+            snprintf(label, sizeof label, "%s (value %d)", option, n + 1);
+        if (cli_parse_double(label, item, min, max, &out[n]) != 0) {
+            rc = -1;
+            break;
+        }
+        ++n;
+        if (comma == NULL)
+            break;
+        item = comma + 1;
+    }
+    free(buf);
+    if (rc == 0)
+        *count = n;
+    return rc;
+}
+
+int cli_parse_size(const char *option, const char *text, size_t *width, size_t *height)
+{
+    const char *x = strchr(text, 'x');
+    char part[64], label[96];
+    long w, h;
+    size_t len;
+    if (x == NULL || x == text || x[1] == '\0' || (size_t)(x - text) >= sizeof part) {
+        cli_usage_error("%s: expected WIDTHxHEIGHT, e.g. 256x128, got '%s'", option, text);
+        return -1;
+    }
+    len = (size_t)(x - text);
+    memcpy(part, text, len);
+    part[len] = '\0';
+    snprintf(label, sizeof label, "%s (width)", option);
+    if (cli_parse_long(label, part, 1, (long)WT_MAX_SIDE, &w) != 0)
+        return -1;
+    snprintf(label, sizeof label, "%s (height)", option);
+    if (cli_parse_long(label, x + 1, 1, (long)WT_MAX_SIDE, &h) != 0)
+        return -1;
+    if ((size_t)w * (size_t)h > WT_MAX_PIXELS) {
+        cli_usage_error("%s: %s is %zu pixels; at most %zu (2^28) are supported", option, text,
+                        (size_t)w * (size_t)h, (size_t)WT_MAX_PIXELS);
+        return -1;
+    }
+    *width = (size_t)w;
+    *height = (size_t)h;
+    return 0;
+}

@@ -1,5 +1,5 @@
-/* Deterministic synthetic images: a seeded generator for the benchmark plane
- * and the demo's default scene. */
+/* Deterministic synthetic images: a seeded generator for the benchmark plane,
+ * the demo's default scene and the warp benchmark's checkerboard. */
 #include "cli.h"
 
 #include <math.h>
@@ -80,6 +80,31 @@ void cli_demo_scene(float *rgb, size_t width, size_t height)
             p[0] = clamp01(r);
             p[1] = clamp01(g);
             p[2] = clamp01(b);
+        }
+    }
+}
+
+/* Each square's colour is drawn once, in row-major order of the squares; light
+ * squares take it in [0.55, 0.95), dark ones in [0.05, 0.45). */
+void cli_checker_texture(float *rgb, size_t side, size_t cells, uint64_t seed)
+{
+    cli_rng rng;
+    size_t x, y, cx, cy, c;
+    float colour[3];
+    if (cells == 0)
+        cells = 1;
+    cli_rng_seed(&rng, seed);
+    for (cy = 0; cy < cells; ++cy) {
+        const size_t y0 = cy * side / cells, y1 = (cy + 1) * side / cells;
+        for (cx = 0; cx < cells; ++cx) {
+            const size_t x0 = cx * side / cells, x1 = (cx + 1) * side / cells;
+            const double base = ((cx + cy) & 1) ? 0.05 : 0.55;
+            for (c = 0; c < 3; ++c)
+                colour[c] = (float)(base + 0.4 * cli_rng_uniform(&rng));
+            for (y = y0; y < y1; ++y)
+                for (x = x0; x < x1; ++x)
+                    for (c = 0; c < 3; ++c)
+                        rgb[3 * (y * side + x) + c] = colour[c];
         }
     }
 }

@@ -28,6 +28,7 @@
 #include <string.h>
 
 #define MIN_DEPTH 2            /* refine at least this deep: vertices may miss a small footprint */
+#define SEED_GRID 9            /* seeds: preimages of a SEED_GRID^2 grid over h's support */
 #define MAX_VERTICES 60000     /* hard bound on the work per pixel */
 #define LEVEL_SPAN (WT_MAX_LEVELS + 24)
 #define WT_PI 3.14159265358979323846
@@ -48,6 +49,14 @@ typedef struct window {
 struct wt_filter_build {
     const wt_scene *sc;
     double x0, y0;
+    /* Seeds: wavelet coordinates of preimages of screen points where h > 0,
+     * each with the texture distance to its grid neighbours. A thin
+     * (anisotropic) footprint can slip between the probes of a coarse cell;
+     * a cell holding a seed is refined until its side is below the seed's
+     * spacing, so the footprint is resolved across its narrow direction. */
+    double seed_t[SEED_GRID * SEED_GRID][2];
+    double seed_res[SEED_GRID * SEED_GRID];
+    int nseeds;
     /* vertices and their hash (open addressing, stamped to avoid clearing) */
     vertex *verts;
     size_t nverts, cap_verts;
@@ -245,6 +254,53 @@ static wt_status new_vertex(wt_filter_build *b, int l, long ax, long ay, double 
     return add_vertex(b, l, ax, ay, f - a);
 }
 
+static void place_seeds(wt_filter_build *b)
+{
+    double r = b->sc->filter_half_side, pos[SEED_GRID][SEED_GRID][2];
+    int ok[SEED_GRID][SEED_GRID], i, k;
+    b->nseeds = 0;
+    for (k = 0; k < SEED_GRID; k++)
+        for (i = 0; i < SEED_GRID; i++) {
+            double dx = r * (2.0 * i / (SEED_GRID - 1) - 1.0);
+            double dy = r * (2.0 * k / (SEED_GRID - 1) - 1.0), u, v;
+            ok[k][i] = wt_prefilter_eval(&b->sc->filter, dx, dy) != 0.0 &&
+                       wt_map_inverse(&b->sc->map, b->x0 + dx, b->y0 + dy, &u, &v);
+            pos[k][i][0] = u - 0.5;
+            pos[k][i][1] = v - 0.5;
+        }
+    for (k = 0; k < SEED_GRID; k++)
+        for (i = 0; i < SEED_GRID; i++) {
+            double res = HUGE_VAL;
+            int n;
+            static const int nb[4][2] = { { 1, 0 }, { -1, 0 }, { 0, 1 }, { 0, -1 } };
+            if (!ok[k][i])
+                continue;
+            for (n = 0; n < 4; n++) {
+                int ii = i + nb[n][0], kk = k + nb[n][1];
+                if (ii < 0 || kk < 0 || ii >= SEED_GRID || kk >= SEED_GRID || !ok[kk][ii])
+                    continue;
+                res = fmin(res, fmax(fabs(pos[kk][ii][0] - pos[k][i][0]),
+                                     fabs(pos[kk][ii][1] - pos[k][i][1])));
+            }
+            b->seed_t[b->nseeds][0] = pos[k][i][0];
+            b->seed_t[b->nseeds][1] = pos[k][i][1];
+            b->seed_res[b->nseeds] = res;
+            b->nseeds++;
+        }
+}
+
+/* Does the cell [x0, x0 + side) x [y0, y0 + side) hold a seed finer than it? */
+static int cell_needs_seed_refinement(const wt_filter_build *b, double x0, double y0,
+                                      double side)
+{
+    int s;
+    for (s = 0; s < b->nseeds; s++)
+        if (side > b->seed_res[s] && b->seed_t[s][0] >= x0 && b->seed_t[s][0] < x0 + side &&
+            b->seed_t[s][1] >= y0 && b->seed_t[s][1] < y0 + side)
+            return 1;
+    return 0;
+}
+
 static wt_status refine(wt_filter_build *b, const wt_footprint *fp, const wt_warp_params *p,
                         double near_integral, int *depth_reached)
 {
@@ -267,6 +323,7 @@ static wt_status refine(wt_filter_build *b, const wt_footprint *fp, const wt_war
     ay1 = (long)ceil(t1y / sp);
     if (ax1 == ax0) ax1++;
     if (ay1 == ay0) ay1++;
+    place_seeds(b);
     /* the peak estimate starts from F at the preimage of the pixel centre */
     if (wt_map_inverse(&b->sc->map, b->x0, b->y0, &uc, &vc))
         (void)eval_f(b, uc - 0.5, vc - 0.5);
@@ -301,8 +358,9 @@ static wt_status refine(wt_filter_build *b, const wt_footprint *fp, const wt_war
                 av[k] = approx_at(b, tx, ty, l);
                 if (fabs(fv[k] - av[k]) > err) err = fabs(fv[k] - av[k]);
             }
-            must = depth < MIN_DEPTH && x0c < t1x && x0c + side > t0x && y0c < t1y &&
-                   y0c + side > t0y;
+            must = (depth < MIN_DEPTH && x0c < t1x && x0c + side > t0x && y0c < t1y &&
+                    y0c + side > t0y) ||
+                   cell_needs_seed_refinement(b, x0c, y0c, side);
             /* the cell's share of the error of the filter's integral */
             if (!(must || err * side * side > p->refine_tol * near_integral))
                 continue;

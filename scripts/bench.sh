@@ -3,7 +3,8 @@
 # PyWavelets' wavedec2(x, 'db3', mode='periodization').
 #
 # Usage: sh scripts/bench.sh build/wavetex       (make bench)
-# Environment: BENCH_SIZE (default 2048), BENCH_RUNS (default 7).
+# Environment: BENCH_SIZE (default 2048), BENCH_RUNS (default 7); BENCH_WARP=0
+# skips the resampling benchmark that follows (scripts/bench_warp.sh).
 #
 # wavetex: `wavetex bench dwt --size N --backend B --precision P`: one warm-up
 # run, then the median of BENCH_RUNS timed in-place transforms with the most
@@ -103,3 +104,9 @@ END {
         }
     }
 }' "$TMP/results"
+
+# ---- resampling cost against the footprint (scripts/bench_warp.sh)
+if [ "${BENCH_WARP:-1}" != 0 ]; then
+    echo
+    sh "$(dirname "$0")/bench_warp.sh" "$BIN"
+fi

@@ -328,6 +328,40 @@ START_TEST(clamp_and_border_are_refused)
 }
 END_TEST
 
+/* A thin footprint near the horizon (anisotropy ~50) used to slip between
+ * the probes of its coarse cells and come back empty; seeds from the
+ * preimages of h's support make the refinement find it. The 2 x 2 pixels
+ * here are those of a 64 x 64 view of a checkerboard plane at (57, 23). */
+START_TEST(thin_footprint_is_found)
+{
+    static float px[128 * 128];
+    static const double src[8] = { 0, 0, 128, 0, 128, 128, 0, 128 };
+    static const double dst[8] = { 24 - 57, 30 - 23, 40 - 57, 30 - 23, 64 - 57, 64 - 23,
+                                   0 - 57, 64 - 23 };
+    wt_texture *t;
+    wt_mapping m;
+    wt_prefilter f;
+    wt_warp_params p;
+    float a[4], b[4];
+    int x, y, i;
+    for (y = 0; y < 128; y++)
+        for (x = 0; x < 128; x++)
+            px[y * 128 + x] = (float)(((x / 8 + y / 8) % 2) * 0.8 + 0.1);
+    ck_assert_int_eq(wt_texture_create(NULL, px, 128, 128, 1, NULL, &t), WT_OK);
+    ck_assert_int_eq(wt_mapping_perspective(NULL, src, dst, &m), WT_OK);
+    wt_prefilter_defaults(&f, WT_FILTER_GAUSSIAN);
+    wt_warp_params_defaults(&p);
+    ck_assert_int_eq(wt_warp(NULL, t, &m, &f, 2, 2, &p, a, NULL), WT_OK);
+    p.method = WT_METHOD_DIRECT_D6;
+    ck_assert_int_eq(wt_warp(NULL, t, &m, &f, 2, 2, &p, b, NULL), WT_OK);
+    /* the footprint covers ~40 checker squares: both near the mean 0.5;
+     * the method's error here was 0.4 before the fix, ~1e-3 after */
+    for (i = 0; i < 4; i++)
+        ck_assert_msg(fabs(a[i] - b[i]) <= 1e-2, "pixel %d: %g vs %g", i, a[i], b[i]);
+    wt_texture_free(t);
+}
+END_TEST
+
 Suite *suite_wavelet(void)
 {
     Suite *s = suite_create("wavelet");
@@ -344,6 +378,7 @@ Suite *suite_wavelet(void)
     tcase_add_test(tc, callbacks_equal_the_homography);
     tcase_add_test(tc, mirror_texture_against_ground_truth);
     tcase_add_test(tc, clamp_and_border_are_refused);
+    tcase_add_test(tc, thin_footprint_is_found);
     suite_add_tcase(s, tc);
     return s;
 }

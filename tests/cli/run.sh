@@ -185,6 +185,60 @@ else:
 EOF
 }
 
+# pfm_info FILE: "WxHxC" of a PFM.
+pfm_info() {
+    "$PY" - "$WORK/$1" <<'EOF'
+import sys
+data = open(sys.argv[1], "rb").read(64).split()
+print("%sx%sx%d" % (data[1].decode(), data[2].decode(), {b"Pf": 1, b"PF": 3}[data[0]]))
+EOF
+}
+
+# pfm_const_dev FILE V1,V2,V3: largest |pixel - V| / |V| over the channels of a PFM.
+pfm_const_dev() {
+    "$PY" - "$WORK/$1" "$2" <<'EOF'
+import struct, sys
+data = open(sys.argv[1], "rb").read()
+want = [float(v) for v in sys.argv[2].split(",")]
+tokens, pos = [], 0
+while len(tokens) < 4:
+    while data[pos:pos + 1].isspace():
+        pos += 1
+    start = pos
+    while not data[pos:pos + 1].isspace():
+        pos += 1
+    tokens.append(data[start:pos])
+pos += 1
+ch = {b"Pf": 1, b"PF": 3}[tokens[0]]
+n = int(tokens[1]) * int(tokens[2]) * ch
+vals = struct.unpack(("<" if float(tokens[3]) < 0 else ">") + "%df" % n, data[pos:pos + 4 * n])
+print("%.9g" % max(abs(v - want[i % ch]) / abs(want[i % ch]) for i, v in enumerate(vals)))
+EOF
+}
+
+# pfm_pixel FILE X Y: the channels of pixel (X, Y) (row Y from the top), "%.6f" each.
+pfm_pixel() {
+    "$PY" - "$WORK/$1" "$2" "$3" <<'EOF'
+import struct, sys
+data = open(sys.argv[1], "rb").read()
+tokens, pos = [], 0
+while len(tokens) < 4:
+    while data[pos:pos + 1].isspace():
+        pos += 1
+    start = pos
+    while not data[pos:pos + 1].isspace():
+        pos += 1
+    tokens.append(data[start:pos])
+pos += 1
+ch = {b"Pf": 1, b"PF": 3}[tokens[0]]
+w, h = int(tokens[1]), int(tokens[2])
+x, y = int(sys.argv[2]), int(sys.argv[3])
+at = pos + 4 * ch * ((h - 1 - y) * w + x)  # PFM stores the bottom row first
+vals = struct.unpack(("<" if float(tokens[3]) < 0 else ">") + "%df" % ch, data[at:at + 4 * ch])
+print(",".join("%.6f" % v for v in vals))
+EOF
+}
+
 # lt A B: true when the number A < B.
 lt() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a + 0 < b + 0) }'; }
 
@@ -210,6 +264,21 @@ pfm("rgb.pfm", 40, 104, 3)
 pfm("nan.pfm", 12, 8, 3, (7, 5, 1, float("nan")))
 pfm("inf.pfm", 16, 16, 1, (0, 3, 0, -math.inf))
 pfm("odd.pfm", 33, 17, 1)
+def pfm_pixels(name, w, h, ch, px):
+    rows = [px[y * w * ch:(y + 1) * w * ch] for y in range(h)]
+    with open(os.path.join(d, name), "wb") as f:
+        f.write(b"%s\n%d %d\n-1.0\n" % (b"Pf" if ch == 1 else b"PF", w, h))
+        for row in reversed(rows):
+            f.write(struct.pack("<%df" % len(row), *row))
+# warp: a 32x32 RGB checkerboard of 4x4 squares, a constant, a 4x4 probe.
+checker = []
+for y in range(32):
+    for x in range(32):
+        light = ((x // 8) + (y // 8)) % 2 == 0
+        checker += [0.9, 0.8, 0.7] if light else [0.1, 0.2, 0.3]
+pfm_pixels("checker.pfm", 32, 32, 3, checker)
+pfm_pixels("const.pfm", 24, 16, 3, [0.25, 0.5, 0.75] * (24 * 16))
+pfm("tiny.pfm", 4, 4, 1)
 EOF
 }
 
@@ -232,7 +301,7 @@ for t in "help:--help" "help-short:-h" "version:--version"; do
     golden "$name" "$([ "$name" = help-short ] && echo help || echo "$name")"
     t_end
 done
-for cmd in info dwt compress bench demo; do
+for cmd in info dwt compress warp bench demo; do
     expect_ok "$cmd-help" "$BIN" "$cmd" --help
     golden "$cmd-help"
     t_end
@@ -242,6 +311,9 @@ for cmd in info dwt compress bench demo; do
 done
 expect_ok "bench-dwt-help" "$BIN" bench dwt --help
 golden "bench-dwt-help" "bench-help"
+t_end
+expect_ok "bench-warp-help" "$BIN" bench warp --help
+golden "bench-warp-help" "bench-help"
 t_end
 
 # ---------------------------------------------------------------- usage errors (exit 2)
@@ -391,6 +463,276 @@ t_end
 expect_ok compress-threshold-mirror "$BIN" compress image.png recon-m.png --threshold 0.01 --wrap mirror --levels 2
 grep -q '^levels: 2; wrap: mirror; period: 64x64$' "$RES/compress-threshold-mirror.out" || t_why "levels/wrap line wrong"
 [ -f "$WORK/recon-m.png" ] || t_why "OUT not written"
+t_end
+
+# ---------------------------------------------------------------- warp
+# Scenes: ID is the identity; HORIZON (a 32x32 texture onto a 16x16 output)
+# is a ground plane receding to a horizon at y = 4, the sky above it: texture
+# (0,0) -> (0,16), (32,0) -> (16,16), (32,24) -> (12,10), (0,24) -> (4,10),
+# i.e. H = [1/2 1/3 0; 0 1/6 16; 0 1/24 1] up to scale.
+ID=1,0,0,0,1,0,0,0,1
+HORIZON='0,0 0,16  32,0 16,16  32,24 12,10  0,24 4,10'
+expect_failure warp-no-mapping 2 image.png out.png "" "$BIN" warp image.png out.png
+expect_failure warp-both-mappings 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --perspective "$HORIZON"
+expect_failure warp-missing-out 2 image.png - "" "$BIN" warp image.png --homography $ID
+expect_failure warp-extra-argument 2 image.png out.png "" "$BIN" warp image.png out.png extra --homography $ID
+expect_failure warp-out-is-in 2 image.png - "" "$BIN" warp image.png ./image.png --homography $ID
+expect_failure warp-unknown-format 2 image.png out.xyz "" "$BIN" warp image.png out.xyz --homography $ID
+expect_failure warp-unknown-option 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --frobnicate
+expect_failure warp-homography-8-values 2 image.png out.png "" "$BIN" warp image.png out.png --homography 1,0,0,0,1,0,0,0
+expect_failure warp-homography-10-values 2 image.png out.png "" "$BIN" warp image.png out.png --homography 1,0,0,0,1,0,0,0,1,0
+expect_failure warp-homography-nan 2 image.png out.png "" "$BIN" warp image.png out.png --homography 1,0,0,0,nan,0,0,0,1
+expect_failure warp-homography-abc 2 image.png out.png "" "$BIN" warp image.png out.png --homography 1,0,0,0,1,0,0,0,abc
+expect_failure warp-homography-empty-value 2 image.png out.png "" "$BIN" warp image.png out.png --homography 1,0,0,,1,0,0,0,1
+expect_failure warp-homography-1e999 2 image.png out.png "" "$BIN" warp image.png out.png --homography 1e999,0,0,0,1,0,0,0,1
+# The library's message follows the status; only the CLI's part is fixed.
+expect_failure warp-homography-singular 2 image.png out.png \
+    "^wavetex: warp: --homography: invalid argument \(ERR_INVALID_ARGUMENT\)" \
+    "$BIN" warp image.png out.png --homography 1,2,3,2,4,6,0,0,1
+expect_failure warp-homography-zero 2 image.png out.png \
+    "^wavetex: warp: --homography: invalid argument \(ERR_INVALID_ARGUMENT\)" \
+    "$BIN" warp image.png out.png --homography 0,0,0,0,0,0,0,0,0
+expect_failure warp-perspective-3-pairs 2 image.png out.png "" "$BIN" warp image.png out.png --perspective '0,0 0,32  32,0 32,32  32,24 24,20'
+expect_failure warp-perspective-5-pairs 2 image.png out.png "" "$BIN" warp image.png out.png --perspective "$HORIZON  1,1 2,2"
+expect_failure warp-perspective-odd-points 2 image.png out.png "" "$BIN" warp image.png out.png --perspective "$HORIZON 1,1"
+expect_failure warp-perspective-bad-number 2 image.png out.png "" "$BIN" warp image.png out.png --perspective '0,0 0,32  32,0 32,32  32,24 24,20  0,24 8,x'
+expect_failure warp-perspective-three-numbers 2 image.png out.png "" "$BIN" warp image.png out.png --perspective '0,0 0,32  32,0,1 32,32  32,24 24,20  0,24 8,20'
+expect_failure warp-perspective-one-number 2 image.png out.png "" "$BIN" warp image.png out.png --perspective '0,0 0,32  32 32,32  32,24 24,20  0,24 8,20'
+expect_failure warp-perspective-inf 2 image.png out.png "" "$BIN" warp image.png out.png --perspective '0,0 0,32  32,0 32,32  32,24 24,20  0,24 inf,20'
+expect_failure warp-perspective-empty 2 image.png out.png "" "$BIN" warp image.png out.png --perspective ''
+expect_failure warp-perspective-collinear 2 image.png out.png \
+    "^wavetex: warp: --perspective: invalid argument \(ERR_INVALID_ARGUMENT\)" \
+    "$BIN" warp image.png out.png --perspective '0,0 0,0  1,1 1,1  2,2 2,2  3,3 3,3'
+expect_failure warp-size-zero 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --size 0x16
+expect_failure warp-size-zero-height 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --size 16x0
+expect_failure warp-size-abc 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --size abc
+expect_failure warp-size-no-height 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --size 16x
+expect_failure warp-size-negative 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --size -4x4
+expect_failure warp-size-side-too-large 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --size 2000000x1
+expect_failure warp-size-too-many-pixels 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --size 1000000x1000000
+expect_failure warp-unknown-filter 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --filter bicubic
+expect_failure warp-sigma-zero 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --sigma 0
+expect_failure warp-sigma-negative 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --sigma -0.5
+expect_failure warp-sigma-nan 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --sigma nan
+expect_failure warp-sigma-not-gaussian 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --filter box --sigma 0.5
+expect_failure warp-sigma-before-filter 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --sigma 0.5 --filter tent
+expect_failure warp-radius-zero 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --radius 0
+expect_failure warp-radius-abc 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --radius abc
+expect_failure warp-tol-zero 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --tol 0
+expect_failure warp-tol-one 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --tol 1
+expect_failure warp-tol-negative 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --tol -1e-3
+expect_failure warp-tol-abc 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --tol abc
+expect_failure warp-bad-method 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --method exact
+expect_failure warp-bad-compare 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --compare wavelet
+expect_failure warp-bad-wrap 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --wrap repeat
+expect_failure warp-keep-above-1 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --keep 1.5
+expect_failure warp-too-many-levels 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --levels 4
+expect_failure warp-horizon-periods-zero 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --horizon-periods 0
+expect_failure warp-background-count 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --background 0.1,0.2
+expect_failure warp-background-five 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --background 1,2,3,4,5
+expect_failure warp-background-abc 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --background 0.1,abc,0.3
+expect_failure warp-border-count 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --wrap border --border 1,1
+expect_failure warp-border-without-wrap 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --border 1
+if [ -f "$WORK/rgba.exr" ]; then
+    expect_failure warp-pfm-four-channels 2 rgba.exr out.pfm "" "$BIN" warp rgba.exr out.pfm --homography $ID
+else
+    skip warp-pfm-four-channels "no oiiotool to make a 4-channel image"
+fi
+expect_failure warp-missing-input 1 - out.png "" "$BIN" warp missing.png out.png --homography $ID
+expect_failure warp-nan-pixel 1 nan.pfm out.pfm "" "$BIN" warp nan.pfm out.pfm --homography $ID --method direct
+expect_failure warp-output-dir-missing 1 image.png no/such/dir/out.png "" \
+    "$BIN" warp image.png no/such/dir/out.png --homography $ID --method direct
+# A failure of the resampler itself: exit 1 with the library's message. The
+# direct method refuses a footprint of 10^11 texels (minify by 10^5, the
+# horizon rule pushed out of the way) rather than run for hours.
+expect_failure warp-library-refuses 1 checker.pfm out.pfm "^wavetex: warp: warping \(direct method\): [a-z]" \
+    "$BIN" warp checker.pfm out.pfm --homography 1e-5,0,0,0,1e-5,0,0,0,1 --size 1x1 \
+    --method direct --horizon-periods 1e12
+if [ -f "$WORK/five.exr" ]; then
+    expect_failure warp-five-channels 1 five.exr out.exr "" "$BIN" warp five.exr out.exr --homography $ID
+else
+    skip warp-five-channels "no oiiotool to make a 5-channel image"
+fi
+expect_failure bench-warp-bad-scene 2 - - "" "$BIN" bench warp --scene sky
+expect_failure bench-warp-bad-method 2 - - "" "$BIN" bench warp --method fast
+expect_failure bench-warp-scale-zero 2 - - "" "$BIN" bench warp --scale 0
+expect_failure bench-warp-size-zero 2 - - "" "$BIN" bench warp --size 0
+expect_failure bench-warp-texture-small 2 - - "" "$BIN" bench warp --texture 4
+expect_failure bench-warp-tol-zero 2 - - "" "$BIN" bench warp --tol 0
+expect_failure bench-warp-extra-argument 2 - - "" "$BIN" bench warp extra
+
+# warp_identity NAME IN TOL ARGS...: identity homography into id.pfm; max |IN - OUT| < TOL.
+warp_identity() {
+    _name=$1 _in=$2 _tol=$3
+    shift 3
+    _insum=$(sum_of "$_in")
+    rm -f "$WORK/id.pfm"
+    expect_ok "$_name" "$BIN" warp "$_in" id.pfm --homography $ID "$@"
+    if [ "$RC" = 0 ]; then
+        _d=$(pfm_max_diff "$_in" id.pfm)
+        if [ "$_d" = shape ] || ! lt "$_d" "$_tol"; then
+            t_why "identity warp differs from IN: max |diff| = $_d (tolerance $_tol)"
+        fi
+        grep -q '^wrote: id.pfm$' "$RES/$_name.out" || t_why "no 'wrote:' line"
+    fi
+    [ "$(sum_of "$_in")" = "$_insum" ] || t_why "IN was changed"
+    no_temp_files
+    t_end
+}
+# The box filter of radius 1/2 around a pixel centre holds exactly its own
+# texel centre (the neighbours sit at distance 1): the direct sum returns IN up
+# to float rounding. A gaussian of sigma 0.15 gives the neighbours a relative
+# weight exp(-1/(2 * 0.15^2)) = 2e-10.
+warp_identity warp-identity-box-direct gray.pfm 1e-6 --method direct --filter box
+warp_identity warp-identity-gaussian-direct rgb.pfm 1e-6 --method direct --sigma 0.15
+warp_identity warp-identity-mirror-direct rgb.pfm 1e-6 --method direct --filter box --wrap mirror
+warp_identity warp-identity-clamp-direct gray.pfm 1e-6 --method direct --filter box --wrap clamp
+
+expect_ok warp-size "$BIN" warp gray.pfm small.pfm --homography 0.5,0,0,0,0.5,0,0,0,1 --size 32x24 --method direct
+[ "$(pfm_info small.pfm)" = 32x24x1 ] || t_why "OUT is $(pfm_info small.pfm), expected 32x24x1"
+grep -q '^output: 32x24, method direct, ' "$RES/warp-size.out" || t_why "no output line"
+t_end
+
+# A constant texture with the same background, seen to the horizon: the
+# constant everywhere (the weights are normalised), relative 1e-6.
+for m in direct direct-d6; do
+    rm -f "$WORK/const-out.pfm"
+    expect_ok "warp-constant-horizon-$m" "$BIN" warp const.pfm const-out.pfm \
+        --perspective "$HORIZON" --size 16x16 --background 0.25,0.5,0.75 --method $m
+    if [ -f "$WORK/const-out.pfm" ]; then
+        d=$(pfm_const_dev const-out.pfm 0.25,0.5,0.75)
+        lt "$d" 1e-6 || t_why "relative deviation from the constant $d, expected < 1e-6"
+    else
+        t_why "OUT not written"
+    fi
+    t_end
+done
+
+# The same constant outside the texture (border colour, clamped edges) under a
+# minification that shows the texture 2.7 times over: the constant again.
+for t in "border:--wrap border --border 0.25,0.5,0.75" "clamp:--wrap clamp"; do
+    rm -f "$WORK/const-out.pfm"
+    # shellcheck disable=SC2086
+    expect_ok "warp-constant-${t%%:*}" "$BIN" warp const.pfm const-out.pfm \
+        --homography 0.375,0,0,0,0.375,0,0,0,1 --size 24x24 --method direct ${t#*:}
+    if [ -f "$WORK/const-out.pfm" ]; then
+        d=$(pfm_const_dev const-out.pfm 0.25,0.5,0.75)
+        lt "$d" 1e-6 || t_why "relative deviation from the constant $d, expected < 1e-6"
+    else
+        t_why "OUT not written"
+    fi
+    grep -q "^input: const.pfm, 24x16, 3 channels; levels 2, wrap ${t%%:*}" \
+        "$RES/warp-constant-${t%%:*}.out" || t_why "input line: $(head -n 1 "$RES/warp-constant-${t%%:*}.out")"
+    if [ "${t%%:*}" = border ]; then
+        grep -q ', wrap border, border 0.25,0.5,0.75$' "$RES/warp-constant-border.out" ||
+            t_why "no border colour on the input line"
+    fi
+    t_end
+done
+
+# Another border colour: it fills the output beyond the texture (which covers
+# [0, 9) x [0, 6) here), the texture keeps its value well inside.
+rm -f "$WORK/border-out.pfm"
+expect_ok warp-border-colour "$BIN" warp const.pfm border-out.pfm \
+    --homography 0.375,0,0,0,0.375,0,0,0,1 --size 24x24 --method direct --wrap border --border 1,0,0.5
+if [ -f "$WORK/border-out.pfm" ]; then
+    [ "$(pfm_pixel border-out.pfm 20 20)" = 1.000000,0.000000,0.500000 ] ||
+        t_why "pixel (20, 20) is $(pfm_pixel border-out.pfm 20 20), expected the border 1,0,0.5"
+    [ "$(pfm_pixel border-out.pfm 4 2)" = 0.250000,0.500000,0.750000 ] ||
+        t_why "pixel (4, 2) is $(pfm_pixel border-out.pfm 4 2), expected the texture 0.25,0.5,0.75"
+else
+    t_why "OUT not written"
+fi
+t_end
+
+# Ground truth against ground truth on a checkerboard plane to the horizon:
+# the lines exist (the values vary with the library).
+expect_ok warp-compare-stats-direct "$BIN" warp checker.pfm cmp.png --perspective "$HORIZON" \
+    --size 16x16 --method direct-d6 --compare direct --stats
+o=$RES/warp-compare-stats-direct.out
+grep -Eq '^time direct-d6: [0-9]+\.[0-9]+ ms$' "$o" || t_why "no 'time direct-d6:' line"
+grep -Eq '^time direct: [0-9]+\.[0-9]+ ms$' "$o" || t_why "no 'time direct:' line"
+grep -Eq '^PSNR: ([0-9]+\.[0-9]+|inf) dB \(direct-d6 against direct, peak 1\)$' "$o" || t_why "no PSNR line"
+grep -Eq '^max abs error: [0-9.e+-]+$' "$o" || t_why "no max abs error line"
+grep -Eq '^stats direct-d6: 256 pixels$' "$o" || t_why "no stats line for direct-d6"
+grep -Eq '^stats direct: 256 pixels$' "$o" || t_why "no stats line for direct"
+[ "$(grep -Ec '^  texels per pixel: mean [0-9.]+, max [0-9]+$' "$o")" = 2 ] || t_why "expected 2 texels lines"
+# The solved homography, up to scale.
+sed -n 's/^homography: //p' "$o" | awk -F, '{
+    split("0.5 0.333333333 0 0 0.166666667 16 0 0.0416666667 1", want, " ")
+    bad = (NF != 9 || $9 == 0)
+    for (i = 1; i <= 9 && !bad; i++) {
+        d = $i / $9 - want[i]
+        if (d < -1e-6 || d > 1e-6) bad = 1
+    }
+    seen = 1
+} END { exit bad || !seen }' || t_why "homography line: $(grep '^homography' "$o")"
+[ -f "$WORK/cmp.png" ] || t_why "OUT not written"
+t_end
+
+printf 'old\n' >"$WORK/replace.pfm"
+expect_ok warp-replaces-existing-out "$BIN" warp gray.pfm replace.pfm --homography $ID --method direct
+[ "$(head -c 2 "$WORK/replace.pfm")" = Pf ] || t_why "OUT was not replaced"
+t_end
+
+for scene in minify horizon; do
+    expect_ok "bench-warp-direct-$scene" "$BIN" bench warp --method direct --scene $scene --scale 3 --size 8 --texture 32
+    o=$RES/bench-warp-direct-$scene.out
+    tail -n 1 "$o" | grep -Eq '^us_per_pixel=[0-9]+(\.[0-9]+)?$' || t_why "last line is not us_per_pixel=<number>"
+    grep -q '^pixels: 64$' "$o" || t_why "no pixels line"
+    grep -Eq '^texels per pixel: mean [0-9.]+, max [0-9]+$' "$o" || t_why "no texels line"
+    t_end
+done
+
+# ---------------------------------------------------------------- warp, wavelet method
+expect_ok warp-wavelet-tiny "$BIN" warp tiny.pfm tiny-out.pfm --homography $ID --method wavelet
+[ "$(pfm_info tiny-out.pfm)" = 4x4x1 ] || t_why "OUT is $(pfm_info tiny-out.pfm), expected 4x4x1"
+t_end
+rm -f "$WORK/const-out.pfm"
+expect_ok warp-constant-horizon-wavelet "$BIN" warp const.pfm const-out.pfm \
+    --perspective "$HORIZON" --size 16x16 --background 0.25,0.5,0.75
+if [ -f "$WORK/const-out.pfm" ]; then
+    d=$(pfm_const_dev const-out.pfm 0.25,0.5,0.75)
+    lt "$d" 1e-6 || t_why "relative deviation from the constant $d, expected < 1e-6"
+else
+    t_why "OUT not written"
+fi
+t_end
+
+expect_ok warp-compare-stats-wavelet "$BIN" warp checker.pfm cmp.png --perspective "$HORIZON" \
+    --size 16x16 --compare direct --stats
+o=$RES/warp-compare-stats-wavelet.out
+grep -Eq '^time wavelet: [0-9]+\.[0-9]+ ms$' "$o" || t_why "no 'time wavelet:' line"
+grep -Eq '^time direct: [0-9]+\.[0-9]+ ms$' "$o" || t_why "no 'time direct:' line"
+grep -Eq '^PSNR: ([0-9]+\.[0-9]+|inf) dB \(wavelet against direct, peak 1\)$' "$o" || t_why "no PSNR line"
+grep -Eq '^max abs error: [0-9.e+-]+$' "$o" || t_why "no max abs error line"
+grep -Eq '^stats wavelet: 256 pixels$' "$o" || t_why "no stats line for wavelet"
+grep -Eq '^  patches per pixel: mean [0-9.]+, max [0-9]+$' "$o" || t_why "no patches line"
+grep -Eq '^  filter coefficients per pixel: mean [0-9.]+, max [0-9]+$' "$o" || t_why "no filter coefficients line"
+grep -Eq '^  merge pairs per pixel: mean [0-9.]+, max [0-9]+$' "$o" || t_why "no merge pairs line"
+grep -Eq '^  time: filter build [0-9.]+ ms, merge [0-9.]+ ms, total [0-9.]+ ms$' "$o" || t_why "no time split line"
+grep -Eq '^  texels per pixel: mean [0-9.]+, max [0-9]+$' "$o" || t_why "no texels line for direct"
+t_end
+
+# Against the D6 ground truth, which integrates the same texture model.
+expect_ok warp-wavelet-vs-d6 "$BIN" warp checker.pfm cmp.pfm --perspective "$HORIZON" \
+    --size 16x16 --compare direct-d6
+psnr=$(sed -n 's/^PSNR: \([^ ]*\) dB .*/\1/p' "$RES/warp-wavelet-vs-d6.out")
+case $psnr in
+inf) ;;
+'') t_why "no PSNR line" ;;
+*) lt 40 "$psnr" || t_why "PSNR $psnr dB against direct-d6, expected > 40" ;;
+esac
+t_end
+
+expect_ok warp-wavelet-keep "$BIN" warp image.png keep.png --homography 0.5,0,0,0,0.5,0,0,0,1 --size 16x16 --keep 0.1
+grep -Eq '; kept 102 of 1024 positions$' "$RES/warp-wavelet-keep.out" || t_why "no kept count on the input line"
+[ -f "$WORK/keep.png" ] || t_why "OUT not written"
+t_end
+
+expect_ok bench-warp-wavelet "$BIN" bench warp --scene horizon --size 16 --texture 64
+tail -n 1 "$RES/bench-warp-wavelet.out" | grep -Eq '^us_per_pixel=[0-9]+(\.[0-9]+)?$' || t_why "last line is not us_per_pixel=<number>"
+grep -Eq '^merge pairs per pixel: mean [0-9.]+, max [0-9]+$' "$RES/bench-warp-wavelet.out" || t_why "no merge pairs line"
 t_end
 
 # ---------------------------------------------------------------- bench, demo

@@ -1,0 +1,625 @@
+/* wavetex warp: resample a texture through a perspective mapping with a
+ * screen-space prefilter (the wavelet method or a direct ground truth),
+ * optionally against the ground truth, with per-pixel statistics. */
+#include "cli.h"
+
+#include <ctype.h>
+#include <float.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char *const cli_method_names[] = { "wavelet", "direct", "direct-d6", NULL };
+
+void cmd_warp_help(FILE *f)
+{
+    wt_warp_params d;
+    wt_prefilter g;
+    double radius[WT_FILTER_USER];
+    int k;
+    wt_warp_params_defaults(&d);
+    for (k = 0; k < WT_FILTER_USER; ++k) {
+        wt_prefilter_defaults(&g, (wt_filter_kind)k);
+        radius[k] = g.radius;
+    }
+    wt_prefilter_defaults(&g, WT_FILTER_GAUSSIAN);
+    fprintf(f,
+            "Usage: wavetex warp IN OUT (--homography H | --perspective POINTS)\n"
+            "                    [--size WxH] [--filter NAME] [--sigma S] [--radius R]\n"
+            "                    [--method wavelet|direct|direct-d6] [--tol T] [--keep F]\n"
+            "                    [--levels N] [--wrap periodic|mirror|clamp|border]\n"
+            "                    [--background C] [--border C] [--horizon-periods K]\n"
+            "                    [--compare direct|direct-d6] [--stats]\n"
+            "\n"
+            "Resamples the texture IN (1 to 4 channels) through a perspective mapping and\n"
+            "writes OUT with the same channels (any format: 8-bit formats such as PNG get\n"
+            "values clamped to [0, 1]). Each output pixel is the integral of the texture\n"
+            "against the screen-space prefilter warped into texture space, divided by\n"
+            "the integral of the prefilter; the part of the filter beyond the horizon\n"
+            "takes the background colour.\n"
+            "\n"
+            "Conventions:\n"
+            "  texel (i, j) covers [i, i+1) x [j, j+1) with its sample at the centre\n"
+            "  (i + 1/2, j + 1/2); output pixel (x, y) is evaluated at its centre\n"
+            "  (x + 1/2, y + 1/2); rows count from the top in IN and in OUT.\n"
+            "  The homography H maps texture (u, v, 1) to output (X, Y, W), the output\n"
+            "  point being (X/W, Y/W); the visible plane is where W > 0.\n"
+            "\n"
+            "Mapping (exactly one):\n"
+            "  --homography H      nine comma-separated numbers, row-major:\n"
+            "                      h00,h01,h02,h10,h11,h12,h20,h21,h22 (identity:\n"
+            "                      1,0,0,0,1,0,0,0,1; minify by 4: 0.25,0,0,0,0.25,0,0,0,1)\n"
+            "  --perspective P     four pairs 'u,v x,y', a texture point then the output\n"
+            "                      point it goes to, as ImageMagick's -distort\n"
+            "                      Perspective (source, then destination), e.g.\n"
+            "                      '0,0 16,8  64,0 48,8  64,64 64,64  0,64 0,64'\n"
+            "\n");
+    fprintf(f,
+            "Options:\n"
+            "  --size WxH          output size (default: the size of IN)\n"
+            "  --filter NAME       prefilter: gaussian (default), box, tent, raised-cosine,\n"
+            "                      mitchell, lanczos3, disc\n"
+            "  --sigma S           gaussian standard deviation, output pixels (default %g)\n"
+            "  --radius R          support radius in output pixels (defaults: gaussian %g,\n"
+            "                      box %g, tent %g, raised-cosine %g, mitchell %g,\n"
+            "                      lanczos3 %g, disc %g)\n",
+            g.sigma, radius[WT_FILTER_GAUSSIAN], radius[WT_FILTER_BOX], radius[WT_FILTER_TENT],
+            radius[WT_FILTER_RAISED_COSINE], radius[WT_FILTER_MITCHELL],
+            radius[WT_FILTER_LANCZOS3], radius[WT_FILTER_DISC]);
+    fprintf(f,
+            "  --method M          wavelet (default): the paper's method; direct: ground\n"
+            "                      truth, the sum over texel centres of the texel times\n"
+            "                      the warped filter; direct-d6: ground truth, the integral\n"
+            "                      of the warped filter against the D6 reconstruction\n"
+            "  --tol T             quality of the wavelet method, 0 < T < 1 (default %g)\n"
+            "  --keep F            first keep only round(F * positions) largest coefficient\n"
+            "                      positions of the texture, F in [0, 1] (default: all);\n"
+            "                      the wavelet method sees the result, the direct methods\n"
+            "                      read the texels and the uncompressed D6 model\n"
+            "  --levels N          decomposition levels (default: as many as the period\n"
+            "                      allows; a level is taken along an axis while its size\n"
+            "                      is even and >= 6)\n"
+            "  --wrap W            beyond the texture: periodic (default), mirror, clamp\n"
+            "                      (the edge texels repeat) or border (the --border colour)\n"
+            "  --background C      colour beyond the horizon (default 0)\n"
+            "  --border C          colour outside the texture for --wrap border (default 0)\n"
+            "  --horizon-periods K an output pixel that covers more than K texture periods\n"
+            "                      gets the texture's average there (K > 0, default %g)\n",
+            d.tol, d.horizon_periods);
+    fprintf(f,
+            "  --compare M         also run the ground truth M (direct or direct-d6) on the\n"
+            "                      same scene; print the PSNR of OUT against it (peak 1.0),\n"
+            "                      the largest absolute difference and both times\n"
+            "  --stats             per output pixel, mean and max: quadtree patches, filter\n"
+            "                      coefficients and merge pairs (wavelet), texels summed\n"
+            "                      (direct); the time in filter build and in merge\n"
+            "  -h, --help          show this help and exit\n"
+            "\n"
+            "A colour C is one number for all channels or one per channel, comma-separated.\n"
+            "Input pixels must be finite. A progress bar is drawn on stderr when stderr is\n"
+            "a terminal.\n"
+            "\n"
+            "Exit status: 0 ok; 1 I/O, bad image data or a failure of the resampler;\n"
+            "2 usage error (bad option or number, singular homography, degenerate\n"
+            "perspective points, colour count not matching the channels).\n");
+}
+
+enum {
+    OPT_HOMOGRAPHY = 256,
+    OPT_PERSPECTIVE,
+    OPT_SIZE,
+    OPT_FILTER,
+    OPT_SIGMA,
+    OPT_RADIUS,
+    OPT_METHOD,
+    OPT_TOL,
+    OPT_KEEP,
+    OPT_LEVELS,
+    OPT_WRAP,
+    OPT_BACKGROUND,
+    OPT_BORDER,
+    OPT_HORIZON,
+    OPT_COMPARE,
+    OPT_STATS
+};
+
+static const char *const wrap_names[] = { "periodic", "mirror", "clamp", "border", NULL };
+static const char *const compare_names[] = { "direct", "direct-d6", NULL };
+static const char *const hom_names[] = { "h00", "h01", "h02", "h10", "h11",
+                                         "h12", "h20", "h21", "h22" };
+
+/* Largest --sigma and --radius, in output pixels. */
+#define MAX_FILTER_SIZE 1024.0
+
+void cli_warp_bar_begin(cli_warp_bar *bar, const char *label, size_t rows)
+{
+    bar->rows = rows > (size_t)WT_MAX_SIDE ? (int)WT_MAX_SIDE : (int)rows;
+    bar->last = 0;
+    cli_progress_begin(label, bar->rows);
+}
+
+void cli_warp_progress(void *user, double fraction)
+{
+    cli_warp_bar *bar = user;
+    int step;
+    if (!(fraction >= 0.0))
+        fraction = 0.0;
+    if (fraction > 1.0)
+        fraction = 1.0;
+    step = (int)(fraction * bar->rows + 0.5);
+    if (step > bar->last) {
+        bar->last = step;
+        cli_progress_step(step);
+    }
+}
+
+void cli_print_warp_stats(const char *indent, wt_method method, const wt_warp_stats *s)
+{
+    if (method == WT_METHOD_WAVELET) {
+        printf("%spatches per pixel: mean %.2f, max %.0f\n", indent, s->patches_mean,
+               s->patches_max);
+        printf("%sfilter coefficients per pixel: mean %.2f, max %.0f\n", indent,
+               s->filter_coefs_mean, s->filter_coefs_max);
+        printf("%smerge pairs per pixel: mean %.2f, max %.0f\n", indent, s->merge_pairs_mean,
+               s->merge_pairs_max);
+        printf("%stime: filter build %.3f ms, merge %.3f ms, total %.3f ms\n", indent,
+               1e3 * s->build_seconds, 1e3 * s->merge_seconds, 1e3 * s->total_seconds);
+    } else {
+        printf("%stexels per pixel: mean %.2f, max %.0f\n", indent, s->texels_mean,
+               s->texels_max);
+        printf("%stime: total %.3f ms\n", indent, 1e3 * s->total_seconds);
+    }
+}
+
+/* The names of every built-in filter, for messages: "gaussian, box, ...". */
+static void filter_list(char *buf, size_t cap)
+{
+    size_t used = 0;
+    int k;
+    buf[0] = '\0';
+    for (k = WT_FILTER_GAUSSIAN; k < WT_FILTER_USER; ++k) {
+        const int n = snprintf(buf + used, cap - used, "%s%s", k ? ", " : "",
+                               wt_prefilter_name((wt_filter_kind)k));
+        if (n < 0 || (size_t)n >= cap - used)
+            break;
+        used += (size_t)n;
+    }
+}
+
+/* "u,v x,y  u,v x,y  u,v x,y  u,v x,y" -> src[8], dst[8]: 8 points, each two
+ * comma-separated numbers, separated by white space. */
+static int parse_perspective(const char *text, double src[8], double dst[8])
+{
+    static const char *const coords[2][2] = { { "u", "v" }, { "x", "y" } };
+    const char *p = text;
+    char token[128], label[96];
+    int points = 0, k;
+    while (*p != '\0') {
+        const char *start;
+        char *comma;
+        size_t len;
+        while (isspace((unsigned char)*p))
+            ++p;
+        if (*p == '\0')
+            break;
+        start = p;
+        while (*p != '\0' && !isspace((unsigned char)*p))
+            ++p;
+        len = (size_t)(p - start);
+        if (points >= 8) {
+            ++points;
+            continue; /* only counted, for the message */
+        }
+        if (len >= sizeof token) {
+            cli_usage_error("--perspective: pair %d, %s point is too long", points / 2 + 1,
+                            points % 2 ? "output" : "texture");
+            return -1;
+        }
+        memcpy(token, start, len);
+        token[len] = '\0';
+        comma = strchr(token, ',');
+        if (comma == NULL || strchr(comma + 1, ',') != NULL) {
+            cli_usage_error("--perspective: pair %d, %s point '%s': expected two numbers 'a,b'",
+                            points / 2 + 1, points % 2 ? "output" : "texture", token);
+            return -1;
+        }
+        *comma = '\0';
+        for (k = 0; k < 2; ++k) {
+            double *dest = points % 2 ? &dst[points - 1 + k] : &src[points + k];
+            snprintf(label, sizeof label, "--perspective (pair %d, %s)", points / 2 + 1,
+                     coords[points % 2][k]);
+            if (cli_parse_double(label, k ? comma + 1 : token, -HUGE_VAL, HUGE_VAL, dest) != 0)
+                return -1;
+        }
+        ++points;
+    }
+    if (points != 8) {
+        cli_usage_error("--perspective: expected 4 pairs 'u,v x,y' (a texture point, then the "
+                        "output point), 8 points in all; got %d",
+                        points);
+        return -1;
+    }
+    return 0;
+}
+
+/* A colour option: 1 value or one per channel. */
+typedef struct colour_opt {
+    int given, count;
+    double v[4];
+} colour_opt;
+
+static int check_colour(const char *option, const colour_opt *c, int channels, float out[4])
+{
+    int i;
+    for (i = 0; i < 4; ++i)
+        out[i] = 0.0f;
+    if (!c->given)
+        return CLI_EXIT_OK;
+    if (c->count != 1 && c->count != channels)
+        return cli_usage_error("%s: %d values for a %d-channel image (give 1 or %d)", option,
+                               c->count, channels, channels);
+    for (i = 0; i < channels; ++i)
+        out[i] = (float)c->v[c->count == 1 ? 0 : i];
+    return CLI_EXIT_OK;
+}
+
+/* Usage error for a mapping the library refused, with its detail. */
+static int mapping_error(const wt_context *ctx, wt_status st, const char *option)
+{
+    const char *detail = wt_context_errmsg(ctx);
+    return cli_usage_error("%s: %s (%s)%s%s", option, wt_status_string(st), wt_status_name(st),
+                           detail[0] ? ": " : "", detail);
+}
+
+/* One wt_warp call with the progress bar; *ms receives the wall time. */
+static wt_status run_warp(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
+                          const wt_prefilter *filter, size_t w, size_t h,
+                          wt_warp_params *params, const char *label, float *out,
+                          wt_warp_stats *stats, double *ms)
+{
+    cli_warp_bar bar;
+    double t0;
+    wt_status st;
+    params->progress = cli_warp_progress;
+    params->progress_user = &bar;
+    cli_warp_bar_begin(&bar, label, h);
+    t0 = cli_now_ms();
+    st = wt_warp(ctx, tex, map, filter, w, h, params, out, stats);
+    *ms = cli_now_ms() - t0;
+    cli_progress_end();
+    params->progress = NULL;
+    params->progress_user = NULL;
+    return st;
+}
+
+static void print_colour(const char *name, const float *c, int channels)
+{
+    int i;
+    printf("%s ", name);
+    for (i = 0; i < channels; ++i)
+        printf("%s%g", i ? "," : "", (double)c[i]);
+}
+
+int cmd_warp(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        { "homography", required_argument, NULL, OPT_HOMOGRAPHY },
+        { "perspective", required_argument, NULL, OPT_PERSPECTIVE },
+        { "size", required_argument, NULL, OPT_SIZE },
+        { "filter", required_argument, NULL, OPT_FILTER },
+        { "sigma", required_argument, NULL, OPT_SIGMA },
+        { "radius", required_argument, NULL, OPT_RADIUS },
+        { "method", required_argument, NULL, OPT_METHOD },
+        { "tol", required_argument, NULL, OPT_TOL },
+        { "keep", required_argument, NULL, OPT_KEEP },
+        { "levels", required_argument, NULL, OPT_LEVELS },
+        { "wrap", required_argument, NULL, OPT_WRAP },
+        { "background", required_argument, NULL, OPT_BACKGROUND },
+        { "border", required_argument, NULL, OPT_BORDER },
+        { "horizon-periods", required_argument, NULL, OPT_HORIZON },
+        { "compare", required_argument, NULL, OPT_COMPARE },
+        { "stats", no_argument, NULL, OPT_STATS },
+        { "help", no_argument, NULL, 'h' },
+        { NULL, 0, NULL, 0 },
+    };
+    double hom[9], src[8], dst[8];
+    int have_hom = 0, have_persp = 0, have_size = 0, have_sigma = 0, have_radius = 0;
+    int have_keep = 0, have_tol = 0, have_horizon = 0, stats_opt = 0;
+    int method = WT_METHOD_WAVELET, compare = -1, wrap = WT_WRAP_PERIODIC, n;
+    double sigma = 0.0, radius = 0.0, tol = 0.0, keep = 1.0, horizon = 0.0;
+    long levels_opt = -1;
+    size_t out_w = 0, out_h = 0, w, h, count, i;
+    const char *filter_name = "gaussian";
+    colour_opt background = { 0, 0, { 0, 0, 0, 0 } }, border = { 0, 0, { 0, 0, 0, 0 } };
+    const char *in, *out;
+    char names[160];
+    wtio_image img = { 0, 0, 0, NULL };
+    wt_context *ctx = NULL;
+    wt_texture *tex = NULL;
+    wt_texture_params tp;
+    wt_texture_info info;
+    wt_compress_params cp;
+    wt_compress_report report;
+    wt_mapping map;
+    wt_prefilter filter;
+    wt_warp_params params;
+    wt_warp_stats stats, ref_stats;
+    float *result = NULL, *reference = NULL;
+    double ms = 0.0, ref_ms = 0.0, psnr = 0.0, max_err = 0.0;
+    int c, rc, max_levels;
+    wt_status st;
+
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
+        switch (c) {
+        case OPT_HOMOGRAPHY:
+            if (cli_parse_double_list("--homography", optarg, -HUGE_VAL, HUGE_VAL, hom_names,
+                                      hom, 9, &n) != 0)
+                return CLI_EXIT_USAGE;
+            if (n != 9)
+                return cli_usage_error("--homography: expected 9 comma-separated numbers "
+                                       "(row-major h00,h01,h02,h10,h11,h12,h20,h21,h22), got %d",
+                                       n);
+            have_hom = 1;
+            break;
+        case OPT_PERSPECTIVE:
+            if (parse_perspective(optarg, src, dst) != 0)
+                return CLI_EXIT_USAGE;
+            have_persp = 1;
+            break;
+        case OPT_SIZE:
+            if (cli_parse_size("--size", optarg, &out_w, &out_h) != 0)
+                return CLI_EXIT_USAGE;
+            have_size = 1;
+            break;
+        case OPT_FILTER:
+            if (wt_prefilter_by_name(optarg, &filter) != WT_OK) {
+                filter_list(names, sizeof names);
+                return cli_usage_error("--filter: unknown filter '%s' (expected one of: %s)",
+                                       optarg, names);
+            }
+            filter_name = optarg;
+            break;
+        case OPT_SIGMA:
+            if (cli_parse_positive("--sigma", optarg, MAX_FILTER_SIZE, 1, &sigma) != 0)
+                return CLI_EXIT_USAGE;
+            have_sigma = 1;
+            break;
+        case OPT_RADIUS:
+            if (cli_parse_positive("--radius", optarg, MAX_FILTER_SIZE, 1, &radius) != 0)
+                return CLI_EXIT_USAGE;
+            have_radius = 1;
+            break;
+        case OPT_METHOD:
+            if (cli_parse_choice("--method", optarg, cli_method_names, &method) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_TOL:
+            if (cli_parse_positive("--tol", optarg, 1.0, 0, &tol) != 0)
+                return CLI_EXIT_USAGE;
+            have_tol = 1;
+            break;
+        case OPT_KEEP:
+            if (cli_parse_double("--keep", optarg, 0.0, 1.0, &keep) != 0)
+                return CLI_EXIT_USAGE;
+            have_keep = 1;
+            break;
+        case OPT_LEVELS:
+            if (cli_parse_long("--levels", optarg, 0, WT_MAX_LEVELS, &levels_opt) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_WRAP:
+            if (cli_parse_choice("--wrap", optarg, wrap_names, &wrap) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_BACKGROUND:
+            if (cli_parse_double_list("--background", optarg, -FLT_MAX, FLT_MAX, NULL,
+                                      background.v, 4, &background.count) != 0)
+                return CLI_EXIT_USAGE;
+            background.given = 1;
+            break;
+        case OPT_BORDER:
+            if (cli_parse_double_list("--border", optarg, -FLT_MAX, FLT_MAX, NULL, border.v, 4,
+                                      &border.count) != 0)
+                return CLI_EXIT_USAGE;
+            border.given = 1;
+            break;
+        case OPT_HORIZON:
+            if (cli_parse_positive("--horizon-periods", optarg, HUGE_VAL, 1, &horizon) != 0)
+                return CLI_EXIT_USAGE;
+            have_horizon = 1;
+            break;
+        case OPT_COMPARE:
+            if (cli_parse_choice("--compare", optarg, compare_names, &compare) != 0)
+                return CLI_EXIT_USAGE;
+            compare = compare == 0 ? WT_METHOD_DIRECT : WT_METHOD_DIRECT_D6;
+            break;
+        case OPT_STATS:
+            stats_opt = 1;
+            break;
+        case 'h':
+            cmd_warp_help(stdout);
+            return CLI_EXIT_OK;
+        default:
+            return cli_getopt_error(c, argv);
+        }
+    }
+    if (argc - optind < 2)
+        return cli_usage_error(argc - optind == 0 ? "missing IN and OUT" : "missing OUT");
+    if (argc - optind > 2)
+        return cli_usage_error("unexpected argument '%s'", argv[optind + 2]);
+    if (have_hom + have_persp != 1)
+        return cli_usage_error("give exactly one of --homography H and --perspective POINTS");
+    if (wt_prefilter_by_name(filter_name, &filter) != WT_OK)
+        return cli_usage_error("--filter: unknown filter '%s'", filter_name);
+    if (have_sigma && filter.kind != WT_FILTER_GAUSSIAN)
+        return cli_usage_error("--sigma applies only to --filter gaussian (the filter is %s)",
+                               filter_name);
+    if (have_sigma)
+        filter.sigma = sigma;
+    if (have_radius)
+        filter.radius = radius;
+    if (border.given && wrap != WT_WRAP_BORDER)
+        return cli_usage_error("--border applies only to --wrap border");
+    in = argv[optind];
+    out = argv[optind + 1];
+    if (wtio_output_kind(out) == WTIO_KIND_UNKNOWN) {
+        const char *ext = wtio_extension(out);
+        if (ext[0] == '\0')
+            return cli_usage_error("OUT '%s' has no extension to choose an image format", out);
+        return cli_usage_error("OUT '%s': no image format writes '%s' files", out, ext);
+    }
+    if ((rc = cli_check_distinct(in, out)) != CLI_EXIT_OK)
+        return rc;
+
+    if ((st = wt_context_create(&ctx)) != WT_OK)
+        return cli_status_error(NULL, st, "creating a context");
+    st = have_hom ? wt_mapping_homography(ctx, hom, &map)
+                  : wt_mapping_perspective(ctx, src, dst, &map);
+    if (st != WT_OK) {
+        rc = mapping_error(ctx, st, have_hom ? "--homography" : "--perspective");
+        wt_context_free(ctx);
+        return rc;
+    }
+
+    if ((rc = cli_read_image(in, &img)) != CLI_EXIT_OK)
+        goto done;
+    if ((rc = cli_check_channels(in, &img)) != CLI_EXIT_OK ||
+        (rc = cli_check_output_channels(out, img.channels)) != CLI_EXIT_OK)
+        goto done;
+    w = (size_t)img.width;
+    h = (size_t)img.height;
+    if (!have_size) {
+        out_w = w;
+        out_h = h;
+    }
+    max_levels = wrap == WT_WRAP_MIRROR ? wt_dwt_levels_2d(2 * w, 2 * h) : wt_dwt_levels_2d(w, h);
+    if (levels_opt > max_levels) {
+        rc = cli_usage_error("--levels %ld: a %zux%zu period allows at most %d level%s (" CLI_LEVEL_RULE ")",
+                             levels_opt, wrap == WT_WRAP_MIRROR ? 2 * w : w,
+                             wrap == WT_WRAP_MIRROR ? 2 * h : h, max_levels,
+                             max_levels == 1 ? "" : "s");
+        goto done;
+    }
+    wt_warp_params_defaults(&params);
+    if (have_tol)
+        wt_warp_params_set_tol(&params, tol);
+    if (have_horizon)
+        params.horizon_periods = horizon;
+    if ((rc = check_colour("--background", &background, img.channels, params.background)) !=
+            CLI_EXIT_OK ||
+        (rc = check_colour("--border", &border, img.channels, params.border)) != CLI_EXIT_OK)
+        goto done;
+    if ((rc = cli_check_finite(in, &img)) != CLI_EXIT_OK)
+        goto done;
+
+    wt_texture_params_defaults(&tp);
+    tp.wrap = (wt_wrap)wrap;
+    tp.project = 1;
+    tp.levels = levels_opt >= 0 ? (int)levels_opt : WT_LEVELS_MAX;
+    if ((st = wt_texture_create(ctx, img.pixels, w, h, img.channels, &tp, &tex)) != WT_OK) {
+        rc = cli_status_error(ctx, st, "decomposing '%s'", in);
+        goto done;
+    }
+    if (have_keep) {
+        wt_compress_params_defaults(&cp);
+        cp.mode = WT_KEEP_FRACTION;
+        cp.keep_fraction = keep;
+        if ((st = wt_texture_compress(ctx, tex, &cp, &report)) != WT_OK) {
+            rc = cli_status_error(ctx, st, "compressing");
+            goto done;
+        }
+    }
+    if ((st = wt_texture_get_info(tex, &info)) != WT_OK) {
+        rc = cli_status_error(ctx, st, "texture info");
+        goto done;
+    }
+    count = out_w * out_h * (size_t)img.channels;
+    result = malloc(count * sizeof *result);
+    if (compare >= 0)
+        reference = malloc(count * sizeof *reference);
+    if (result == NULL || (compare >= 0 && reference == NULL)) {
+        cli_error("out of memory for a %zux%zu output", out_w, out_h);
+        rc = CLI_EXIT_FAILURE;
+        goto done;
+    }
+    params.method = (wt_method)method;
+    st = run_warp(ctx, tex, &map, &filter, out_w, out_h, &params, "warp", result, &stats, &ms);
+    if (st != WT_OK) {
+        rc = cli_status_error(ctx, st, "warping (%s method)", cli_method_names[method]);
+        goto done;
+    }
+    if (compare >= 0) {
+        params.method = (wt_method)compare;
+        st = run_warp(ctx, tex, &map, &filter, out_w, out_h, &params, cli_method_names[compare],
+                      reference, &ref_stats, &ref_ms);
+        if (st != WT_OK) {
+            rc = cli_status_error(ctx, st, "warping (%s method, for --compare)",
+                                  cli_method_names[compare]);
+            goto done;
+        }
+        if ((st = wt_psnr(reference, result, count, 1.0, &psnr)) != WT_OK) {
+            rc = cli_status_error(ctx, st, "computing the PSNR");
+            goto done;
+        }
+        for (i = 0; i < count; ++i) {
+            const double d = fabs((double)result[i] - (double)reference[i]);
+            if (d > max_err)
+                max_err = d;
+        }
+    }
+    if ((rc = cli_write_image(out, result, (int)out_w, (int)out_h, img.channels)) !=
+        CLI_EXIT_OK)
+        goto done;
+
+    printf("input: %s, %zux%zu, %d channel%s; levels %d, wrap %s", in, w, h, img.channels,
+           img.channels == 1 ? "" : "s", info.levels, wrap_names[wrap]);
+    if (wrap == WT_WRAP_BORDER) {
+        printf(", ");
+        print_colour("border", params.border, img.channels);
+    }
+    if (have_keep)
+        printf("; kept %zu of %zu positions", report.kept, report.coefficients);
+    printf("\n");
+    printf("homography: %.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", map.h[0], map.h[1],
+           map.h[2], map.h[3], map.h[4], map.h[5], map.h[6], map.h[7], map.h[8]);
+    printf("filter: %s", wt_prefilter_name(filter.kind));
+    if (filter.kind == WT_FILTER_GAUSSIAN)
+        printf(", sigma %g", filter.sigma);
+    printf(", radius %g\n", filter.radius);
+    printf("output: %zux%zu, method %s", out_w, out_h, cli_method_names[method]);
+    if (method == WT_METHOD_WAVELET)
+        printf(", tol %g", params.tol);
+    printf(", ");
+    print_colour("background", params.background, img.channels);
+    printf(", horizon periods %g\n", params.horizon_periods);
+    printf("time %s: %.3f ms\n", cli_method_names[method], ms);
+    if (compare >= 0) {
+        printf("time %s: %.3f ms\n", cli_method_names[compare], ref_ms);
+        if (isinf(psnr))
+            printf("PSNR: inf dB (%s against %s, peak 1)\n", cli_method_names[method],
+                   cli_method_names[compare]);
+        else
+            printf("PSNR: %.2f dB (%s against %s, peak 1)\n", psnr, cli_method_names[method],
+                   cli_method_names[compare]);
+        printf("max abs error: %.6g\n", max_err);
+    }
+    if (stats_opt) {
+        printf("stats %s: %zu pixels\n", cli_method_names[method], stats.pixels);
+        cli_print_warp_stats("  ", (wt_method)method, &stats);
+        if (compare >= 0) {
+            printf("stats %s: %zu pixels\n", cli_method_names[compare], ref_stats.pixels);
+            cli_print_warp_stats("  ", (wt_method)compare, &ref_stats);
+        }
+    }
+    printf("wrote: %s\n", out);
+    rc = CLI_EXIT_OK;
+done:
+    free(result);
+    free(reference);
+    wt_texture_free(tex);
+    wt_context_free(ctx);
+    wtio_image_free(&img);
+    return rc;
+}
