@@ -31,6 +31,8 @@ void cmd_warp_help(FILE *f)
             "                    [--levels N] [--wrap periodic|mirror|clamp|border]\n"
             "                    [--background C] [--border C] [--horizon-periods K]\n"
             "                    [--compare direct|direct-d6] [--stats]\n"
+            "                    [--refine-tol T] [--patch-levels N]\n"
+            "                    [--filter-threshold T] [--max-depth N]\n"
             "\n"
             "Resamples the texture IN (1 to 4 channels) through a perspective mapping and\n"
             "writes OUT with the same channels (any format: 8-bit formats such as PNG get\n"
@@ -72,7 +74,16 @@ void cmd_warp_help(FILE *f)
             "                      truth, the sum over texel centres of the texel times\n"
             "                      the warped filter; direct-d6: ground truth, the integral\n"
             "                      of the warped filter against the D6 reconstruction\n"
-            "  --tol T             quality of the wavelet method, 0 < T < 1 (default %g)\n"
+            "  --tol T             quality of the wavelet method, 0 < T < 1 (default %g);\n"
+            "                      sets the next three, each of which overrides it:\n"
+            "  --refine-tol T      refine a quadtree cell while its largest error times\n"
+            "                      its area exceeds T times the filter's integral\n"
+            "                      (default: tol)\n"
+            "  --patch-levels N    truncation of the interpolant's representation,\n"
+            "                      1..6 (default: 2 above tol 3e-3, 3 down to 3e-4, else 4)\n"
+            "  --filter-threshold T  drop filter coefficients below T times the largest\n"
+            "                      (default: tol / 10)\n"
+            "  --max-depth N       bound on the quadtree depth, 1..16 (default 8)\n"
             "  --keep F            first keep only round(F * positions) largest coefficient\n"
             "                      positions of the texture, F in [0, 1] (default: all);\n"
             "                      the wavelet method sees the result, the direct methods\n"
@@ -121,7 +132,11 @@ enum {
     OPT_BORDER,
     OPT_HORIZON,
     OPT_COMPARE,
-    OPT_STATS
+    OPT_STATS,
+    OPT_REFINE_TOL,
+    OPT_PATCH_LEVELS,
+    OPT_FILTER_THRESHOLD,
+    OPT_MAX_DEPTH
 };
 
 static const char *const wrap_names[] = { "periodic", "mirror", "clamp", "border", NULL };
@@ -320,6 +335,10 @@ int cmd_warp(int argc, char **argv)
         { "horizon-periods", required_argument, NULL, OPT_HORIZON },
         { "compare", required_argument, NULL, OPT_COMPARE },
         { "stats", no_argument, NULL, OPT_STATS },
+        { "refine-tol", required_argument, NULL, OPT_REFINE_TOL },
+        { "patch-levels", required_argument, NULL, OPT_PATCH_LEVELS },
+        { "filter-threshold", required_argument, NULL, OPT_FILTER_THRESHOLD },
+        { "max-depth", required_argument, NULL, OPT_MAX_DEPTH },
         { "help", no_argument, NULL, 'h' },
         { NULL, 0, NULL, 0 },
     };
@@ -328,6 +347,9 @@ int cmd_warp(int argc, char **argv)
     int have_keep = 0, have_tol = 0, have_horizon = 0, stats_opt = 0;
     int method = WT_METHOD_WAVELET, compare = -1, wrap = WT_WRAP_PERIODIC, n;
     double sigma = 0.0, radius = 0.0, tol = 0.0, keep = 1.0, horizon = 0.0;
+    /* detailed settings; negative = not given, taken from --tol */
+    double refine_tol = -1.0, filter_threshold = -1.0;
+    long patch_levels = -1, max_depth = -1;
     long levels_opt = -1;
     size_t out_w = 0, out_h = 0, w, h, count, i;
     const char *filter_name = "gaussian";
@@ -438,6 +460,22 @@ int cmd_warp(int argc, char **argv)
         case OPT_STATS:
             stats_opt = 1;
             break;
+        case OPT_REFINE_TOL:
+            if (cli_parse_positive("--refine-tol", optarg, 1.0, 0, &refine_tol) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_FILTER_THRESHOLD:
+            if (cli_parse_double("--filter-threshold", optarg, 0.0, 1.0, &filter_threshold) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_PATCH_LEVELS:
+            if (cli_parse_long("--patch-levels", optarg, 1, 6, &patch_levels) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_MAX_DEPTH:
+            if (cli_parse_long("--max-depth", optarg, 1, 16, &max_depth) != 0)
+                return CLI_EXIT_USAGE;
+            break;
         case 'h':
             cmd_warp_help(stdout);
             return CLI_EXIT_OK;
@@ -505,6 +543,14 @@ int cmd_warp(int argc, char **argv)
     wt_warp_params_defaults(&params);
     if (have_tol)
         wt_warp_params_set_tol(&params, tol);
+    if (refine_tol >= 0)
+        params.refine_tol = refine_tol;
+    if (filter_threshold >= 0)
+        params.filter_threshold = filter_threshold;
+    if (patch_levels >= 0)
+        params.patch_levels = (int)patch_levels;
+    if (max_depth >= 0)
+        params.max_depth = (int)max_depth;
     if (have_horizon)
         params.horizon_periods = horizon;
     if ((rc = check_colour("--background", &background, img.channels, params.background)) !=

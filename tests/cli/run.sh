@@ -525,6 +525,10 @@ expect_failure warp-tol-abc 2 image.png out.png "" "$BIN" warp image.png out.png
 expect_failure warp-bad-method 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --method exact
 expect_failure warp-bad-compare 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --compare wavelet
 expect_failure warp-bad-wrap 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --wrap repeat
+expect_failure warp-max-depth-17 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --max-depth 17
+expect_failure warp-patch-levels-0 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --patch-levels 0
+expect_failure warp-refine-tol-zero 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --refine-tol 0
+expect_failure warp-filter-threshold-2 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --filter-threshold 2
 expect_failure warp-keep-above-1 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --keep 1.5
 expect_failure warp-too-many-levels 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --levels 4
 expect_failure warp-horizon-periods-zero 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --horizon-periods 0
@@ -591,6 +595,16 @@ warp_identity warp-identity-clamp-direct gray.pfm 1e-6 --method direct --filter 
 expect_ok warp-size "$BIN" warp gray.pfm small.pfm --homography 0.5,0,0,0,0.5,0,0,0,1 --size 32x24 --method direct
 [ "$(pfm_info small.pfm)" = 32x24x1 ] || t_why "OUT is $(pfm_info small.pfm), expected 32x24x1"
 grep -q '^output: 32x24, method direct, ' "$RES/warp-size.out" || t_why "no output line"
+t_end
+
+# The detailed settings override --tol: a shallower quadtree changes the
+# wavelet result (a coarser approximation of the warped filter).
+expect_ok warp-depth-default "$BIN" warp gray.pfm depth8.pfm --homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8
+t_end
+expect_ok warp-depth-override "$BIN" warp gray.pfm depth2.pfm --homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8 \
+    --tol 1e-3 --max-depth 2 --patch-levels 2 --refine-tol 1e-3 --filter-threshold 0
+d=$(pfm_max_diff depth8.pfm depth2.pfm)
+lt 1e-6 "$d" || t_why "--max-depth 2 gave the same image as the default (max diff $d)"
 t_end
 
 # A constant texture with the same background, seen to the horizon: the
