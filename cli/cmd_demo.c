@@ -1,5 +1,7 @@
 /* wavetex demo: the main job on a built-in scene: decompose a texture once,
- * compress it at several budgets, report size and PSNR, write the images. */
+ * compress it at several budgets, report size and PSNR, write the images;
+ * then warp a checkerboard plane towards the horizon with the wavelet method
+ * and the direct ground truth, and report their agreement and cost. */
 #include "cli.h"
 
 #include <getopt.h>
@@ -23,15 +25,23 @@ void cmd_demo_help(FILE *f)
             "1.0), and writes DIR/original.png and DIR/keep-F.png per budget (F the kept\n"
             "fraction, e.g. keep-0.010.png). DIR is created when missing.\n"
             "\n"
+            "Then warps a 128 x 128 checkerboard (16 x 16 squares, seeded colours) on a\n"
+            "perspective plane towards the horizon onto an M x M image, gaussian\n"
+            "prefilter (sigma 0.5, radius 2), with the wavelet method at the default tol\n"
+            "and with the direct ground truth (texel-centre sum); prints the PSNR between\n"
+            "them, both times and the per-pixel counts, and writes DIR/plane-wavelet.png\n"
+            "and DIR/plane-direct.png.\n"
+            "\n"
             "Options:\n"
-            "  --out DIR   output directory (default: demo-out)\n"
-            "  --size N    scene side, 8 to 8192 (default 512)\n"
+            "  --out DIR        output directory (default: demo-out)\n"
+            "  --size N         scene side, 8 to 8192 (default 512)\n"
+            "  --warp-size M    side of the warped image, 0 (no warp) to 1024 (default 64)\n"
             "  -h, --help  show this help and exit\n"
             "\n"
             "Exit status: 0 ok; 1 I/O failure; 2 usage error.\n");
 }
 
-enum { OPT_OUT = 256, OPT_SIZE };
+enum { OPT_OUT = 256, OPT_SIZE, OPT_WARP_SIZE };
 
 static int join_path(char *buf, size_t cap, const char *dir, const char *name)
 {
@@ -45,16 +55,97 @@ static int join_path(char *buf, size_t cap, const char *dir, const char *name)
     return 0;
 }
 
+
+/* The resampler part of the demo: the same plane, wavelet and direct. */
+static int demo_warp(const char *dir, size_t side)
+{
+    enum { TEX = 128 };
+    /* texture corners to output points, in units of the output side */
+    static const double dst_unit[8] = { 0.375, 0.47, 0.625, 0.47, 1.0, 1.0, 0.0, 1.0 };
+    static const double src[8] = { 0, 0, TEX, 0, TEX, TEX, 0, TEX };
+    static const wt_method methods[2] = { WT_METHOD_WAVELET, WT_METHOD_DIRECT };
+    static const char *const files[2] = { "plane-wavelet.png", "plane-direct.png" };
+    double dst[8], psnr;
+    float *texels = malloc((size_t)TEX * TEX * 3 * sizeof *texels);
+    float *out[2] = { NULL, NULL };
+    wt_context *ctx = NULL;
+    wt_texture *tex = NULL;
+    wt_mapping map;
+    wt_prefilter filter;
+    wt_warp_params params;
+    wt_warp_stats stats[2];
+    char path[4096];
+    int i, rc = CLI_EXIT_FAILURE;
+    wt_status st;
+
+    for (i = 0; i < 8; i++)
+        dst[i] = dst_unit[i] * (double)side;
+    out[0] = malloc(side * side * 3 * sizeof *out[0]);
+    out[1] = malloc(side * side * 3 * sizeof *out[1]);
+    if (!texels || !out[0] || !out[1]) {
+        cli_error("out of memory for the warp");
+        goto done;
+    }
+    cli_checker_texture(texels, TEX, 16, 7);
+    if ((st = wt_context_create(&ctx)) != WT_OK ||
+        (st = wt_texture_create(ctx, texels, TEX, TEX, 3, NULL, &tex)) != WT_OK ||
+        (st = wt_mapping_perspective(ctx, src, dst, &map)) != WT_OK) {
+        cli_status_error(ctx, st, "setting up the warp");
+        goto done;
+    }
+    wt_prefilter_defaults(&filter, WT_FILTER_GAUSSIAN);
+    cli_progress_begin("demo warp", 2);
+    for (i = 0; i < 2; i++) {
+        wt_warp_params_defaults(&params);
+        params.method = methods[i];
+        if ((st = wt_warp(ctx, tex, &map, &filter, side, side, &params, out[i], &stats[i])) !=
+            WT_OK) {
+            cli_progress_end();
+            cli_status_error(ctx, st, "warping");
+            goto done;
+        }
+        if (join_path(path, sizeof path, dir, files[i]) != 0 ||
+            cli_write_image(path, out[i], (int)side, (int)side, 3) != CLI_EXIT_OK) {
+            cli_progress_end();
+            goto done;
+        }
+        cli_progress_step(i + 1);
+    }
+    cli_progress_end();
+    wt_psnr(out[1], out[0], side * side * 3, 1.0, &psnr);
+    printf("\ndemo warp: %dx%d checkerboard on a plane towards the horizon, %zux%zu output, "
+           "gaussian sigma 0.5\n", TEX, TEX, side, side);
+    printf("  wavelet (tol %g): %9.1f ms, %.0f patches, %.0f filter coefficients, %.0f merge "
+           "pairs per pixel  %s\n", params.tol, 1e3 * stats[0].total_seconds,
+           stats[0].patches_mean, stats[0].filter_coefs_mean, stats[0].merge_pairs_mean,
+           files[0]);
+    printf("  direct:            %9.1f ms, %.0f texels per pixel  %s\n",
+           1e3 * stats[1].total_seconds, stats[1].texels_mean, files[1]);
+    if (isinf(psnr))
+        printf("  PSNR wavelet against direct: inf\n");
+    else
+        printf("  PSNR wavelet against direct: %.2f dB\n", psnr);
+    rc = CLI_EXIT_OK;
+done:
+    wt_texture_free(tex);
+    wt_context_free(ctx);
+    free(texels);
+    free(out[0]);
+    free(out[1]);
+    return rc;
+}
+
 int cmd_demo(int argc, char **argv)
 {
     static const struct option longopts[] = {
         { "out", required_argument, NULL, OPT_OUT },
         { "size", required_argument, NULL, OPT_SIZE },
+        { "warp-size", required_argument, NULL, OPT_WARP_SIZE },
         { "help", no_argument, NULL, 'h' },
         { NULL, 0, NULL, 0 },
     };
     const char *dir = "demo-out";
-    long size = 512;
+    long size = 512, warp_size = 64;
     float *scene = NULL, *recon = NULL;
     wt_context *ctx = NULL;
     wt_texture *tex = NULL;
@@ -78,6 +169,10 @@ int cmd_demo(int argc, char **argv)
             break;
         case OPT_SIZE:
             if (cli_parse_long("--size", optarg, 8, 8192, &size) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_WARP_SIZE:
+            if (cli_parse_long("--warp-size", optarg, 0, 1024, &warp_size) != 0)
                 return CLI_EXIT_USAGE;
             break;
         case 'h':
@@ -153,7 +248,7 @@ int cmd_demo(int argc, char **argv)
         printf("%7.1f%% %12zu %12zu %10s  %s\n", 100.0 * budgets[b], reports[b].kept,
                reports[b].bytes, psnr_text, name);
     }
-    rc = CLI_EXIT_OK;
+    rc = warp_size > 0 ? demo_warp(dir, (size_t)warp_size) : CLI_EXIT_OK;
     goto done;
 done_progress:
     cli_progress_end();

@@ -284,7 +284,7 @@ EOF
 
 make_inputs
 # A real PNG, written by the CLI itself, and a truncated copy of it.
-(cd "$WORK" && "$BIN" demo --size 32 --out png >/dev/null 2>&1)
+(cd "$WORK" && "$BIN" demo --size 32 --warp-size 0 --out png >/dev/null 2>&1)
 if [ -f "$WORK/png/original.png" ]; then
     cp "$WORK/png/original.png" "$WORK/image.png"
     head -c 600 "$WORK/image.png" >"$WORK/trunc.png"
@@ -756,12 +756,16 @@ tail -n 1 "$RES/bench-cpu.out" | grep -Eq '^median_ms=[0-9]+(\.[0-9]+)?$' || t_w
 grep -q '^backend: cpu$' "$RES/bench-cpu.out" || t_why "no backend line"
 t_end
 
-expect_ok demo-small "$BIN" demo --size 32 --out demo/nested
-for f in original keep-0.005 keep-0.010 keep-0.020 keep-0.050 keep-0.100 keep-0.250 keep-1.000; do
+expect_ok demo-small "$BIN" demo --size 32 --warp-size 8 --out demo/nested
+for f in original keep-0.005 keep-0.010 keep-0.020 keep-0.050 keep-0.100 keep-0.250 keep-1.000 \
+    plane-wavelet plane-direct; do
     [ -f "$WORK/demo/nested/$f.png" ] || t_why "missing $f.png"
 done
 [ "$(grep -c 'keep-[0-9.]*\.png$' "$RES/demo-small.out")" = 7 ] || t_why "expected 7 budget rows"
+grep -Eq '^  PSNR wavelet against direct: [0-9.]+ dB$' "$RES/demo-small.out" || t_why "no warp PSNR line"
+grep -q 'merge pairs per pixel' "$RES/demo-small.out" || t_why "no wavelet cost line"
 t_end
+expect_failure demo-warp-size-big 2 - - "" "$BIN" demo --warp-size 2000 --out demo-bad
 
 # ---------------------------------------------------------------- OpenCL present or not
 expect_ok info "$BIN" info
