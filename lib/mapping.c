@@ -250,40 +250,32 @@ wt_status wt_mapping_callbacks(wt_context *ctx,
     return WT_OK;
 }
 
-int wt_map_forward(const wt_mapping *m, double u, double v, double *x, double *y)
+/* (a, b) through the projective map g: 0 when the third component is not
+ * positive (behind the camera: for H^-1, beyond the horizon). */
+static int apply_projective(const double g[9], double a, double b, double *x, double *y)
 {
-    if (m->forward) {
-        if (!m->forward(m->user, u, v, x, y))
-            return 0;
-        return isfinite(*x) && isfinite(*y);
-    } else {
-        const double *h = m->h;
-        double w = h[6] * u + h[7] * v + h[8];
-        if (!(w > 0))
-            return 0;
-        *x = (h[0] * u + h[1] * v + h[2]) / w;
-        *y = (h[3] * u + h[4] * v + h[5]) / w;
-        return 1;
-    }
+    double w = g[6] * a + g[7] * b + g[8];
+    if (!(w > 0))
+        return 0;
+    *x = (g[0] * a + g[1] * b + g[2]) / w;
+    *y = (g[3] * a + g[4] * b + g[5]) / w;
+    return isfinite(*x) && isfinite(*y);
 }
 
+int wt_map_forward(const wt_mapping *m, double u, double v, double *x, double *y)
+{
+    if (m->forward)
+        return m->forward(m->user, u, v, x, y) && isfinite(*x) && isfinite(*y);
+    return apply_projective(m->h, u, v, x, y);
+}
+
+/* H^-1 (x, y, 1) = (u, v, 1) / W(u, v): the preimage is in front of the
+ * camera exactly when the third component is positive. */
 int wt_map_inverse(const wt_mapping *m, double x, double y, double *u, double *v)
 {
-    if (m->inverse) {
-        if (!m->inverse(m->user, x, y, u, v))
-            return 0;
-        return isfinite(*u) && isfinite(*v);
-    } else {
-        /* H^-1 (x, y, 1) = (u, v, 1) / W(u, v): the preimage is in front
-         * of the camera exactly when the third component is positive. */
-        const double *g = m->hinv;
-        double w = g[6] * x + g[7] * y + g[8];
-        if (!(w > 0))
-            return 0;
-        *u = (g[0] * x + g[1] * y + g[2]) / w;
-        *v = (g[3] * x + g[4] * y + g[5]) / w;
-        return isfinite(*u) && isfinite(*v);
-    }
+    if (m->inverse)
+        return m->inverse(m->user, x, y, u, v) && isfinite(*u) && isfinite(*v);
+    return apply_projective(m->hinv, x, y, u, v);
 }
 
 int wt_map_jacobian(const wt_mapping *m, double u, double v, double *det)
