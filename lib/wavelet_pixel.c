@@ -44,7 +44,7 @@ static double seconds_now(void)
 wt_status wt_wavelet_prepare(wt_scene *sc)
 {
     struct wt_wavelet_tables *t;
-    if (sc->tex.wrap != WT_WRAP_PERIODIC && sc->tex.wrap != WT_WRAP_MIRROR)
+    if (sc->tex.wrap == WT_WRAP_CLAMP)
         return WT_ERR_INVALID_ARGUMENT;
     t = calloc(1, sizeof *t);
     if (!t)
@@ -115,6 +115,20 @@ wt_status wt_pixel_wavelet(const wt_scene *sc, wt_wavelet_work *w, const wt_foot
                 pairs += wt_crs_merge(&w->rep.bands[j][b], tb, sum);
         }
     *weight = w->rep.integral;
+    if (sc->tex.wrap == WT_WRAP_BORDER && !(fp->u0 >= 0 && fp->v0 >= 0 &&
+                                            fp->u1 <= (double)sc->tex.width &&
+                                            fp->v1 <= (double)sc->tex.height)) {
+        /* The near weight outside the texture is the whole near weight
+         * (screen space) less the represented part inside: it takes the
+         * border colour, so a constant equal to it still comes back exact. */
+        double outside = (near > 0 ? near : 0.0) - w->rep.integral;
+        int c;
+        if (outside > 0) {
+            for (c = 0; c < sc->tex.channels; c++)
+                sum[c] += (double)sc->params.border[c] * outside;
+            *weight += outside;
+        }
+    }
     if (st) {
         st->patches = w->rep.patches;
         st->filter_coefs = w->rep.coefficients;

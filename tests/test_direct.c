@@ -162,12 +162,14 @@ START_TEST(constant_comes_back_under_every_scene)
 {
     static const wt_method methods[] = { WT_METHOD_DIRECT, WT_METHOD_DIRECT_D6, WT_METHOD_WAVELET };
     wt_method method = methods[_i];
-    /* the wavelet method supports the periodic wraps only (docs/resampling.md) */
-    int wraps = method == WT_METHOD_WAVELET ? 2 : 4;
+    /* the wavelet method has no clamp wrap yet (docs/resampling.md) */
+    int wraps = 4;
     wt_mapping m;
     double h[9];
     int wrap, k;
     for (wrap = 0; wrap < wraps; wrap++) {
+        if (method == WT_METHOD_WAVELET && wrap == WT_WRAP_CLAMP)
+            continue;
         scene_identity(h);
         homography(h, &m);
         check_constant(&m, 12, 12, method, (wt_wrap)wrap, WT_FILTER_GAUSSIAN, 4, "identity");
@@ -190,7 +192,9 @@ START_TEST(constant_comes_back_under_every_scene)
     scene_horizon(h, 1, 8, 3, 2);
     homography(h, &m);
     for (wrap = 0; wrap < wraps; wrap++)
-        if (method != WT_METHOD_DIRECT_D6 || wrap == WT_WRAP_PERIODIC || wrap == WT_WRAP_CLAMP)
+        if ((method == WT_METHOD_DIRECT) ||
+            (method == WT_METHOD_DIRECT_D6 && (wrap == WT_WRAP_PERIODIC || wrap == WT_WRAP_CLAMP)) ||
+            (method == WT_METHOD_WAVELET && wrap != WT_WRAP_CLAMP))
             check_constant(&m, 16, 12, method, (wt_wrap)wrap, WT_FILTER_GAUSSIAN, 4, "horizon");
     /* Every named filter (negative lobes included) on the hard scenes. */
     if (method == WT_METHOD_DIRECT)

@@ -8,6 +8,7 @@
 #include "wavelet.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -301,7 +302,7 @@ START_TEST(mirror_texture_against_ground_truth)
 }
 END_TEST
 
-START_TEST(clamp_and_border_are_refused)
+START_TEST(clamp_is_refused)
 {
     wt_texture *t;
     float px[64];
@@ -325,6 +326,34 @@ START_TEST(clamp_and_border_are_refused)
     ck_assert_ptr_nonnull(strstr(wt_context_errmsg(ctx), "clamp"));
     wt_texture_free(t);
     wt_context_free(ctx);
+}
+END_TEST
+
+/* Border wrap: inside the texture the texture's representation, outside the
+ * border colour; footprints here straddle the texture's edges. */
+START_TEST(border_texture_against_ground_truth)
+{
+    wt_texture *t = pattern_texture(WT_WRAP_BORDER);
+    /* the 32 x 32 texture shrunk to 12 x 12 in the middle of a 16 x 16 view */
+    double h[9] = { 0.375, 0, 2, 0, 0.375, 2, 0, 0, 1 };
+    wt_mapping m;
+    wt_prefilter f;
+    wt_warp_params p;
+    float truth[256], out[256];
+    int c;
+    ck_assert_int_eq(wt_mapping_homography(NULL, h, &m), WT_OK);
+    wt_prefilter_defaults(&f, WT_FILTER_GAUSSIAN);
+    wt_warp_params_defaults(&p);
+    for (c = 0; c < 4; c++) p.border[c] = 0.9f;
+    p.method = WT_METHOD_DIRECT_D6;
+    ck_assert_int_eq(wt_warp(NULL, t, &m, &f, 16, 16, &p, truth, NULL), WT_OK);
+    p.method = WT_METHOD_WAVELET;
+    ck_assert_int_eq(wt_warp(NULL, t, &m, &f, 16, 16, &p, out, NULL), WT_OK);
+    /* the corner pixels see only the border colour */
+    ck_assert_double_eq_tol(out[0], 0.9, 1e-6);
+    /* the hard edge of the texture costs refinement along it: 45 dB bound */
+    ck_assert_msg(psnr_of(out, truth, 256) >= 45.0, "%.2f dB", psnr_of(out, truth, 256));
+    wt_texture_free(t);
 }
 END_TEST
 
@@ -377,7 +406,8 @@ Suite *suite_wavelet(void)
     tcase_add_test(tc, error_falls_with_tol);
     tcase_add_test(tc, callbacks_equal_the_homography);
     tcase_add_test(tc, mirror_texture_against_ground_truth);
-    tcase_add_test(tc, clamp_and_border_are_refused);
+    tcase_add_test(tc, clamp_is_refused);
+    tcase_add_test(tc, border_texture_against_ground_truth);
     tcase_add_test(tc, thin_footprint_is_found);
     suite_add_tcase(s, tc);
     return s;
