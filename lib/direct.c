@@ -28,19 +28,6 @@ static void tight_box(const wt_footprint *fp, double *u0, double *v0, double *u1
     if (*v1 < *v0) *v0 = *v1 = 0.5 * (fp->v0 + fp->v1);
 }
 
-/* Integral of h over its support square, by the footprint's screen
- * quadrature (so that it matches sky_weight and far_weight). */
-static double screen_integral(const wt_scene *sc)
-{
-    const double s = sc->filter_half_side, cell = 2 * s / WT_FP_QUAD;
-    double sum = 0;
-    int i, j;
-    for (j = 0; j < WT_FP_QUAD; j++)
-        for (i = 0; i < WT_FP_QUAD; i++)
-            sum += wt_prefilter_eval(&sc->filter, -s + (i + 0.5) * cell, -s + (j + 0.5) * cell);
-    return sum * cell * cell;
-}
-
 /* Magnification fallback of the texel-centre sum: no texel centre falls
  * where F_near is non-zero, so the near part is represented by the texel
  * containing tau^-1(x0), carrying the whole near weight: 1 when h's support
@@ -57,7 +44,7 @@ static void nearest_texel(const wt_scene *sc, const wt_footprint *fp, double x0,
     if (fp->sky_weight == 0 && fp->far_weight == 0)
         wn = 1.0;
     else
-        wn = screen_integral(sc) - fp->sky_weight - fp->far_weight;
+        wn = sc->h_integral - fp->sky_weight - fp->far_weight;
     if (!(wn > 0))
         return;
     wt_texel_fetch(sc, wt_floor64(u), wt_floor64(v), t);

@@ -210,3 +210,16 @@ wt_status wt_footprint_of(const wt_scene *sc, double x0, double y0, wt_footprint
         far_quadrature(sc, x0, y0, fp);
     return WT_OK;
 }
+
+/* Integral of h over its support square, by the footprint's screen
+ * quadrature (so that it matches sky_weight and far_weight). */
+double wt_prefilter_screen_integral(const wt_scene *sc)
+{
+    const double s = sc->filter_half_side, cell = 2 * s / WT_FP_QUAD;
+    double sum = 0;
+    int i, j;
+    for (j = 0; j < WT_FP_QUAD; j++)
+        for (i = 0; i < WT_FP_QUAD; i++)
+            sum += wt_prefilter_eval(&sc->filter, -s + (i + 0.5) * cell, -s + (j + 0.5) * cell);
+    return sum * cell * cell;
+}

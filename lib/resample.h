@@ -14,6 +14,8 @@ typedef struct wt_scene {
     wt_mapping map;
     wt_prefilter filter;
     double filter_half_side;   /* h vanishes outside [-s, s]^2 around the pixel centre */
+    double h_integral;         /* integral of h over that square, by the footprint's
+                                  screen quadrature, so it matches sky/far weights */
     wt_warp_params params;
     size_t out_w, out_h;
     /* Horizon rule: texture points with |det D tau| below this are "far";
@@ -49,6 +51,10 @@ typedef struct wt_footprint {
 } wt_footprint;
 
 wt_status wt_footprint_of(const wt_scene *sc, double x0, double y0, wt_footprint *fp);
+
+/* The integral of h over its support square by the same screen quadrature
+ * as the sky and far weights (for wt_scene.h_integral). */
+double wt_prefilter_screen_integral(const wt_scene *sc);
 
 /* ---- Per-pixel methods: the near part only. Each returns, per channel, the
  * integral of F_near against its texture model in sum[], and the same

@@ -164,6 +164,7 @@ wt_status wt_warp(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
     wt_texture_get_view(tex, &sc.tex);
     sc.filter = *filter;
     sc.filter_half_side = wt_prefilter_half_side(filter);
+    sc.h_integral = wt_prefilter_screen_integral(&sc);
     sc.out_w = out_w;
     sc.out_h = out_h;
     /* Horizon rule: a point whose output pixel covers more than

@@ -13,21 +13,7 @@
 
 struct wt_wavelet_tables {
     wt_rho_tables *rho;
-    double h_integral;     /* integral of the prefilter over its support */
 };
-
-/* Midpoint rule on a 512 x 512 grid over the support square: the filters
- * are at worst discontinuous on a curve, so ~1e-5 relative. */
-static double prefilter_integral(const wt_prefilter *f)
-{
-    enum { N = 512 };
-    double s = wt_prefilter_half_side(f), step = 2 * s / N, sum = 0;
-    int i, k;
-    for (k = 0; k < N; k++)
-        for (i = 0; i < N; i++)
-            sum += wt_prefilter_eval(f, -s + (i + 0.5) * step, -s + (k + 0.5) * step);
-    return sum * step * step;
-}
 
 struct wt_wavelet_work {
     wt_filter_build *build;
@@ -54,7 +40,6 @@ wt_status wt_wavelet_prepare(wt_scene *sc)
         free(t);
         return WT_ERR_OUT_OF_MEMORY;
     }
-    t->h_integral = prefilter_integral(&sc->filter);
     sc->wavelet = t;
     return WT_OK;
 }
@@ -101,7 +86,7 @@ wt_status wt_pixel_wavelet(const wt_scene *sc, wt_wavelet_work *w, const wt_foot
     double t0 = seconds_now(), t1;
     int depth, j, b, L = sc->tex.levels;
     size_t pairs = 0;
-    double near = sc->wavelet->h_integral - fp->sky_weight - fp->far_weight;
+    double near = sc->h_integral - fp->sky_weight - fp->far_weight;
     wt_status s = wt_filter_build_run(w->build, sc, sc->wavelet->rho, fp, x0, y0,
                                       near > 0 ? near : 0.0, &w->rep, &depth);
     if (s != WT_OK)
