@@ -103,7 +103,7 @@ $(STLIB): $(LIB_OBJ)
 # The CLI links the shared library, so it can use only the public ABI.
 $(CLI): $(CLI_OBJ) $(SHLIB)
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CXX) -o $@ $(CLI_OBJ) -L$(BUILD) -lwavetex -Wl,-rpath,'$$ORIGIN' $(LDFLAGS_ALL) $(OIIO_LIBS) -lm
+	$(Q)$(CXX) -o $@ $(CLI_OBJ) -L$(BUILD) -lwavetex -Wl,-rpath,'$$ORIGIN:$$ORIGIN/../lib' $(LDFLAGS_ALL) $(OIIO_LIBS) -lm
 
 # Tests link the static library, so they may reach internal functions.
 $(TESTBIN): $(TEST_OBJ) $(STLIB)
