@@ -215,16 +215,29 @@ static double cos_pi_unit(double w)
  * the four vertices around the point can be non-zero. */
 static double approx_at(const wt_filter_build *b, double tx, double ty, int min_level)
 {
-    double sum = 0;
+    /* grid coordinates double from one level to the next (exact: powers of
+     * two), and so do the angles: cos(pi frac(2w)) = +-(2 cos^2(pi w) - 1),
+     * minus when w >= 1/2. The recurrence amplifies rounding by at most 4 a
+     * level, so the cosine is recomputed directly every 6 levels (error
+     * below 4^6 ulp = 1e-12). */
+    double sum = 0, gx = ldexp(tx, -b->root_level), gy = ldexp(ty, -b->root_level);
+    double cx = 0, cy = 0, wxp = 0, wyp = 0;
     int l;
-    for (l = b->root_level; l >= min_level; l--) {
-        double gx = ldexp(tx, -l), gy = ldexp(ty, -l);
-        double fx = floor(gx), fy = floor(gy);
+    for (l = b->root_level; l >= min_level; l--, gx *= 2.0, gy *= 2.0) {
+        double fx = floor(gx), fy = floor(gy), ux = gx - fx, uy = gy - fy;
         long ax = (long)fx, ay = (long)fy;
         double wx[2], wy[2];
         int i, k;
+        if ((b->root_level - l) % 6 == 0) {
+            cx = cos_pi_unit(ux);
+            cy = cos_pi_unit(uy);
+        } else {
+            cx = wxp < 0.5 ? 2 * cx * cx - 1 : 1 - 2 * cx * cx;
+            cy = wyp < 0.5 ? 2 * cy * cy - 1 : 1 - 2 * cy * cy;
+        }
+        wxp = ux;
+        wyp = uy;
         /* rho(w) = (1 + cos(pi w)) / 2 and rho(w - 1) = (1 - cos(pi w)) / 2 */
-        double cx = cos_pi_unit(gx - fx), cy = cos_pi_unit(gy - fy);
         wx[0] = 0.5 * (1.0 + cx);
         wx[1] = 0.5 * (1.0 - cx);
         wy[0] = 0.5 * (1.0 + cy);
