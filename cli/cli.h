@@ -62,6 +62,14 @@ int cli_check_channels(const char *path, const wtio_image *img);
 int cli_check_finite(const char *path, const wtio_image *img);
 /* Usage error when `out` names the same file as `in` (it would be replaced). */
 int cli_check_distinct(const char *in, const char *out);
+/* The two operands IN OUT left after option parsing (argv[optind..]);
+ * a usage error when there are fewer or more. */
+int cli_take_in_out(int argc, char **argv, const char **in, const char **out);
+/* A usage error unless some image format writes OUT's extension. */
+int cli_check_output_format(const char *out);
+/* A usage error when --levels exceeds what the decomposed period allows: the
+ * w x h image, or its 2w x 2h extension for the mirror wrap. */
+int cli_check_texture_levels(size_t w, size_t h, int wrap, long levels_opt);
 /* Usage error when OUT's format cannot hold `channels` (PFM: 1 or 3). */
 int cli_check_output_channels(const char *out, int channels);
 int cli_write_image(const char *path, const float *pixels, int width, int height,

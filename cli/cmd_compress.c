@@ -81,7 +81,7 @@ int cmd_compress(int argc, char **argv)
     wt_compress_report report;
     float *recon = NULL;
     size_t w, h, n;
-    int c, rc, max_levels;
+    int c, rc;
     wt_status st;
 
     opterr = 0;
@@ -112,20 +112,12 @@ int cmd_compress(int argc, char **argv)
             return cli_getopt_error(c, argv);
         }
     }
-    if (argc - optind < 2)
-        return cli_usage_error(argc - optind == 0 ? "missing IN and OUT" : "missing OUT");
-    if (argc - optind > 2)
-        return cli_usage_error("unexpected argument '%s'", argv[optind + 2]);
+    if ((rc = cli_take_in_out(argc, argv, &in, &out)) != CLI_EXIT_OK)
+        return rc;
     if (have_keep + have_threshold != 1)
         return cli_usage_error("give exactly one of --keep FRACTION and --threshold T");
-    in = argv[optind];
-    out = argv[optind + 1];
-    if (wtio_output_kind(out) == WTIO_KIND_UNKNOWN) {
-        const char *ext = wtio_extension(out);
-        if (ext[0] == '\0')
-            return cli_usage_error("OUT '%s' has no extension to choose an image format", out);
-        return cli_usage_error("OUT '%s': no image format writes '%s' files", out, ext);
-    }
+    if ((rc = cli_check_output_format(out)) != CLI_EXIT_OK)
+        return rc;
     if ((rc = cli_check_distinct(in, out)) != CLI_EXIT_OK)
         return rc;
 
@@ -137,14 +129,8 @@ int cmd_compress(int argc, char **argv)
     w = (size_t)img.width;
     h = (size_t)img.height;
     /* The decomposed period: the image, or its 2w x 2h mirror extension. */
-    max_levels = wrap == WT_WRAP_MIRROR ? wt_dwt_levels_2d(2 * w, 2 * h) : wt_dwt_levels_2d(w, h);
-    if (levels_opt > max_levels) {
-        rc = cli_usage_error("--levels %ld: a %zux%zu period allows at most %d level%s (" CLI_LEVEL_RULE ")",
-                             levels_opt, wrap == WT_WRAP_MIRROR ? 2 * w : w,
-                             wrap == WT_WRAP_MIRROR ? 2 * h : h, max_levels,
-                             max_levels == 1 ? "" : "s");
+    if ((rc = cli_check_texture_levels(w, h, wrap, levels_opt)) != CLI_EXIT_OK)
         goto done;
-    }
     if ((rc = cli_check_finite(in, &img)) != CLI_EXIT_OK)
         goto done;
 

@@ -131,12 +131,8 @@ int cmd_dwt(int argc, char **argv)
             return cli_getopt_error(c, argv);
         }
     }
-    if (argc - optind < 2)
-        return cli_usage_error(argc - optind == 0 ? "missing IN and OUT" : "missing OUT");
-    if (argc - optind > 2)
-        return cli_usage_error("unexpected argument '%s'", argv[optind + 2]);
-    in = argv[optind];
-    out = argv[optind + 1];
+    if ((rc = cli_take_in_out(argc, argv, &in, &out)) != CLI_EXIT_OK)
+        return rc;
     if (wtio_output_kind(out) != WTIO_KIND_FLOAT) {
         const char *ext = wtio_extension(out);
         if (ext[0] == '\0')

@@ -370,7 +370,7 @@ int cmd_warp(int argc, char **argv)
     wt_warp_stats stats, ref_stats;
     float *result = NULL, *reference = NULL;
     double ms = 0.0, ref_ms = 0.0, psnr = 0.0, max_err = 0.0;
-    int c, rc, max_levels;
+    int c, rc;
     wt_status st;
 
     opterr = 0;
@@ -484,10 +484,8 @@ int cmd_warp(int argc, char **argv)
             return cli_getopt_error(c, argv);
         }
     }
-    if (argc - optind < 2)
-        return cli_usage_error(argc - optind == 0 ? "missing IN and OUT" : "missing OUT");
-    if (argc - optind > 2)
-        return cli_usage_error("unexpected argument '%s'", argv[optind + 2]);
+    if ((rc = cli_take_in_out(argc, argv, &in, &out)) != CLI_EXIT_OK)
+        return rc;
     if (have_hom + have_persp != 1)
         return cli_usage_error("give exactly one of --homography H and --perspective POINTS");
     if (wt_prefilter_by_name(filter_name, &filter) != WT_OK)
@@ -501,14 +499,8 @@ int cmd_warp(int argc, char **argv)
         filter.radius = radius;
     if (border.given && wrap != WT_WRAP_BORDER)
         return cli_usage_error("--border applies only to --wrap border");
-    in = argv[optind];
-    out = argv[optind + 1];
-    if (wtio_output_kind(out) == WTIO_KIND_UNKNOWN) {
-        const char *ext = wtio_extension(out);
-        if (ext[0] == '\0')
-            return cli_usage_error("OUT '%s' has no extension to choose an image format", out);
-        return cli_usage_error("OUT '%s': no image format writes '%s' files", out, ext);
-    }
+    if ((rc = cli_check_output_format(out)) != CLI_EXIT_OK)
+        return rc;
     if ((rc = cli_check_distinct(in, out)) != CLI_EXIT_OK)
         return rc;
 
@@ -533,14 +525,8 @@ int cmd_warp(int argc, char **argv)
         out_w = w;
         out_h = h;
     }
-    max_levels = wrap == WT_WRAP_MIRROR ? wt_dwt_levels_2d(2 * w, 2 * h) : wt_dwt_levels_2d(w, h);
-    if (levels_opt > max_levels) {
-        rc = cli_usage_error("--levels %ld: a %zux%zu period allows at most %d level%s (" CLI_LEVEL_RULE ")",
-                             levels_opt, wrap == WT_WRAP_MIRROR ? 2 * w : w,
-                             wrap == WT_WRAP_MIRROR ? 2 * h : h, max_levels,
-                             max_levels == 1 ? "" : "s");
+    if ((rc = cli_check_texture_levels(w, h, wrap, levels_opt)) != CLI_EXIT_OK)
         goto done;
-    }
     wt_warp_params_defaults(&params);
     if (have_tol)
         wt_warp_params_set_tol(&params, tol);

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
+#include <unistd.h>
 
 int cli_read_image(const char *path, wtio_image *img)
 {
@@ -121,4 +122,36 @@ int cli_make_dirs(const char *path)
     }
     free(buf);
     return CLI_EXIT_OK;
+}
+
+int cli_take_in_out(int argc, char **argv, const char **in, const char **out)
+{
+    if (argc - optind < 2)
+        return cli_usage_error(argc - optind == 0 ? "missing IN and OUT" : "missing OUT");
+    if (argc - optind > 2)
+        return cli_usage_error("unexpected argument '%s'", argv[optind + 2]);
+    *in = argv[optind];
+    *out = argv[optind + 1];
+    return CLI_EXIT_OK;
+}
+
+int cli_check_output_format(const char *out)
+{
+    const char *ext;
+    if (wtio_output_kind(out) != WTIO_KIND_UNKNOWN)
+        return CLI_EXIT_OK;
+    ext = wtio_extension(out);
+    if (ext[0] == '\0')
+        return cli_usage_error("OUT '%s' has no extension to choose an image format", out);
+    return cli_usage_error("OUT '%s': no image format writes '%s' files", out, ext);
+}
+
+int cli_check_texture_levels(size_t w, size_t h, int wrap, long levels_opt)
+{
+    size_t pw = wrap == WT_WRAP_MIRROR ? 2 * w : w, ph = wrap == WT_WRAP_MIRROR ? 2 * h : h;
+    int max_levels = wt_dwt_levels_2d(pw, ph);
+    if (levels_opt <= max_levels)
+        return CLI_EXIT_OK;
+    return cli_usage_error("--levels %ld: a %zux%zu period allows at most %d level%s (" CLI_LEVEL_RULE ")",
+                           levels_opt, pw, ph, max_levels, max_levels == 1 ? "" : "s");
 }
