@@ -35,11 +35,6 @@ int wt_dwt_levels_2d(size_t width, size_t height)
     return lx < ly ? lx : ly;
 }
 
-size_t wt_dwt_block(size_t n, int level)
-{
-    return n >> level;
-}
-
 int wt_dwt_resolve_levels_2d(size_t w, size_t h, int levels)
 {
     int max = wt_dwt_levels_2d(w, h);

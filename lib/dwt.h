@@ -3,9 +3,6 @@
 #define WT_DWT_H
 #include "wavetex.h"
 
-/* Side of the level-`level` block: n halved `level` times. */
-size_t wt_dwt_block(size_t n, int level);
-
 /* Resolves WT_LEVELS_MAX and checks a level count against the rule;
  * returns -1 when `levels` is not allowed. */
 int wt_dwt_resolve_levels_2d(size_t w, size_t h, int levels);
