@@ -140,6 +140,25 @@ static int d6_coord(wt_wrap wrap, double u, double side, double *uc)
     return wrap != WT_WRAP_BORDER || (u >= 0 && u < side);
 }
 
+void wt_d6_value_at(const wt_scene *sc, double u, double v, double out[4])
+{
+    const wt_texture_view *tv = &sc->tex;
+    const size_t plane = tv->pw * tv->ph;
+    double uc, vc;
+    d6_taps tx, ty;
+    int c;
+    if (!d6_coord(tv->wrap, u, (double)tv->pw, &uc) ||
+        !d6_coord(tv->wrap, v, (double)tv->ph, &vc)) {
+        for (c = 0; c < tv->channels; c++)
+            out[c] = sc->params.border[c];
+        return;
+    }
+    taps_at(uc - 0.5, tv->pw, &tx);
+    taps_at(vc - 0.5, tv->ph, &ty);
+    for (c = 0; c < tv->channels; c++)
+        out[c] = d6_value(tv->v0 + (size_t)c * plane, tv->pw, &tx, &ty);
+}
+
 static wt_status d6_integral(const wt_scene *sc, const wt_footprint *fp, double x0, double y0,
                              double sum[4], double *weight, wt_pixel_stats *st)
 {

@@ -123,6 +123,41 @@ static void far_quadrature(const wt_scene *sc, double x0, double y0, wt_footprin
             fp->far_sum[c] = sc->far_value[c] * fp->far_weight;
 }
 
+double wt_clamp_outside_mean(const wt_scene *sc, double x0, double y0, double mean[4])
+{
+    const double s = sc->filter_half_side, cell = 2 * s / WT_FP_QUAD, area = cell * cell;
+    const double w_side = (double)sc->tex.width, h_side = (double)sc->tex.height;
+    double wsum = 0, asum = 0, acc[4] = { 0, 0, 0, 0 }, aacc[4] = { 0, 0, 0, 0 };
+    int i, j, c, nc = sc->tex.channels;
+    for (j = 0; j < WT_FP_QUAD; j++) {
+        double dy = -s + (j + 0.5) * cell;
+        for (i = 0; i < WT_FP_QUAD; i++) {
+            double dx = -s + (i + 0.5) * cell, u, v, t[4];
+            double w = wt_prefilter_eval(&sc->filter, dx, dy) * area;
+            if (w == 0 || classify(sc, x0 + dx, y0 + dy, &u, &v) != NEAR_)
+                continue;
+            if (u >= 0 && v >= 0 && u < w_side && v < h_side)
+                continue;
+            wt_d6_value_at(sc, u, v, t);
+            wsum += w;
+            asum += fabs(w);
+            for (c = 0; c < nc; c++) {
+                acc[c] += w * t[c];
+                aacc[c] += fabs(w) * t[c];
+            }
+        }
+    }
+    for (c = 0; c < nc; c++)
+        mean[c] = 0;
+    if (asum == 0)
+        return 0;
+    /* Negative lobes (Lanczos, Mitchell) can nearly cancel the signed
+     * weight: then the mean under |h| is the stable estimate. */
+    for (c = 0; c < nc; c++)
+        mean[c] = wsum > 0.5 * asum ? acc[c] / wsum : aacc[c] / asum;
+    return wsum;
+}
+
 wt_status wt_footprint_of(const wt_scene *sc, double x0, double y0, wt_footprint *fp)
 {
     /* 17 x 17 grid including the square's edges, then 16 midpoints per side

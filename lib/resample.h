@@ -70,6 +70,17 @@ typedef struct wt_pixel_stats {
 wt_status wt_pixel_direct(const wt_scene *sc, const wt_footprint *fp, double x0, double y0,
                           int d6, double sum[4], double *weight, wt_pixel_stats *st);
 
+/* The D6 reconstruction T_rec at texture point (u, v) under the wrap mode
+ * (clamp reads it at the clamped point, border gives the border colour), as
+ * the direct-d6 method integrates it (lib/direct.c). */
+void wt_d6_value_at(const wt_scene *sc, double u, double v, double out[4]);
+
+/* Clamp wrap, wavelet method: the part of the near footprint whose preimage
+ * lies outside the texture, by the footprint's screen quadrature. Returns
+ * its quadrature weight and, in mean[], the weighted mean of T_rec at the
+ * clamped preimages (lib/footprint.c). */
+double wt_clamp_outside_mean(const wt_scene *sc, double x0, double y0, double mean[4]);
+
 /* The wavelet method (lib/wavelet_*.c). Work buffers are per thread. */
 typedef struct wt_wavelet_work wt_wavelet_work;
 wt_status wt_wavelet_prepare(wt_scene *sc);            /* builds sc->wavelet */

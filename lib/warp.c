@@ -176,10 +176,6 @@ wt_status wt_warp(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
                                                         : sc.tex.mean[c];
 
     if (sc.params.method == WT_METHOD_WAVELET) {
-        if (sc.tex.wrap == WT_WRAP_CLAMP)
-            return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
-                           "warp: the wavelet method supports periodic, mirror and border "
-                           "textures, not clamp ones yet; use a direct method");
         st = wt_wavelet_prepare(&sc);
         if (st != WT_OK) {
             wt_wavelet_release(&sc);

@@ -180,10 +180,10 @@ static wt_status add_vertex(wt_filter_build *b, int level, long ax, long ay, dou
 static double eval_f(wt_filter_build *b, double tx, double ty)
 {
     double u = tx + 0.5, v = ty + 0.5, f;
-    /* border wrap: the texture's representation serves inside the texture
-     * only; the rest of the filter's weight takes the border colour
-     * (lib/wavelet_pixel.c) */
-    if (b->sc->tex.wrap == WT_WRAP_BORDER &&
+    /* border and clamp wraps: the texture's representation serves inside
+     * the texture only; the rest of the filter's weight takes the border
+     * colour or the clamped edge (lib/wavelet_pixel.c) */
+    if ((b->sc->tex.wrap == WT_WRAP_BORDER || b->sc->tex.wrap == WT_WRAP_CLAMP) &&
         !(u >= 0 && v >= 0 && u < (double)b->sc->tex.width && v < (double)b->sc->tex.height))
         return 0.0;
     f = wt_warped_filter_near(b->sc, b->x0, b->y0, u, v);

@@ -30,8 +30,6 @@ static double seconds_now(void)
 wt_status wt_wavelet_prepare(wt_scene *sc)
 {
     struct wt_wavelet_tables *t;
-    if (sc->tex.wrap == WT_WRAP_CLAMP)
-        return WT_ERR_INVALID_ARGUMENT;
     t = calloc(1, sizeof *t);
     if (!t)
         return WT_ERR_OUT_OF_MEMORY;
@@ -100,17 +98,26 @@ wt_status wt_pixel_wavelet(const wt_scene *sc, wt_wavelet_work *w, const wt_foot
                 pairs += wt_crs_merge(&w->rep.bands[j][b], tb, sum);
         }
     *weight = w->rep.integral;
-    if (sc->tex.wrap == WT_WRAP_BORDER && !(fp->u0 >= 0 && fp->v0 >= 0 &&
-                                            fp->u1 <= (double)sc->tex.width &&
-                                            fp->v1 <= (double)sc->tex.height)) {
+    if ((sc->tex.wrap == WT_WRAP_BORDER || sc->tex.wrap == WT_WRAP_CLAMP) &&
+        !(fp->u0 >= 0 && fp->v0 >= 0 && fp->u1 <= (double)sc->tex.width &&
+          fp->v1 <= (double)sc->tex.height)) {
         /* The near weight outside the texture is the whole near weight
-         * (screen space) less the represented part inside: it takes the
-         * border colour, so a constant equal to it still comes back exact. */
-        double outside = (near > 0 ? near : 0.0) - w->rep.integral;
+         * (screen space) less the represented part inside. Border: it takes
+         * the border colour. Clamp: the mean of the clamped T_rec over the
+         * outside part by screen quadrature (docs/resampling.md). Either way
+         * a constant texture still comes back exact. */
+        double outside = (near > 0 ? near : 0.0) - w->rep.integral, value[4];
         int c;
         if (outside > 0) {
+            if (sc->tex.wrap == WT_WRAP_BORDER) {
+                for (c = 0; c < sc->tex.channels; c++)
+                    value[c] = (double)sc->params.border[c];
+            } else if (wt_clamp_outside_mean(sc, x0, y0, value) == 0) {
+                /* no quadrature point fell outside: a sliver; drop it */
+                outside = 0;
+            }
             for (c = 0; c < sc->tex.channels; c++)
-                sum[c] += (double)sc->params.border[c] * outside;
+                sum[c] += value[c] * outside;
             *weight += outside;
         }
     }

@@ -162,14 +162,11 @@ START_TEST(constant_comes_back_under_every_scene)
 {
     static const wt_method methods[] = { WT_METHOD_DIRECT, WT_METHOD_DIRECT_D6, WT_METHOD_WAVELET };
     wt_method method = methods[_i];
-    /* the wavelet method has no clamp wrap yet (docs/resampling.md) */
     int wraps = 4;
     wt_mapping m;
     double h[9];
     int wrap, k;
     for (wrap = 0; wrap < wraps; wrap++) {
-        if (method == WT_METHOD_WAVELET && wrap == WT_WRAP_CLAMP)
-            continue;
         scene_identity(h);
         homography(h, &m);
         check_constant(&m, 12, 12, method, (wt_wrap)wrap, WT_FILTER_GAUSSIAN, 4, "identity");
@@ -194,7 +191,7 @@ START_TEST(constant_comes_back_under_every_scene)
     for (wrap = 0; wrap < wraps; wrap++)
         if ((method == WT_METHOD_DIRECT) ||
             (method == WT_METHOD_DIRECT_D6 && (wrap == WT_WRAP_PERIODIC || wrap == WT_WRAP_CLAMP)) ||
-            (method == WT_METHOD_WAVELET && wrap != WT_WRAP_CLAMP))
+            (method == WT_METHOD_WAVELET))
             check_constant(&m, 16, 12, method, (wt_wrap)wrap, WT_FILTER_GAUSSIAN, 4, "horizon");
     /* Every named filter (negative lobes included) on the hard scenes. */
     if (method == WT_METHOD_DIRECT)

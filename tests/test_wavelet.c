@@ -302,30 +302,37 @@ START_TEST(mirror_texture_against_ground_truth)
 }
 END_TEST
 
-START_TEST(clamp_is_refused)
+/* Clamp wrap: inside the texture the texture's representation, outside the
+ * clamped D6 reconstruction by screen quadrature; the footprints straddle
+ * the texture's edges (shrunk, as for border) and one corner is magnified. */
+START_TEST(clamp_texture_against_ground_truth)
 {
-    wt_texture *t;
-    float px[64];
-    wt_texture_params tp;
+    wt_texture *t = pattern_texture(WT_WRAP_CLAMP);
+    double shrink[9] = { 0.375, 0, 2, 0, 0.375, 2, 0, 0, 1 };
+    /* x4 around the corner (0, 0): texture [-2, 2]^2 onto 16 x 16 pixels */
+    double magnify[9] = { 4, 0, 8, 0, 4, 8, 0, 0, 1 };
+    const double *hs[2] = { shrink, magnify };
+    /* measured 66.9 and 69.9 dB at the default tol; the 60 dB bound leaves
+     * room for the outside part's screen quadrature (48 x 48 points) and the
+     * refinement's hard edge along the texture's sides */
+    const double bound[2] = { 60.0, 60.0 };
     wt_mapping m;
     wt_prefilter f;
     wt_warp_params p;
-    wt_context *ctx;
-    float out[16];
-    double h[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
-    int i;
-    for (i = 0; i < 64; i++) px[i] = 0.5f;
-    wt_texture_params_defaults(&tp);
-    tp.wrap = WT_WRAP_CLAMP;
-    ck_assert_int_eq(wt_context_create(&ctx), WT_OK);
-    ck_assert_int_eq(wt_texture_create(NULL, px, 8, 8, 1, &tp, &t), WT_OK);
-    ck_assert_int_eq(wt_mapping_homography(NULL, h, &m), WT_OK);
-    wt_prefilter_defaults(&f, WT_FILTER_GAUSSIAN);
-    wt_warp_params_defaults(&p);
-    ck_assert_int_eq(wt_warp(ctx, t, &m, &f, 4, 4, &p, out, NULL), WT_ERR_INVALID_ARGUMENT);
-    ck_assert_ptr_nonnull(strstr(wt_context_errmsg(ctx), "clamp"));
+    float truth[256], out[256];
+    int k;
+    for (k = 0; k < 2; k++) {
+        ck_assert_int_eq(wt_mapping_homography(NULL, hs[k], &m), WT_OK);
+        wt_prefilter_defaults(&f, WT_FILTER_GAUSSIAN);
+        wt_warp_params_defaults(&p);
+        p.method = WT_METHOD_DIRECT_D6;
+        ck_assert_int_eq(wt_warp(NULL, t, &m, &f, 16, 16, &p, truth, NULL), WT_OK);
+        p.method = WT_METHOD_WAVELET;
+        ck_assert_int_eq(wt_warp(NULL, t, &m, &f, 16, 16, &p, out, NULL), WT_OK);
+        ck_assert_msg(psnr_of(out, truth, 256) >= bound[k], "scene %d: %.2f dB", k,
+                      psnr_of(out, truth, 256));
+    }
     wt_texture_free(t);
-    wt_context_free(ctx);
 }
 END_TEST
 
@@ -406,7 +413,7 @@ Suite *suite_wavelet(void)
     tcase_add_test(tc, error_falls_with_tol);
     tcase_add_test(tc, callbacks_equal_the_homography);
     tcase_add_test(tc, mirror_texture_against_ground_truth);
-    tcase_add_test(tc, clamp_is_refused);
+    tcase_add_test(tc, clamp_texture_against_ground_truth);
     tcase_add_test(tc, border_texture_against_ground_truth);
     tcase_add_test(tc, thin_footprint_is_found);
     suite_add_tcase(s, tc);

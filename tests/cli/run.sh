@@ -644,6 +644,19 @@ for t in "border:--wrap border --border 0.25,0.5,0.75" "clamp:--wrap clamp"; do
     t_end
 done
 
+# The wavelet method with clamp: the constant again (inside from the
+# texture's representation, outside from the clamped edge).
+rm -f "$WORK/const-out.pfm"
+expect_ok warp-constant-clamp-wavelet "$BIN" warp const.pfm const-out.pfm \
+    --homography 0.375,0,0,0,0.375,0,0,0,1 --size 24x24 --method wavelet --wrap clamp
+if [ -f "$WORK/const-out.pfm" ]; then
+    d=$(pfm_const_dev const-out.pfm 0.25,0.5,0.75)
+    lt "$d" 1e-6 || t_why "relative deviation from the constant $d, expected < 1e-6"
+else
+    t_why "OUT not written"
+fi
+t_end
+
 # Another border colour: it fills the output beyond the texture (which covers
 # [0, 9) x [0, 6) here), the texture keeps its value well inside.
 rm -f "$WORK/border-out.pfm"
