@@ -33,10 +33,10 @@ ifeq ($(WERROR),1)
 WARN    += -Werror
 endif
 OPT     ?= -O2 -g
-CFLAGS_ALL   = -std=c99 -D_POSIX_C_SOURCE=200809L $(OPT) $(WARN) -Iinclude -Ilib \
+CFLAGS_ALL   = -std=c99 -D_POSIX_C_SOURCE=200809L -pthread $(OPT) $(WARN) -Iinclude -Ilib \
                -DCL_TARGET_OPENCL_VERSION=120 $(CL_CFLAGS) $(EXTRA_CFLAGS)
 CXXFLAGS_ALL = -std=c++17 $(OPT) -Wall -Wextra -Iinclude $(OIIO_CFLAGS) $(EXTRA_CFLAGS)
-LDFLAGS_ALL  = $(EXTRA_LDFLAGS)
+LDFLAGS_ALL  = -pthread $(EXTRA_LDFLAGS)
 ifeq ($(SANITIZE),1)
 EXTRA_CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 EXTRA_LDFLAGS += -fsanitize=address,undefined
@@ -110,6 +110,14 @@ $(TESTBIN): $(TEST_OBJ) $(STLIB)
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CC) -o $@ $(TEST_OBJ) $(STLIB) $(LDFLAGS_ALL) $(CHECK_LIBS) $(CL_LIBS) -lm
 
+# The portability program links the static library too (internal functions).
+PORT_SRC  := $(sort $(wildcard tests/portability/*.c))
+PORTBIN   := $(BUILD)/portability
+$(PORTBIN): $(PORT_SRC) $(STLIB) include/wavetex.h $(wildcard lib/*.h tests/*.h tests/portability/*.h)
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  CCLD    $@")
+	$(Q)$(CC) $(CFLAGS_ALL) -Itests -o $@ $(PORT_SRC) $(STLIB) $(LDFLAGS_ALL) $(CL_LIBS) -lm
+
 $(PCFILE): Makefile
 	@mkdir -p $(BUILD)
 	$(Q)printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: wavetex\nDescription: Wavelet based space-variant texture resampling\nVersion: %s\nRequires.private: OpenCL\nLibs: -L$${libdir} -lwavetex\nLibs.private: -lm\nCflags: -I$${includedir}\n' '$(PREFIX)' '$(VERSION)' > $@
@@ -118,7 +126,7 @@ $(PCFILE): Makefile
 # Check suites (OpenCL ones on every device found; cold kernel builds need a
 # raised timeout), then the CLI golden tests, the PyWavelets comparison and
 # the kernels under Oclgrind.
-check: check-unit check-cli check-pywt check-oclgrind
+check: check-unit check-cli check-pywt check-oclgrind check-portability
 
 check-unit: $(TESTBIN)
 	CK_DEFAULT_TIMEOUT=300 CK_FORK=no $(TESTBIN)
@@ -129,8 +137,14 @@ check-cli: $(CLI)
 check-pywt: $(SHLIB) $(CLI)
 	$(PYTHON) tests/pywt_compare.py --lib $(SHLIB) --cli $(CLI)
 
-check-oclgrind: $(TESTBIN)
-	sh tests/oclgrind.sh $(TESTBIN)
+check-oclgrind: $(TESTBIN) $(PORTBIN)
+	sh tests/oclgrind.sh $(TESTBIN) $(PORTBIN)
+
+# Every kernel on every OpenCL device against the C reference (prints the
+# devices it ran on; tests/portability/portability.c).
+.PHONY: check-portability
+check-portability: $(PORTBIN)
+	$(PORTBIN)
 
 # C path under AddressSanitizer + UndefinedBehaviorSanitizer (OpenCL suites
 # excluded: the ICD and PoCL are not instrumented).

@@ -6,6 +6,7 @@
 #include "image_io.h"
 #include "wavetex.h"
 
+#include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -30,6 +31,10 @@ int cli_usage_error(const char *fmt, ...) CLI_PRINTF(1, 2);
 /* "WHAT: <status message> (NAME)[: <context detail>]"; returns CLI_EXIT_FAILURE. */
 int cli_status_error(const wt_context *ctx, wt_status st, const char *fmt, ...)
     CLI_PRINTF(3, 4);
+int cli_status_verror(const wt_context *ctx, wt_status st, const char *fmt, va_list ap)
+    CLI_PRINTF(3, 0);
+/* "<status message> (NAME)[: <context detail>]" on stderr, no newline. */
+void cli_print_status(const wt_context *ctx, wt_status st);
 
 /* ---- Strict parsing: the whole text must be the number, in [min, max].
  * On failure print a usage message naming `option` and return -1. */
@@ -52,6 +57,62 @@ int cli_parse_size(const char *option, const char *text, size_t *width, size_t *
 /* getopt_long reported '?' or ':' (opterr = 0, optstring starting with ':'):
  * print which option was unknown or lacks its argument; CLI_EXIT_USAGE. */
 int cli_getopt_error(int c, char **argv);
+
+/* ---- Backend choice, the same for every command (cli/backend.c).
+ * --backend not given: OpenCL when a device exists, else the C path with a
+ * note on stderr. --backend opencl: a device failure is an error (exit 1).
+ * --backend cpu: OpenCL is never touched. --fallback-cpu: a device failure,
+ * when opening it or during the work, is a note and the work runs on the C
+ * path. WAVETEX_DEVICE picks the device. */
+typedef struct cli_backend {
+    int requested;          /* -1: --backend not given, else a wt_backend */
+    int fallback_cpu;       /* --fallback-cpu */
+    wt_backend backend;     /* where the work runs (after cli_backend_resolve) */
+    int have_device;        /* the device was opened: `device` is valid */
+    int device_failed;      /* cli_backend_retry moved the work to the CPU */
+    wt_device_info device;
+} cli_backend;
+
+/* getopt_long entries; the values lie above every command's own options. */
+#define CLI_OPT_BACKEND 1000
+#define CLI_OPT_FALLBACK_CPU 1001
+#define CLI_BACKEND_LONGOPTS                                          \
+    { "backend", required_argument, NULL, CLI_OPT_BACKEND },          \
+    { "fallback-cpu", no_argument, NULL, CLI_OPT_FALLBACK_CPU }
+
+void cli_backend_init(cli_backend *b);
+/* CLI_OPT_BACKEND or CLI_OPT_FALLBACK_CPU; -1 after a usage message. */
+int cli_backend_option(cli_backend *b, int opt, const char *arg);
+/* Applies the rule, opening the device unless --backend cpu, and prints the
+ * note when the work goes to the C path. `needs_fp64`: the work is in double,
+ * so a device without fp64 sends an unasked backend to the C path. Returns
+ * CLI_EXIT_OK or CLI_EXIT_FAILURE (message printed). */
+int cli_backend_resolve(cli_backend *b, wt_context *ctx, int needs_fp64);
+/* The rule without printing (for info): WT_OK with b->backend set and
+ * *why_cpu the status that sent the work to the C path (WT_OK: none, or
+ * --backend cpu), or the failure that the rule makes an error. */
+wt_status cli_backend_choose(cli_backend *b, wt_context *ctx, int needs_fp64,
+                             wt_status *why_cpu);
+/* 1 when `st`, returned by work on the OpenCL backend, is a device failure
+ * and --fallback-cpu was given: prints a note and sets b->backend to the CPU;
+ * the caller then redoes the work. 0 otherwise (also for WT_OK). */
+int cli_backend_retry(cli_backend *b, const wt_context *ctx, wt_status st);
+/* cli_status_error, plus a hint at --backend cpu and --fallback-cpu when a
+ * device failure stopped work on the OpenCL backend. CLI_EXIT_FAILURE. */
+int cli_backend_error(const cli_backend *b, const wt_context *ctx, wt_status st,
+                      const char *fmt, ...) CLI_PRINTF(4, 5);
+/* Where work in double can run: OpenCL only on a device with fp64. */
+wt_backend cli_backend_double(const cli_backend *b);
+/* The line after a device error: "Use '--backend cpu' ... '--fallback-cpu' ...". */
+void cli_backend_hint(void);
+/* WT_ERR_NO_OPENCL, DEVICE_NOT_FOUND, NO_FP64, CL_BUILD, CL_RESOURCES, CL. */
+int cli_device_status(wt_status st);
+const char *cli_backend_name(wt_backend backend); /* "cpu", "opencl" */
+/* "cpu", "opencl, device [I] NAME (PLATFORM)", or after cli_backend_retry
+ * "cpu (the OpenCL device failed; --fallback-cpu)". */
+void cli_backend_describe(const cli_backend *b, char *buf, size_t cap);
+/* The --backend and --fallback-cpu lines of a command's --help. */
+void cli_backend_help(FILE *f);
 
 /* ---- Images (cli/images.c). Each prints its own error and returns an exit
  * status (0 when fine). */
@@ -133,5 +194,11 @@ void cmd_compress_help(FILE *f);
 void cmd_bench_help(FILE *f);
 void cmd_demo_help(FILE *f);
 void cmd_warp_help(FILE *f);
+
+/* --threads and --tile bounds, as wt_warp_params takes them (threads 0 =
+ * every core; tile 0 = the library's 1024). */
+#define CLI_MAX_THREADS 256
+#define CLI_DEFAULT_TILE 1024
+#define CLI_MAX_TILE 1048576
 
 #endif

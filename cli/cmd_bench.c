@@ -12,26 +12,31 @@ void cmd_bench_help(FILE *f)
     wt_warp_params d;
     wt_warp_params_defaults(&d);
     fprintf(f,
-            "Usage: wavetex bench dwt --size N [--backend cpu|opencl]\n"
+            "Usage: wavetex bench dwt --size N [--backend cpu|opencl] [--fallback-cpu]\n"
             "                         [--precision float|double] [--runs R] [--levels L]\n"
             "       wavetex bench warp [--method wavelet|direct|direct-d6]\n"
             "                          [--scene minify|horizon] [--scale S] [--size N]\n"
             "                          [--texture N] [--tol T] [--horizon-periods K]\n"
+            "                          [--backend cpu|opencl] [--fallback-cpu]\n"
+            "                          [--threads N] [--tile N]\n"
             "\n"
             "bench dwt: times wt_dwt2d forward on a seeded synthetic N x N plane (uniform\n"
             "noise in [0, 1)): one untimed warm-up run (for OpenCL it builds the kernels),\n"
             "then R timed runs, each on a fresh copy of the plane (the copy is not timed).\n"
             "The time is wall clock (CLOCK_MONOTONIC) around the call, host-to-host for\n"
             "OpenCL. Prints the levels, backend and device, each run, and last a line\n"
-            "'median_ms=<number>'.\n"
+            "'median_ms=<number>'. When the device fails and --fallback-cpu is given, the\n"
+            "runs start again on the CPU (a second 'backend:' line says so).\n"
             "\n"
             "Options of bench dwt:\n"
-            "  --size N        plane side, 1 to 16384 (required)\n"
-            "  --backend B     cpu (default) or opencl (device from WAVETEX_DEVICE)\n"
-            "  --precision P   float (default) or double\n"
-            "  --runs R        timed runs, 1 to 1000 (default 7)\n"
-            "  --levels L      levels (default: as many as the size allows)\n"
-            "  -h, --help      show this help and exit\n"
+            "  --size N            plane side, 1 to 16384 (required)\n"
+            "  --precision P       float (default) or double (on OpenCL it needs fp64:\n"
+            "                      without it the default backend is cpu)\n"
+            "  --runs R            timed runs, 1 to 1000 (default 7)\n"
+            "  --levels L          levels (default: as many as the size allows)\n");
+    cli_backend_help(f);
+    fprintf(f,
+            "  -h, --help          show this help and exit\n"
             "\n"
             "bench warp: times one wt_warp call (gaussian prefilter, sigma 0.5, radius 2)\n"
             "of a seeded RGB checkerboard texture (8 x 8 squares, periodic, decomposed\n"
@@ -40,29 +45,36 @@ void cmd_bench_help(FILE *f)
             "output pixel covers S^2 texels. Scene horizon: a plane receding to a horizon\n"
             "at a quarter of the height from the top, S texels per pixel at the bottom\n"
             "row, sky (background 0) above. Prints the scene, pixels, the time, the time\n"
-            "per pixel and the per-pixel counts of wt_warp_stats, and last a line\n"
-            "'us_per_pixel=<number>' (microseconds of wall clock per output pixel).\n"
+            "per pixel, the backend and the per-pixel counts of wt_warp_stats, and last\n"
+            "a line 'us_per_pixel=<number>' (microseconds of wall clock per output\n"
+            "pixel). The backend runs the decomposition (where the device has fp64) and\n"
+            "the wavelet method's merge, as for 'wavetex warp'.\n"
             "\n"
             "Options of bench warp:\n"
-            "  --method M      wavelet (default), direct or direct-d6\n"
-            "  --scene S       minify (default) or horizon\n"
-            "  --scale S       texels per output pixel along an axis, 0.01 to 100000\n"
-            "                  (default 1)\n"
-            "  --size N        output side, 1 to 4096 (default 64)\n"
-            "  --texture N     texture side, 8 to 8192 (default 256)\n"
-            "  --tol T         wavelet quality knob, 0 < T < 1 (default %g)\n"
-            "  --horizon-periods K\n"
-            "                  an output pixel covering more than K texture periods gets\n"
-            "                  the texture's average (default %g); a large K makes\n"
-            "                  minify integrate the whole S^2 footprint at every S\n"
-            "\n"
-            "Exit status: 0 ok; 1 device or resampler failure; 2 usage error.\n",
+            "  --method M          wavelet (default), direct or direct-d6\n"
+            "  --scene S           minify (default) or horizon\n"
+            "  --scale S           texels per output pixel along an axis, 0.01 to 100000\n"
+            "                      (default 1)\n"
+            "  --size N            output side, 1 to 4096 (default 64)\n"
+            "  --texture N         texture side, 8 to 8192 (default 256)\n"
+            "  --tol T             wavelet quality knob, 0 < T < 1 (default %g)\n"
+            "  --horizon-periods K an output pixel covering more than K texture periods\n"
+            "                      gets the texture's average (default %g); a large K\n"
+            "                      makes minify integrate the whole S^2 footprint at\n"
+            "                      every S\n"
+            "  --threads N         host worker threads, 0 (default: every core) to 256\n"
+            "  --tile N            output pixels per tile, 0 (default: 1024) to 1048576\n",
             d.tol, d.horizon_periods);
+    cli_backend_help(f);
+    fprintf(f,
+            "\n"
+            "Exit status: 0 ok; 1 resampler failure, or the OpenCL device (none with\n"
+            "--backend opencl, WAVETEX_DEVICE matching nothing, a build or run failure)\n"
+            "without --fallback-cpu; 2 usage error.\n");
 }
 
-enum { OPT_SIZE = 256, OPT_BACKEND, OPT_PRECISION, OPT_RUNS, OPT_LEVELS };
+enum { OPT_SIZE = 256, OPT_PRECISION, OPT_RUNS, OPT_LEVELS };
 
-static const char *const backend_names[] = { "cpu", "opencl", NULL };
 static const char *const precision_names[] = { "float", "double", NULL };
 
 static int compare_double(const void *a, const void *b)
@@ -71,28 +83,68 @@ static int compare_double(const void *a, const void *b)
     return x < y ? -1 : (x > y ? 1 : 0);
 }
 
+/* One untimed warm-up, then `runs` timed runs of the forward transform of a
+ * fresh copy of `source`; *failed is the run that failed (0: the warm-up). */
+static wt_status time_dwt(wt_context *ctx, wt_backend backend, wt_precision precision,
+                          const void *source, void *work, size_t side, int levels,
+                          double *times, int runs, int *failed)
+{
+    const size_t bytes = side * side * (precision == WT_PRECISION_DOUBLE ? sizeof(double)
+                                                                         : sizeof(float));
+    wt_status st;
+    int r;
+    cli_progress_begin("bench", runs + 1);
+    memcpy(work, source, bytes);
+    st = wt_dwt2d(ctx, backend, precision, WT_FORWARD, work, side, side, levels);
+    if (st != WT_OK) {
+        cli_progress_end();
+        *failed = 0;
+        return st;
+    }
+    cli_progress_step(1);
+    for (r = 0; r < runs; ++r) {
+        double t0, t1;
+        memcpy(work, source, bytes);
+        t0 = cli_now_ms();
+        st = wt_dwt2d(ctx, backend, precision, WT_FORWARD, work, side, side, levels);
+        t1 = cli_now_ms();
+        if (st != WT_OK) {
+            cli_progress_end();
+            *failed = r + 1;
+            return st;
+        }
+        times[r] = t1 - t0;
+        cli_progress_step(r + 2);
+    }
+    cli_progress_end();
+    return WT_OK;
+}
+
 static int bench_dwt(int argc, char **argv)
 {
     static const struct option longopts[] = {
         { "size", required_argument, NULL, OPT_SIZE },
-        { "backend", required_argument, NULL, OPT_BACKEND },
         { "precision", required_argument, NULL, OPT_PRECISION },
         { "runs", required_argument, NULL, OPT_RUNS },
         { "levels", required_argument, NULL, OPT_LEVELS },
+        CLI_BACKEND_LONGOPTS,
         { "help", no_argument, NULL, 'h' },
         { NULL, 0, NULL, 0 },
     };
     long size = -1, runs = 7, levels_opt = -1;
-    int backend = WT_BACKEND_CPU, precision = WT_PRECISION_FLOAT;
+    int precision = WT_PRECISION_FLOAT;
     int c, r, rc = CLI_EXIT_FAILURE, levels, max_levels;
     size_t n, i, elem;
     void *source = NULL, *work = NULL;
     double *times = NULL, median;
     wt_context *ctx = NULL;
-    wt_device_info dev;
     wt_status st;
     cli_rng rng;
+    cli_backend be;
+    char backend_text[400];
+    int failed_run = 0;
 
+    cli_backend_init(&be);
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
         switch (c) {
@@ -100,8 +152,9 @@ static int bench_dwt(int argc, char **argv)
             if (cli_parse_long("--size", optarg, 1, 16384, &size) != 0)
                 return CLI_EXIT_USAGE;
             break;
-        case OPT_BACKEND:
-            if (cli_parse_choice("--backend", optarg, backend_names, &backend) != 0)
+        case CLI_OPT_BACKEND:
+        case CLI_OPT_FALLBACK_CPU:
+            if (cli_backend_option(&be, c, optarg) != 0)
                 return CLI_EXIT_USAGE;
             break;
         case OPT_PRECISION:
@@ -136,12 +189,9 @@ static int bench_dwt(int argc, char **argv)
 
     if ((st = wt_context_create(&ctx)) != WT_OK)
         return cli_status_error(NULL, st, "creating a context");
-    if (backend == WT_BACKEND_OPENCL) {
-        if ((st = wt_context_opencl(ctx)) != WT_OK || (st = wt_context_device(ctx, &dev)) != WT_OK) {
-            rc = cli_status_error(ctx, st, "OpenCL backend unavailable");
-            goto done;
-        }
-    }
+    if ((rc = cli_backend_resolve(&be, ctx, precision == WT_PRECISION_DOUBLE)) != CLI_EXIT_OK)
+        goto done;
+    rc = CLI_EXIT_FAILURE;
     elem = precision == WT_PRECISION_DOUBLE ? sizeof(double) : sizeof(float);
     source = malloc(n * elem);
     work = malloc(n * elem);
@@ -162,39 +212,28 @@ static int bench_dwt(int argc, char **argv)
     printf("bench dwt: %ldx%ld %s, %d level%s (max %d), %d timed run%s after 1 warm-up\n",
            size, size, precision_names[precision], levels, levels == 1 ? "" : "s",
            max_levels, (int)runs, runs == 1 ? "" : "s");
-    if (backend == WT_BACKEND_OPENCL)
-        printf("backend: opencl, device [%d] %s (%s)\n", dev.index, dev.device_name,
-               dev.platform_name);
-    else
-        printf("backend: cpu\n");
+    cli_backend_describe(&be, backend_text, sizeof backend_text);
+    printf("backend: %s\n", backend_text);
     fflush(stdout);
 
-    cli_progress_begin("bench", (int)runs + 1);
-    memcpy(work, source, n * elem);
-    st = wt_dwt2d(ctx, (wt_backend)backend, (wt_precision)precision, WT_FORWARD, work,
-                  (size_t)size, (size_t)size, levels);
+    /* On a device failure with --fallback-cpu every run is redone on the
+     * CPU: the times of one median all come from one backend. */
+    for (;;) {
+        st = time_dwt(ctx, be.backend, (wt_precision)precision, source, work, (size_t)size,
+                      levels, times, (int)runs, &failed_run);
+        if (!cli_backend_retry(&be, ctx, st))
+            break;
+        cli_backend_describe(&be, backend_text, sizeof backend_text);
+        printf("backend: %s\n", backend_text);
+        fflush(stdout);
+    }
     if (st != WT_OK) {
-        cli_progress_end();
-        rc = cli_status_error(ctx, st, "warm-up run");
+        if (failed_run == 0)
+            rc = cli_backend_error(&be, ctx, st, "warm-up run");
+        else
+            rc = cli_backend_error(&be, ctx, st, "run %d", failed_run);
         goto done;
     }
-    cli_progress_step(1);
-    for (r = 0; r < (int)runs; ++r) {
-        double t0, t1;
-        memcpy(work, source, n * elem);
-        t0 = cli_now_ms();
-        st = wt_dwt2d(ctx, (wt_backend)backend, (wt_precision)precision, WT_FORWARD, work,
-                      (size_t)size, (size_t)size, levels);
-        t1 = cli_now_ms();
-        if (st != WT_OK) {
-            cli_progress_end();
-            rc = cli_status_error(ctx, st, "run %d", r + 1);
-            goto done;
-        }
-        times[r] = t1 - t0;
-        cli_progress_step(r + 2);
-    }
-    cli_progress_end();
     for (r = 0; r < (int)runs; ++r)
         printf("run %d: %.3f ms\n", r + 1, times[r]);
     qsort(times, (size_t)runs, sizeof *times, compare_double);
@@ -209,7 +248,17 @@ done:
     return rc;
 }
 
-enum { OPT_METHOD = 300, OPT_SCENE, OPT_SCALE, OPT_WSIZE, OPT_TEXTURE, OPT_TOL, OPT_HORIZON };
+enum {
+    OPT_METHOD = 300,
+    OPT_SCENE,
+    OPT_SCALE,
+    OPT_WSIZE,
+    OPT_TEXTURE,
+    OPT_TOL,
+    OPT_HORIZON,
+    OPT_THREADS,
+    OPT_TILE
+};
 
 static const char *const scene_names[] = { "minify", "horizon", NULL };
 
@@ -241,11 +290,14 @@ static int bench_warp(int argc, char **argv)
         { "texture", required_argument, NULL, OPT_TEXTURE },
         { "tol", required_argument, NULL, OPT_TOL },
         { "horizon-periods", required_argument, NULL, OPT_HORIZON },
+        { "threads", required_argument, NULL, OPT_THREADS },
+        { "tile", required_argument, NULL, OPT_TILE },
+        CLI_BACKEND_LONGOPTS,
         { "help", no_argument, NULL, 'h' },
         { NULL, 0, NULL, 0 },
     };
     int method = WT_METHOD_WAVELET, scene = 0, c, rc = CLI_EXIT_FAILURE;
-    long size = 64, side = 256;
+    long size = 64, side = 256, threads = 0, tile = 0;
     double scale = 1.0, tol = -1.0, horizon = -1.0, hm[9], t0, ms, pixels;
     float *texels = NULL, *out = NULL;
     wt_context *ctx = NULL;
@@ -258,7 +310,10 @@ static int bench_warp(int argc, char **argv)
     wt_warp_stats stats;
     cli_warp_bar bar;
     wt_status st;
+    cli_backend be;
+    char backend_text[400];
 
+    cli_backend_init(&be);
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
         switch (c) {
@@ -290,6 +345,19 @@ static int bench_warp(int argc, char **argv)
             if (cli_parse_positive("--horizon-periods", optarg, HUGE_VAL, 1, &horizon) != 0)
                 return CLI_EXIT_USAGE;
             break;
+        case OPT_THREADS:
+            if (cli_parse_long("--threads", optarg, 0, CLI_MAX_THREADS, &threads) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_TILE:
+            if (cli_parse_long("--tile", optarg, 0, CLI_MAX_TILE, &tile) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case CLI_OPT_BACKEND:
+        case CLI_OPT_FALLBACK_CPU:
+            if (cli_backend_option(&be, c, optarg) != 0)
+                return CLI_EXIT_USAGE;
+            break;
         case 'h':
             cmd_bench_help(stdout);
             return CLI_EXIT_OK;
@@ -311,12 +379,22 @@ static int bench_warp(int argc, char **argv)
         rc = cli_status_error(NULL, st, "creating a context");
         goto done;
     }
+    if ((rc = cli_backend_resolve(&be, ctx, 0)) != CLI_EXIT_OK)
+        goto done;
+    rc = CLI_EXIT_FAILURE;
     wt_texture_params_defaults(&tp);
     tp.wrap = WT_WRAP_PERIODIC;
     tp.project = 1;
-    if ((st = wt_texture_create(ctx, texels, (size_t)side, (size_t)side, 3, &tp, &tex)) != WT_OK ||
-        (st = wt_texture_get_info(tex, &info)) != WT_OK) {
-        rc = cli_status_error(ctx, st, "decomposing the texture");
+    tp.backend = cli_backend_double(&be);
+    st = wt_texture_create(ctx, texels, (size_t)side, (size_t)side, 3, &tp, &tex);
+    if (cli_backend_retry(&be, ctx, st)) {
+        tp.backend = be.backend;
+        st = wt_texture_create(ctx, texels, (size_t)side, (size_t)side, 3, &tp, &tex);
+    }
+    if (st == WT_OK)
+        st = wt_texture_get_info(tex, &info);
+    if (st != WT_OK) {
+        rc = cli_backend_error(&be, ctx, st, "decomposing the texture");
         goto done;
     }
     if (scene == 0) {
@@ -337,6 +415,9 @@ static int bench_warp(int argc, char **argv)
     if (horizon > 0.0)
         params.horizon_periods = horizon;
     params.method = (wt_method)method;
+    params.backend = be.backend;
+    params.threads = (int)threads;
+    params.tile_pixels = (size_t)tile;
     params.progress = cli_warp_progress;
     params.progress_user = &bar;
 
@@ -351,15 +432,29 @@ static int bench_warp(int argc, char **argv)
            map.h[2], map.h[3], map.h[4], map.h[5], map.h[6], map.h[7], map.h[8]);
     if (scene == 0)
         printf("footprint: %g texels per output pixel\n", scale * scale);
+    cli_backend_describe(&be, backend_text, sizeof backend_text);
+    printf("backend: %s", backend_text);
+    if (be.backend == WT_BACKEND_OPENCL && tp.backend == WT_BACKEND_CPU)
+        printf("; decomposition on %s (the device has no fp64)", cli_backend_name(tp.backend));
+    printf("\n");
     fflush(stdout);
 
-    cli_warp_bar_begin(&bar, "bench", (size_t)size);
-    t0 = cli_now_ms();
-    st = wt_warp(ctx, tex, &map, &filter, (size_t)size, (size_t)size, &params, out, &stats);
-    ms = cli_now_ms() - t0;
-    cli_progress_end();
+    /* On a device failure with --fallback-cpu the call is timed again on the CPU. */
+    for (;;) {
+        cli_warp_bar_begin(&bar, "bench", (size_t)size);
+        t0 = cli_now_ms();
+        st = wt_warp(ctx, tex, &map, &filter, (size_t)size, (size_t)size, &params, out, &stats);
+        ms = cli_now_ms() - t0;
+        cli_progress_end();
+        if (!cli_backend_retry(&be, ctx, st))
+            break;
+        params.backend = be.backend;
+        cli_backend_describe(&be, backend_text, sizeof backend_text);
+        printf("backend: %s\n", backend_text);
+        fflush(stdout);
+    }
     if (st != WT_OK) {
-        rc = cli_status_error(ctx, st, "warping (%s method)", cli_method_names[method]);
+        rc = cli_backend_error(&be, ctx, st, "warping (%s method)", cli_method_names[method]);
         goto done;
     }
     pixels = (double)size * (double)size;

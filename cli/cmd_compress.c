@@ -11,6 +11,7 @@ void cmd_compress_help(FILE *f)
     fprintf(f,
             "Usage: wavetex compress IN OUT (--keep FRACTION | --threshold T)\n"
             "                        [--levels N] [--wrap periodic|mirror]\n"
+            "                        [--backend cpu|opencl] [--fallback-cpu]\n"
             "\n"
             "Decomposes IN (1 to 4 channels) as a texture: the Eq. (8) initial projection,\n"
             "then the periodic 2-D D6 decomposition of every channel. Keeps the largest\n"
@@ -18,7 +19,8 @@ void cmd_compress_help(FILE *f)
             "the image from them and writes it to OUT (any format: 8-bit formats such as\n"
             "PNG get values clamped to [0, 1]). Prints the positions kept, their fraction\n"
             "of all positions, the bytes of the sparse (CRS) storage, the PSNR against IN\n"
-            "(peak 1.0; \"inf\" when exact) and the positions kept per level and subband.\n"
+            "(peak 1.0; \"inf\" when exact), the positions kept per level and subband\n"
+            "and the backend of the decomposition (in double: OpenCL needs fp64).\n"
             "\n"
             "Options (exactly one of --keep and --threshold):\n"
             "  --keep FRACTION     keep round(FRACTION * positions) largest, FRACTION in [0, 1]\n"
@@ -27,11 +29,15 @@ void cmd_compress_help(FILE *f)
             "a level\n"
             "                      is taken along an axis while its size is even and >= 6)\n"
             "  --wrap W            periodic (default): IN is one period; mirror: the\n"
-            "                      symmetric 2w x 2h extension of IN is decomposed\n"
+            "                      symmetric 2w x 2h extension of IN is decomposed\n");
+    cli_backend_help(f);
+    fprintf(f,
             "  -h, --help          show this help and exit\n"
             "\n"
-            "Exit status: 0 ok; 1 I/O or bad image data (NaN, infinity, channel count);\n"
-            "2 usage error.\n");
+            "Exit status: 0 ok; 1 I/O, bad image data (NaN, infinity, channel count) or\n"
+            "the OpenCL device (none with --backend opencl, WAVETEX_DEVICE matching\n"
+            "nothing, no fp64, a build or run failure) without --fallback-cpu; 2 usage\n"
+            "error.\n");
 }
 
 enum { OPT_KEEP = 256, OPT_THRESHOLD, OPT_LEVELS, OPT_WRAP };
@@ -65,6 +71,7 @@ int cmd_compress(int argc, char **argv)
         { "threshold", required_argument, NULL, OPT_THRESHOLD },
         { "levels", required_argument, NULL, OPT_LEVELS },
         { "wrap", required_argument, NULL, OPT_WRAP },
+        CLI_BACKEND_LONGOPTS,
         { "help", no_argument, NULL, 'h' },
         { NULL, 0, NULL, 0 },
     };
@@ -80,10 +87,13 @@ int cmd_compress(int argc, char **argv)
     wt_compress_params cp;
     wt_compress_report report;
     float *recon = NULL;
+    cli_backend be;
+    char backend_text[400];
     size_t w, h, n;
     int c, rc;
     wt_status st;
 
+    cli_backend_init(&be);
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
         switch (c) {
@@ -103,6 +113,11 @@ int cmd_compress(int argc, char **argv)
             break;
         case OPT_WRAP:
             if (cli_parse_choice("--wrap", optarg, wrap_names, &wrap) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case CLI_OPT_BACKEND:
+        case CLI_OPT_FALLBACK_CPU:
+            if (cli_backend_option(&be, c, optarg) != 0)
                 return CLI_EXIT_USAGE;
             break;
         case 'h':
@@ -138,12 +153,20 @@ int cmd_compress(int argc, char **argv)
         rc = cli_status_error(NULL, st, "creating a context");
         goto done;
     }
+    if ((rc = cli_backend_resolve(&be, ctx, 1)) != CLI_EXIT_OK)
+        goto done;
     wt_texture_params_defaults(&tp);
     tp.wrap = (wt_wrap)wrap;
     tp.project = 1;
     tp.levels = levels_opt >= 0 ? (int)levels_opt : WT_LEVELS_MAX;
-    if ((st = wt_texture_create(ctx, img.pixels, w, h, img.channels, &tp, &tex)) != WT_OK) {
-        rc = cli_status_error(ctx, st, "decomposing '%s'", in);
+    tp.backend = be.backend;
+    st = wt_texture_create(ctx, img.pixels, w, h, img.channels, &tp, &tex);
+    if (cli_backend_retry(&be, ctx, st)) {
+        tp.backend = be.backend;
+        st = wt_texture_create(ctx, img.pixels, w, h, img.channels, &tp, &tex);
+    }
+    if (st != WT_OK) {
+        rc = cli_backend_error(&be, ctx, st, "decomposing '%s'", in);
         goto done;
     }
     wt_compress_params_defaults(&cp);
@@ -196,6 +219,8 @@ int cmd_compress(int argc, char **argv)
     else
         printf("PSNR: %.2f dB\n", psnr);
     print_report(&report);
+    cli_backend_describe(&be, backend_text, sizeof backend_text);
+    printf("backend: %s\n", backend_text);
     printf("wrote: %s\n", out);
     rc = CLI_EXIT_OK;
 done:

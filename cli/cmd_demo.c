@@ -15,7 +15,8 @@ static const double budgets[] = { 0.005, 0.01, 0.02, 0.05, 0.10, 0.25, 1.0 };
 void cmd_demo_help(FILE *f)
 {
     fprintf(f,
-            "Usage: wavetex demo [--out DIR] [--size N]\n"
+            "Usage: wavetex demo [--out DIR] [--size N] [--warp-size M]\n"
+            "                    [--backend cpu|opencl] [--fallback-cpu]\n"
             "\n"
             "Generates a deterministic N x N RGB scene (a checkerboard, smooth colour\n"
             "ramps, a zone plate and rings, with a little seeded noise), decomposes it\n"
@@ -32,13 +33,21 @@ void cmd_demo_help(FILE *f)
             "them, both times and the per-pixel counts, and writes DIR/plane-wavelet.png\n"
             "and DIR/plane-direct.png.\n"
             "\n"
-            "Options:\n"
-            "  --out DIR        output directory (default: demo-out)\n"
-            "  --size N         scene side, 8 to 8192 (default 512)\n"
-            "  --warp-size M    side of the warped image, 0 (no warp) to 1024 (default 64)\n"
-            "  -h, --help  show this help and exit\n"
+            "The backend runs the decompositions (where the device has fp64) and the\n"
+            "wavelet method's merge, as for 'wavetex warp'.\n"
             "\n"
-            "Exit status: 0 ok; 1 I/O failure; 2 usage error.\n");
+            "Options:\n"
+            "  --out DIR           output directory (default: demo-out)\n"
+            "  --size N            scene side, 8 to 8192 (default 512)\n"
+            "  --warp-size M       side of the warped image, 0 (no warp) to 1024\n"
+            "                      (default 64)\n");
+    cli_backend_help(f);
+    fprintf(f,
+            "  -h, --help          show this help and exit\n"
+            "\n"
+            "Exit status: 0 ok; 1 I/O failure, or the OpenCL device (none with --backend\n"
+            "opencl, WAVETEX_DEVICE matching nothing, a build or run failure) without\n"
+            "--fallback-cpu; 2 usage error.\n");
 }
 
 enum { OPT_OUT = 256, OPT_SIZE, OPT_WARP_SIZE };
@@ -57,7 +66,7 @@ static int join_path(char *buf, size_t cap, const char *dir, const char *name)
 
 
 /* The resampler part of the demo: the same plane, wavelet and direct. */
-static int demo_warp(const char *dir, size_t side)
+static int demo_warp(wt_context *ctx, cli_backend *be, const char *dir, size_t side)
 {
     enum { TEX = 128 };
     /* texture corners to output points, in units of the output side */
@@ -68,14 +77,15 @@ static int demo_warp(const char *dir, size_t side)
     double dst[8], psnr;
     float *texels = malloc((size_t)TEX * TEX * 3 * sizeof *texels);
     float *out[2] = { NULL, NULL };
-    wt_context *ctx = NULL;
     wt_texture *tex = NULL;
+    wt_texture_params tp;
     wt_mapping map;
     wt_prefilter filter;
     wt_warp_params params;
     wt_warp_stats stats[2];
     char path[4096];
     int i, rc = CLI_EXIT_FAILURE;
+    const wt_backend backend_before = be->backend;
     wt_status st;
 
     for (i = 0; i < 8; i++)
@@ -87,10 +97,17 @@ static int demo_warp(const char *dir, size_t side)
         goto done;
     }
     cli_checker_texture(texels, TEX, 16, 7);
-    if ((st = wt_context_create(&ctx)) != WT_OK ||
-        (st = wt_texture_create(ctx, texels, TEX, TEX, 3, NULL, &tex)) != WT_OK ||
-        (st = wt_mapping_perspective(ctx, src, dst, &map)) != WT_OK) {
-        cli_status_error(ctx, st, "setting up the warp");
+    wt_texture_params_defaults(&tp);
+    tp.backend = cli_backend_double(be);
+    st = wt_texture_create(ctx, texels, TEX, TEX, 3, &tp, &tex);
+    if (cli_backend_retry(be, ctx, st)) {
+        tp.backend = be->backend;
+        st = wt_texture_create(ctx, texels, TEX, TEX, 3, &tp, &tex);
+    }
+    if (st == WT_OK)
+        st = wt_mapping_perspective(ctx, src, dst, &map);
+    if (st != WT_OK) {
+        cli_backend_error(be, ctx, st, "setting up the warp");
         goto done;
     }
     wt_prefilter_defaults(&filter, WT_FILTER_GAUSSIAN);
@@ -98,10 +115,15 @@ static int demo_warp(const char *dir, size_t side)
     for (i = 0; i < 2; i++) {
         wt_warp_params_defaults(&params);
         params.method = methods[i];
-        if ((st = wt_warp(ctx, tex, &map, &filter, side, side, &params, out[i], &stats[i])) !=
-            WT_OK) {
+        params.backend = be->backend;
+        st = wt_warp(ctx, tex, &map, &filter, side, side, &params, out[i], &stats[i]);
+        if (cli_backend_retry(be, ctx, st)) {
+            params.backend = be->backend;
+            st = wt_warp(ctx, tex, &map, &filter, side, side, &params, out[i], &stats[i]);
+        }
+        if (st != WT_OK) {
             cli_progress_end();
-            cli_status_error(ctx, st, "warping");
+            cli_backend_error(be, ctx, st, "warping");
             goto done;
         }
         if (join_path(path, sizeof path, dir, files[i]) != 0 ||
@@ -121,6 +143,11 @@ static int demo_warp(const char *dir, size_t side)
            files[0]);
     printf("  direct:            %9.1f ms, %.0f texels per pixel  %s\n",
            1e3 * stats[1].total_seconds, stats[1].texels_mean, files[1]);
+    if (be->backend != backend_before) {
+        char backend_text[400];
+        cli_backend_describe(be, backend_text, sizeof backend_text);
+        printf("  backend: %s\n", backend_text);
+    }
     if (isinf(psnr))
         printf("  PSNR wavelet against direct: inf\n");
     else
@@ -128,7 +155,6 @@ static int demo_warp(const char *dir, size_t side)
     rc = CLI_EXIT_OK;
 done:
     wt_texture_free(tex);
-    wt_context_free(ctx);
     free(texels);
     free(out[0]);
     free(out[1]);
@@ -141,6 +167,7 @@ int cmd_demo(int argc, char **argv)
         { "out", required_argument, NULL, OPT_OUT },
         { "size", required_argument, NULL, OPT_SIZE },
         { "warp-size", required_argument, NULL, OPT_WARP_SIZE },
+        CLI_BACKEND_LONGOPTS,
         { "help", no_argument, NULL, 'h' },
         { NULL, 0, NULL, 0 },
     };
@@ -158,7 +185,10 @@ int cmd_demo(int argc, char **argv)
     size_t n, b;
     int c, rc = CLI_EXIT_FAILURE;
     wt_status st;
+    cli_backend be;
+    char backend_text[400];
 
+    cli_backend_init(&be);
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
         switch (c) {
@@ -173,6 +203,11 @@ int cmd_demo(int argc, char **argv)
             break;
         case OPT_WARP_SIZE:
             if (cli_parse_long("--warp-size", optarg, 0, 1024, &warp_size) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case CLI_OPT_BACKEND:
+        case CLI_OPT_FALLBACK_CPU:
+            if (cli_backend_option(&be, c, optarg) != 0)
                 return CLI_EXIT_USAGE;
             break;
         case 'h':
@@ -192,6 +227,13 @@ int cmd_demo(int argc, char **argv)
         cli_error("out of memory for a %ldx%ld scene", size, size);
         goto done;
     }
+    /* The backend first: a device error leaves no directory or image behind. */
+    if ((st = wt_context_create(&ctx)) != WT_OK) {
+        cli_status_error(NULL, st, "creating a context");
+        goto done;
+    }
+    if (cli_backend_resolve(&be, ctx, 0) != CLI_EXIT_OK)
+        goto done;
     if (cli_make_dirs(dir) != CLI_EXIT_OK)
         goto done;
     cli_progress_begin("demo", (int)BUDGET_COUNT + 1);
@@ -199,16 +241,18 @@ int cmd_demo(int argc, char **argv)
     if (join_path(path, sizeof path, dir, "original.png") != 0 ||
         cli_write_image(path, scene, (int)size, (int)size, 3) != CLI_EXIT_OK)
         goto done_progress;
-
-    if ((st = wt_context_create(&ctx)) != WT_OK) {
-        cli_status_error(NULL, st, "creating a context");
-        goto done_progress;
-    }
     wt_texture_params_defaults(&tp);
     tp.project = 1;
-    if ((st = wt_texture_create(ctx, scene, (size_t)size, (size_t)size, 3, &tp, &tex)) != WT_OK ||
-        (st = wt_texture_get_info(tex, &info)) != WT_OK) {
-        cli_status_error(ctx, st, "decomposing the scene");
+    tp.backend = cli_backend_double(&be);
+    st = wt_texture_create(ctx, scene, (size_t)size, (size_t)size, 3, &tp, &tex);
+    if (cli_backend_retry(&be, ctx, st)) {
+        tp.backend = be.backend;
+        st = wt_texture_create(ctx, scene, (size_t)size, (size_t)size, 3, &tp, &tex);
+    }
+    if (st == WT_OK)
+        st = wt_texture_get_info(tex, &info);
+    if (st != WT_OK) {
+        cli_backend_error(&be, ctx, st, "decomposing the scene");
         goto done_progress;
     }
     cli_progress_step(1);
@@ -236,6 +280,11 @@ int cmd_demo(int argc, char **argv)
 
     printf("demo: %ldx%ld RGB scene, %d levels, periodic, %zu positions; images in %s\n", size,
            size, info.levels, info.coefficients, dir);
+    cli_backend_describe(&be, backend_text, sizeof backend_text);
+    printf("backend: %s", backend_text);
+    if (be.backend == WT_BACKEND_OPENCL && tp.backend == WT_BACKEND_CPU)
+        printf("; decompositions on %s (the device has no fp64)", cli_backend_name(tp.backend));
+    printf("\n");
     printf("%8s %12s %12s %10s  %s\n", "keep %", "kept", "bytes", "PSNR dB", "file");
     printf("%8s %12s %12s %10s  %s\n", "", "", "", "", "original.png");
     for (b = 0; b < BUDGET_COUNT; ++b) {
@@ -248,7 +297,7 @@ int cmd_demo(int argc, char **argv)
         printf("%7.1f%% %12zu %12zu %10s  %s\n", 100.0 * budgets[b], reports[b].kept,
                reports[b].bytes, psnr_text, name);
     }
-    rc = warp_size > 0 ? demo_warp(dir, (size_t)warp_size) : CLI_EXIT_OK;
+    rc = warp_size > 0 ? demo_warp(ctx, &be, dir, (size_t)warp_size) : CLI_EXIT_OK;
     goto done;
 done_progress:
     cli_progress_end();

@@ -9,7 +9,7 @@ void cmd_dwt_help(FILE *f)
 {
     fprintf(f,
             "Usage: wavetex dwt IN OUT [--levels N] [--inverse] [--backend cpu|opencl]\n"
-            "                   [--precision float|double]\n"
+            "                   [--fallback-cpu] [--precision float|double]\n"
             "\n"
             "Periodic 2-D Daubechies D6 (3 vanishing moments, orthonormal) wavelet\n"
             "transform of each channel of IN, written to OUT as float32, all channels.\n"
@@ -23,9 +23,12 @@ void cmd_dwt_help(FILE *f)
             "                      count of the two axes)\n"
             "  --inverse           read a layout written by 'wavetex dwt' (same --levels)\n"
             "                      and write the image it came from\n"
-            "  --backend B         cpu (default) or opencl (device from WAVETEX_DEVICE)\n"
             "  --precision P       float (default) or double: the plane is converted to\n"
             "                      double, transformed and converted back to float\n"
+            "                      (on OpenCL it needs fp64: without it the default\n"
+            "                      backend is cpu)\n");
+    cli_backend_help(f);
+    fprintf(f,
             "  -h, --help          show this help and exit\n"
             "\n"
             "Layout (Mallat): the coarsest scaling block s is at the top left. At level j,\n"
@@ -45,13 +48,14 @@ void cmd_dwt_help(FILE *f)
             "\n"
             "Input pixels must be finite; 1 to 4 channels.\n"
             "\n"
-            "Exit status: 0 ok; 1 I/O, device or bad image data (NaN, infinity, channel\n"
-            "count); 2 usage error (bad option or number, too many levels, OUT format).\n");
+            "Exit status: 0 ok; 1 I/O, bad image data (NaN, infinity, channel count) or\n"
+            "the OpenCL device (none with --backend opencl, WAVETEX_DEVICE matching\n"
+            "nothing, a build or run failure) without --fallback-cpu; 2 usage error (bad\n"
+            "option or number, too many levels, OUT format).\n");
 }
 
-enum { OPT_LEVELS = 256, OPT_INVERSE, OPT_BACKEND, OPT_PRECISION };
+enum { OPT_LEVELS = 256, OPT_INVERSE, OPT_PRECISION };
 
-static const char *const backend_names[] = { "cpu", "opencl", NULL };
 static const char *const precision_names[] = { "float", "double", NULL };
 
 /* Transforms channel `ch` of the interleaved image in place. */
@@ -91,13 +95,15 @@ int cmd_dwt(int argc, char **argv)
     static const struct option longopts[] = {
         { "levels", required_argument, NULL, OPT_LEVELS },
         { "inverse", no_argument, NULL, OPT_INVERSE },
-        { "backend", required_argument, NULL, OPT_BACKEND },
         { "precision", required_argument, NULL, OPT_PRECISION },
+        CLI_BACKEND_LONGOPTS,
         { "help", no_argument, NULL, 'h' },
         { NULL, 0, NULL, 0 },
     };
     long levels_opt = -1;
-    int inverse = 0, backend = WT_BACKEND_CPU, precision = WT_PRECISION_FLOAT;
+    int inverse = 0, precision = WT_PRECISION_FLOAT;
+    cli_backend be;
+    char backend_text[400];
     const char *in, *out;
     wtio_image img = { 0, 0, 0, NULL };
     wt_context *ctx = NULL;
@@ -106,6 +112,7 @@ int cmd_dwt(int argc, char **argv)
     size_t ch, w, h;
     wt_status st;
 
+    cli_backend_init(&be);
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
         switch (c) {
@@ -116,8 +123,9 @@ int cmd_dwt(int argc, char **argv)
         case OPT_INVERSE:
             inverse = 1;
             break;
-        case OPT_BACKEND:
-            if (cli_parse_choice("--backend", optarg, backend_names, &backend) != 0)
+        case CLI_OPT_BACKEND:
+        case CLI_OPT_FALLBACK_CPU:
+            if (cli_backend_option(&be, c, optarg) != 0)
                 return CLI_EXIT_USAGE;
             break;
         case OPT_PRECISION:
@@ -167,10 +175,8 @@ int cmd_dwt(int argc, char **argv)
         rc = cli_status_error(NULL, st, "creating a context");
         goto done;
     }
-    if (backend == WT_BACKEND_OPENCL && (st = wt_context_opencl(ctx)) != WT_OK) {
-        rc = cli_status_error(ctx, st, "OpenCL backend unavailable");
+    if ((rc = cli_backend_resolve(&be, ctx, precision == WT_PRECISION_DOUBLE)) != CLI_EXIT_OK)
         goto done;
-    }
     plane = malloc(w * h * (precision == WT_PRECISION_DOUBLE ? sizeof(double) : sizeof(float)));
     if (plane == NULL) {
         cli_error("out of memory for a %zux%zu plane", w, h);
@@ -178,12 +184,18 @@ int cmd_dwt(int argc, char **argv)
         goto done;
     }
     for (ch = 0; ch < (size_t)img.channels; ++ch) {
-        st = transform_channel(ctx, (wt_backend)backend, (wt_precision)precision,
+        st = transform_channel(ctx, be.backend, (wt_precision)precision,
                                inverse ? WT_INVERSE : WT_FORWARD, img.pixels, w, h,
                                (size_t)img.channels, ch, levels, plane);
+        /* A failed channel is left as it was: redo it (and the rest) on the
+         * CPU; the channels done on the device hold the same transform. */
+        if (cli_backend_retry(&be, ctx, st))
+            st = transform_channel(ctx, be.backend, (wt_precision)precision,
+                                   inverse ? WT_INVERSE : WT_FORWARD, img.pixels, w, h,
+                                   (size_t)img.channels, ch, levels, plane);
         if (st != WT_OK) {
-            rc = cli_status_error(ctx, st, "%s transform of channel %zu",
-                                  inverse ? "inverse" : "forward", ch);
+            rc = cli_backend_error(&be, ctx, st, "%s transform of channel %zu",
+                                   inverse ? "inverse" : "forward", ch);
             goto done;
         }
     }
@@ -192,8 +204,10 @@ int cmd_dwt(int argc, char **argv)
         goto done;
     printf("%s: %zux%zu, %d channel%s, %d level%s, %s, %s, %s -> %s\n",
            inverse ? "inverse" : "forward", w, h, img.channels, img.channels == 1 ? "" : "s",
-           levels, levels == 1 ? "" : "s", backend_names[backend], precision_names[precision],
-           in, out);
+           levels, levels == 1 ? "" : "s", cli_backend_name(be.backend),
+           precision_names[precision], in, out);
+    cli_backend_describe(&be, backend_text, sizeof backend_text);
+    printf("backend: %s\n", backend_text);
     rc = CLI_EXIT_OK;
 done:
     free(plane);

@@ -7,18 +7,27 @@
 void cmd_info_help(FILE *f)
 {
     fprintf(f,
-            "Usage: wavetex info [--help]\n"
+            "Usage: wavetex info [--backend cpu|opencl] [--fallback-cpu]\n"
             "\n"
             "Prints the wavetex version, every OpenCL device of every platform (index,\n"
             "type, name, platform, OpenCL version, double precision, compute units,\n"
-            "global memory) and the device that WAVETEX_DEVICE selects (an index in\n"
+            "global memory), the device that WAVETEX_DEVICE selects (an index in\n"
             "this list or a case-insensitive part of a device or platform name;\n"
-            "default: the first CPU device, else the first device).\n"
+            "default: the first CPU device, else the first device) and the backend\n"
+            "the other commands use with the same --backend and --fallback-cpu: a line\n"
+            "'default backend: ...' without --backend, 'backend: ...' with it.\n"
             "\n"
-            "Without any OpenCL platform it says so and exits 0: the CPU path works.\n"
+            "Without any OpenCL platform it says so and exits 0: the CPU path works,\n"
+            "and it is the default backend.\n"
             "\n"
-            "Exit status: 0 ok; 1 WAVETEX_DEVICE matches no device or the device\n"
-            "cannot be opened; 2 usage error.\n");
+            "Options:\n");
+    cli_backend_help(f);
+    fprintf(f,
+            "  -h, --help          show this help and exit\n"
+            "\n"
+            "Exit status: 0 ok; 1 WAVETEX_DEVICE matches no device, the device cannot\n"
+            "be opened, or --backend opencl without a device (each without\n"
+            "--fallback-cpu); 2 usage error.\n");
 }
 
 static void print_device(const wt_device_info *d)
@@ -34,20 +43,28 @@ static void print_device(const wt_device_info *d)
 int cmd_info(int argc, char **argv)
 {
     static const struct option longopts[] = {
+        CLI_BACKEND_LONGOPTS,
         { "help", no_argument, NULL, 'h' },
         { NULL, 0, NULL, 0 },
     };
     wt_device_info first[16];
     wt_device_info *infos = first;
-    wt_device_info selected;
     wt_context *ctx = NULL;
-    wt_status st;
+    wt_status st, why_cpu;
     const char *env;
-    int count = 0, shown, i, c, rc = CLI_EXIT_OK;
+    int count = 0, shown, i, c;
+    cli_backend be;
+    char backend_text[400];
 
+    cli_backend_init(&be);
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
         switch (c) {
+        case CLI_OPT_BACKEND:
+        case CLI_OPT_FALLBACK_CPU:
+            if (cli_backend_option(&be, c, optarg) != 0)
+                return CLI_EXIT_USAGE;
+            break;
         case 'h':
             cmd_info_help(stdout);
             return CLI_EXIT_OK;
@@ -64,10 +81,10 @@ int cmd_info(int argc, char **argv)
     if (st == WT_ERR_NO_OPENCL || (st == WT_OK && count == 0)) {
         printf("OpenCL: no platform or device found; the CPU path is available "
                "(--backend cpu)\n");
-        return CLI_EXIT_OK;
-    }
-    if (st != WT_OK)
+        count = 0;
+    } else if (st != WT_OK) {
         return cli_status_error(NULL, st, "listing OpenCL devices");
+    }
     shown = count;
     if (count > (int)(sizeof first / sizeof first[0])) {
         infos = malloc((size_t)count * sizeof *infos);
@@ -81,26 +98,39 @@ int cmd_info(int argc, char **argv)
         if (shown > count)
             shown = count;
     }
-    printf("OpenCL devices: %d\n", count);
-    for (i = 0; i < shown; ++i)
-        print_device(&infos[i]);
+    if (count > 0) {
+        printf("OpenCL devices: %d\n", count);
+        for (i = 0; i < shown; ++i)
+            print_device(&infos[i]);
+    }
     if (infos != first)
         free(infos);
 
+    /* The same rule as the commands that compute, without their notes: the
+     * answer goes to stdout. */
     env = getenv("WAVETEX_DEVICE");
     if ((st = wt_context_create(&ctx)) != WT_OK)
         return cli_status_error(NULL, st, "creating a context");
-    st = wt_context_opencl(ctx);
-    if (st == WT_OK)
-        st = wt_context_device(ctx, &selected);
+    st = cli_backend_choose(&be, ctx, 0, &why_cpu);
     if (st != WT_OK) {
-        rc = cli_status_error(ctx, st, "selecting a device (WAVETEX_DEVICE=%s)",
-                              env != NULL ? env : "unset");
-    } else {
-        printf("selected: [%d] %s (%s); WAVETEX_DEVICE=%s\n", selected.index,
-               selected.device_name, selected.platform_name,
-               env != NULL ? env : "unset");
+        cli_status_error(ctx, st, "selecting a device (WAVETEX_DEVICE=%s)",
+                         env != NULL ? env : "unset");
+        cli_backend_hint();
+        wt_context_free(ctx);
+        return CLI_EXIT_FAILURE;
     }
+    if (be.have_device)
+        printf("selected: [%d] %s (%s); WAVETEX_DEVICE=%s\n", be.device.index,
+               be.device.device_name, be.device.platform_name, env != NULL ? env : "unset");
+    cli_backend_describe(&be, backend_text, sizeof backend_text);
+    printf("%s: %s", be.requested < 0 ? "default backend" : "backend", backend_text);
+    if (be.requested == WT_BACKEND_CPU)
+        printf(" (--backend cpu)");
+    else if (why_cpu == WT_ERR_NO_OPENCL && be.requested < 0)
+        printf(" (no OpenCL device)");
+    else if (why_cpu != WT_OK)
+        printf(" (--fallback-cpu: %s)", wt_status_string(why_cpu));
+    printf("\n");
     wt_context_free(ctx);
-    return rc;
+    return CLI_EXIT_OK;
 }

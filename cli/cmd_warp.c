@@ -12,6 +12,7 @@
 
 const char *const cli_method_names[] = { "wavelet", "direct", "direct-d6", NULL };
 
+
 void cmd_warp_help(FILE *f)
 {
     wt_warp_params d;
@@ -33,6 +34,8 @@ void cmd_warp_help(FILE *f)
             "                    [--compare direct|direct-d6] [--stats]\n"
             "                    [--refine-tol T] [--patch-levels N]\n"
             "                    [--filter-threshold T] [--max-depth N]\n"
+            "                    [--backend cpu|opencl] [--fallback-cpu] [--threads N]\n"
+            "                    [--tile N] [--merge-precision double|float]\n"
             "\n"
             "Resamples the texture IN (1 to 4 channels) through a perspective mapping and\n"
             "writes OUT with the same channels (any format: 8-bit formats such as PNG get\n"
@@ -105,14 +108,31 @@ void cmd_warp_help(FILE *f)
             "                      the largest absolute difference and both times\n"
             "  --stats             per output pixel, mean and max: quadtree patches, filter\n"
             "                      coefficients and merge pairs (wavelet), texels summed\n"
-            "                      (direct); the time in filter build and in merge\n"
+            "                      (direct); the time in filter build and in merge (on\n"
+            "                      OpenCL also packing and transfers); the threads used\n"
+            "                      and where the merge ran, in what precision\n");
+    cli_backend_help(f);
+    fprintf(f,
+            "  --threads N         host worker threads, 0 (default: every core) to %d\n"
+            "  --tile N            output pixels per tile, 0 (default: %d) to %d\n"
+            "  --merge-precision P accumulation of the OpenCL merge: double (default,\n"
+            "                      where the device has fp64) or float (compensated)\n"
             "  -h, --help          show this help and exit\n"
             "\n"
+            "OpenCL runs the texture's decomposition (in double, where the device has\n"
+            "fp64; else the CPU does) and the wavelet method's merge (in double where\n"
+            "the device has fp64, else in float with compensated summation); the\n"
+            "filters are built, and the direct methods run, on the host threads.\n"
+            "\n",
+            CLI_MAX_THREADS, CLI_DEFAULT_TILE, CLI_MAX_TILE);
+    fprintf(f,
             "A colour C is one number for all channels or one per channel, comma-separated.\n"
             "Input pixels must be finite. A progress bar is drawn on stderr when stderr is\n"
             "a terminal.\n"
             "\n"
-            "Exit status: 0 ok; 1 I/O, bad image data or a failure of the resampler;\n"
+            "Exit status: 0 ok; 1 I/O, bad image data, a failure of the resampler or of\n"
+            "the OpenCL device (none with --backend opencl, WAVETEX_DEVICE matching\n"
+            "nothing, a build or run failure) without --fallback-cpu;\n"
             "2 usage error (bad option or number, singular homography, degenerate\n"
             "perspective points, colour count not matching the channels).\n");
 }
@@ -137,7 +157,10 @@ enum {
     OPT_REFINE_TOL,
     OPT_PATCH_LEVELS,
     OPT_FILTER_THRESHOLD,
-    OPT_MAX_DEPTH
+    OPT_MAX_DEPTH,
+    OPT_THREADS,
+    OPT_TILE,
+    OPT_MERGE_PRECISION
 };
 
 static const char *const wrap_names[] = { "periodic", "mirror", "clamp", "border", NULL };
@@ -181,10 +204,17 @@ void cli_print_warp_stats(const char *indent, wt_method method, const wt_warp_st
                s->merge_pairs_max);
         printf("%stime: filter build %.3f ms, merge %.3f ms, total %.3f ms\n", indent,
                1e3 * s->build_seconds, 1e3 * s->merge_seconds, 1e3 * s->total_seconds);
+        if (s->backend == WT_BACKEND_OPENCL)
+            printf("%stime on OpenCL: packing %.3f ms, transfers %.3f ms\n", indent,
+                   1e3 * s->pack_seconds, 1e3 * s->transfer_seconds);
+        printf("%sexecution: %d thread%s, merge on %s in %s\n", indent, s->threads,
+               s->threads == 1 ? "" : "s", cli_backend_name(s->backend),
+               s->merge_precision == WT_PRECISION_FLOAT ? "float (compensated)" : "double");
     } else {
         printf("%stexels per pixel: mean %.2f, max %.0f\n", indent, s->texels_mean,
                s->texels_max);
         printf("%stime: total %.3f ms\n", indent, 1e3 * s->total_seconds);
+        printf("%sexecution: %d thread%s\n", indent, s->threads, s->threads == 1 ? "" : "s");
     }
 }
 
@@ -340,6 +370,10 @@ int cmd_warp(int argc, char **argv)
         { "patch-levels", required_argument, NULL, OPT_PATCH_LEVELS },
         { "filter-threshold", required_argument, NULL, OPT_FILTER_THRESHOLD },
         { "max-depth", required_argument, NULL, OPT_MAX_DEPTH },
+        { "threads", required_argument, NULL, OPT_THREADS },
+        { "tile", required_argument, NULL, OPT_TILE },
+        { "merge-precision", required_argument, NULL, OPT_MERGE_PRECISION },
+        CLI_BACKEND_LONGOPTS,
         { "help", no_argument, NULL, 'h' },
         { NULL, 0, NULL, 0 },
     };
@@ -351,7 +385,8 @@ int cmd_warp(int argc, char **argv)
     /* detailed settings; negative = not given, taken from --tol */
     double refine_tol = -1.0, filter_threshold = -1.0;
     long patch_levels = -1, max_depth = -1;
-    long levels_opt = -1;
+    long levels_opt = -1, threads = 0, tile = 0;
+    int merge_precision = WT_PRECISION_DOUBLE;
     size_t out_w = 0, out_h = 0, w, h, count, i;
     const char *filter_name = "gaussian";
     colour_opt background = { 0, 0, { 0, 0, 0, 0 } }, border = { 0, 0, { 0, 0, 0, 0 } };
@@ -370,9 +405,12 @@ int cmd_warp(int argc, char **argv)
     wt_warp_stats stats, ref_stats;
     float *result = NULL, *reference = NULL;
     double ms = 0.0, ref_ms = 0.0, psnr = 0.0, max_err = 0.0;
+    cli_backend be;
+    char backend_text[400];
     int c, rc;
     wt_status st;
 
+    cli_backend_init(&be);
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
         switch (c) {
@@ -477,6 +515,27 @@ int cmd_warp(int argc, char **argv)
             if (cli_parse_long("--max-depth", optarg, 1, 16, &max_depth) != 0)
                 return CLI_EXIT_USAGE;
             break;
+        case OPT_THREADS:
+            if (cli_parse_long("--threads", optarg, 0, CLI_MAX_THREADS, &threads) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_TILE:
+            if (cli_parse_long("--tile", optarg, 0, CLI_MAX_TILE, &tile) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_MERGE_PRECISION: {
+            /* in wt_precision's order */
+            static const char *const precision_names[] = { "float", "double", NULL };
+            if (cli_parse_choice("--merge-precision", optarg, precision_names,
+                                 &merge_precision) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        }
+        case CLI_OPT_BACKEND:
+        case CLI_OPT_FALLBACK_CPU:
+            if (cli_backend_option(&be, c, optarg) != 0)
+                return CLI_EXIT_USAGE;
+            break;
         case 'h':
             cmd_warp_help(stdout);
             return CLI_EXIT_OK;
@@ -540,6 +599,9 @@ int cmd_warp(int argc, char **argv)
         params.max_depth = (int)max_depth;
     if (have_horizon)
         params.horizon_periods = horizon;
+    params.threads = (int)threads;
+    params.tile_pixels = (size_t)tile;
+    params.merge_precision = (wt_precision)merge_precision;
     if ((rc = check_colour("--background", &background, img.channels, params.background)) !=
             CLI_EXIT_OK ||
         (rc = check_colour("--border", &border, img.channels, params.border)) != CLI_EXIT_OK)
@@ -547,12 +609,22 @@ int cmd_warp(int argc, char **argv)
     if ((rc = cli_check_finite(in, &img)) != CLI_EXIT_OK)
         goto done;
 
+    /* The merge runs in float where the device has no fp64, so an OpenCL
+     * device is used without it; only the decomposition then stays on the CPU. */
+    if ((rc = cli_backend_resolve(&be, ctx, 0)) != CLI_EXIT_OK)
+        goto done;
     wt_texture_params_defaults(&tp);
     tp.wrap = (wt_wrap)wrap;
     tp.project = 1;
     tp.levels = levels_opt >= 0 ? (int)levels_opt : WT_LEVELS_MAX;
-    if ((st = wt_texture_create(ctx, img.pixels, w, h, img.channels, &tp, &tex)) != WT_OK) {
-        rc = cli_status_error(ctx, st, "decomposing '%s'", in);
+    tp.backend = cli_backend_double(&be);
+    st = wt_texture_create(ctx, img.pixels, w, h, img.channels, &tp, &tex);
+    if (cli_backend_retry(&be, ctx, st)) {
+        tp.backend = be.backend;
+        st = wt_texture_create(ctx, img.pixels, w, h, img.channels, &tp, &tex);
+    }
+    if (st != WT_OK) {
+        rc = cli_backend_error(&be, ctx, st, "decomposing '%s'", in);
         goto done;
     }
     if (have_keep) {
@@ -578,9 +650,15 @@ int cmd_warp(int argc, char **argv)
         goto done;
     }
     params.method = (wt_method)method;
+    params.backend = be.backend;
     st = run_warp(ctx, tex, &map, &filter, out_w, out_h, &params, "warp", result, &stats, &ms);
+    if (cli_backend_retry(&be, ctx, st)) {
+        params.backend = be.backend;
+        st = run_warp(ctx, tex, &map, &filter, out_w, out_h, &params, "warp", result, &stats,
+                      &ms);
+    }
     if (st != WT_OK) {
-        rc = cli_status_error(ctx, st, "warping (%s method)", cli_method_names[method]);
+        rc = cli_backend_error(&be, ctx, st, "warping (%s method)", cli_method_names[method]);
         goto done;
     }
     if (compare >= 0) {
@@ -588,8 +666,8 @@ int cmd_warp(int argc, char **argv)
         st = run_warp(ctx, tex, &map, &filter, out_w, out_h, &params, cli_method_names[compare],
                       reference, &ref_stats, &ref_ms);
         if (st != WT_OK) {
-            rc = cli_status_error(ctx, st, "warping (%s method, for --compare)",
-                                  cli_method_names[compare]);
+            rc = cli_backend_error(&be, ctx, st, "warping (%s method, for --compare)",
+                                   cli_method_names[compare]);
             goto done;
         }
         if ((st = wt_psnr(reference, result, count, 1.0, &psnr)) != WT_OK) {
@@ -627,6 +705,11 @@ int cmd_warp(int argc, char **argv)
     printf(", ");
     print_colour("background", params.background, img.channels);
     printf(", horizon periods %g\n", params.horizon_periods);
+    cli_backend_describe(&be, backend_text, sizeof backend_text);
+    printf("backend: %s; threads %d", backend_text, stats.threads);
+    if (be.backend == WT_BACKEND_OPENCL && tp.backend == WT_BACKEND_CPU)
+        printf("; decomposition on %s (the device has no fp64)", cli_backend_name(tp.backend));
+    printf("\n");
     printf("time %s: %.3f ms\n", cli_method_names[method], ms);
     if (compare >= 0) {
         printf("time %s: %.3f ms\n", cli_method_names[compare], ref_ms);

@@ -51,6 +51,13 @@ static void main_help(FILE *f)
             "Each command has its own --help, e.g. 'wavetex dwt --help'.\n"
             "Images are read and written with OpenImageIO (EXR, TIFF, PFM, PNG, JPEG, ...).\n"
             "\n"
+            "Backend (every command):\n"
+            "  --backend B     opencl or cpu (default: opencl when a device exists, else\n"
+            "                  cpu with a note on stderr)\n"
+            "  --fallback-cpu  a device that cannot be opened or fails during the work\n"
+            "                  is a note on stderr and the work runs on the C path\n"
+            "                  (default: exit 1)\n"
+            "\n"
             "Environment:\n"
             "  WAVETEX_DEVICE  the OpenCL device: its index in 'wavetex info', or a\n"
             "                  case-insensitive part of its device or platform name\n"
@@ -58,7 +65,8 @@ static void main_help(FILE *f)
             "\n"
             "Exit status:\n"
             "  0  success\n"
-            "  1  runtime failure (file I/O, OpenCL device, bad image data such as NaN)\n"
+            "  1  runtime failure (file I/O, bad image data such as NaN, the OpenCL device\n"
+            "     without --fallback-cpu)\n"
             "  2  usage error (unknown command or option, bad number, missing argument)\n");
 }
 

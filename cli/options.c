@@ -56,18 +56,34 @@ int cli_usage_error(const char *fmt, ...)
     return CLI_EXIT_USAGE;
 }
 
+int cli_status_verror(const wt_context *ctx, wt_status st, const char *fmt, va_list ap)
+{
+    print_prefix();
+    vfprintf(stderr, fmt, ap);
+    fprintf(stderr, ": ");
+    cli_print_status(ctx, st);
+    fputc('\n', stderr);
+    return CLI_EXIT_FAILURE;
+}
+
+void cli_print_status(const wt_context *ctx, wt_status st)
+{
+    const char *detail = ctx != NULL ? wt_context_errmsg(ctx) : "";
+    size_t len = detail != NULL ? strlen(detail) : 0;
+    /* A build log ends in a newline; the caller ends the line. */
+    while (len > 0 && isspace((unsigned char)detail[len - 1]))
+        --len;
+    fprintf(stderr, "%s (%s)", wt_status_string(st), wt_status_name(st));
+    if (len > 0)
+        fprintf(stderr, ": %.*s", (int)len, detail);
+}
+
 int cli_status_error(const wt_context *ctx, wt_status st, const char *fmt, ...)
 {
     va_list ap;
-    const char *detail = ctx != NULL ? wt_context_errmsg(ctx) : "";
-    print_prefix();
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    cli_status_verror(ctx, st, fmt, ap);
     va_end(ap);
-    fprintf(stderr, ": %s (%s)", wt_status_string(st), wt_status_name(st));
-    if (detail != NULL && detail[0] != '\0')
-        fprintf(stderr, ": %s", detail);
-    fputc('\n', stderr);
     return CLI_EXIT_FAILURE;
 }
 

@@ -140,8 +140,9 @@ WT_API wt_status wt_opencl_devices(wt_device_info *infos, int capacity, int *cou
 /* The device this context opened (wt_context_opencl must have succeeded). */
 WT_API wt_status wt_context_device(const wt_context *ctx, wt_device_info *info);
 
-/* Work-group size for the transform kernels: 0 x 0 lets the runtime choose
- * (the default). Sizes that do not suit a pass fall back to the runtime's. */
+/* Work-group size for the kernels: 0 x 0 lets the runtime choose (the
+ * default). The transform kernels use lx x ly; the 1-D merge kernel uses
+ * lx * ly. Sizes that do not suit a launch fall back to the runtime's. */
 WT_API wt_status wt_context_set_work_group(wt_context *ctx, size_t lx, size_t ly);
 
 /* ---- Level rule. */
@@ -198,6 +199,9 @@ typedef struct wt_texture_params {
                           symmetric 2w x 2h extension periodically */
     int levels;        /* WT_LEVELS_MAX (default) or a count */
     int project;       /* 1 (default): apply Eq. (8); 0: pixels are V0 coefficients */
+    wt_backend backend; /* where the decomposition runs (double precision):
+                           WT_BACKEND_CPU (default) or WT_BACKEND_OPENCL, which
+                           needs a ctx and a device with fp64 */
 } wt_texture_params;
 
 WT_API void wt_texture_params_defaults(wt_texture_params *params);
@@ -365,8 +369,22 @@ typedef struct wt_warp_params {
     double horizon_periods;  /* horizon rule: an output pixel covering more than
                                 this many texture periods (or texture areas) is
                                 averaged (default 4) */
-    void (*progress)(void *user, double fraction);   /* optional, per output row */
+    void (*progress)(void *user, double fraction);   /* optional, per tile, from the
+                                                         calling thread */
     void *progress_user;
+    /* Execution; none of these changes the output (bit for bit, except the
+     * backend: see merge_precision). */
+    wt_backend backend;      /* wavelet method: where the merge runs.
+                                WT_BACKEND_CPU (default) or WT_BACKEND_OPENCL
+                                (needs a ctx; the filters are built on the host
+                                while the device merges the previous tile) */
+    int threads;             /* host worker threads: 0 (default) = every online
+                                core, else 1..256 */
+    size_t tile_pixels;      /* output pixels per tile: 0 (default) = 1024 */
+    wt_precision merge_precision; /* OpenCL merge accumulation: double (default)
+                                where the device has fp64, else float with
+                                compensated (Kahan) summation; FLOAT forces the
+                                latter. The CPU merge always uses double. */
 } wt_warp_params;
 
 /* Defaults for tol = 1e-3. */
@@ -381,7 +399,14 @@ typedef struct wt_warp_stats {
     double filter_coefs_mean, filter_coefs_max;  /* wavelet: filter coefficients */
     double merge_pairs_mean, merge_pairs_max;    /* wavelet: both non-zero */
     double texels_mean, texels_max;              /* direct: texels summed */
-    double build_seconds, merge_seconds, total_seconds;
+    double build_seconds;     /* filter build (and direct sums), summed over threads */
+    double merge_seconds;     /* CPU: summed over threads; OpenCL: kernel time */
+    double transfer_seconds;  /* OpenCL: host <-> device copies (0 on the CPU) */
+    double pack_seconds;      /* OpenCL: packing the filters of each tile */
+    double total_seconds;     /* wall clock of the call */
+    int threads;              /* host worker threads used */
+    wt_backend backend;       /* where the merge ran */
+    wt_precision merge_precision; /* accumulation of the merge that ran */
 } wt_warp_stats;
 
 /* Resamples `tex` through `map` with prefilter `filter` into an out_w x out_h

@@ -502,7 +502,9 @@ static wt_status open_device(wt_context *ctx)
         }
     }
     if (st == WT_OK) {
-        ctx->queue = clCreateCommandQueue(ctx->cl_ctx, ctx->device_id, 0, &err);
+        /* Profiling: the warp reports transfer and kernel times. */
+        ctx->queue = clCreateCommandQueue(ctx->cl_ctx, ctx->device_id,
+                                          CL_QUEUE_PROFILING_ENABLE, &err);
         if (err == CL_SUCCESS && !ctx->queue)
             err = CL_INVALID_COMMAND_QUEUE;
         if (err != CL_SUCCESS) {

@@ -23,7 +23,6 @@ typedef struct wt_scene {
     double far_det;
     /* Texture value used for the far part, per channel (docs/resampling.md). */
     double far_value[4];
-    struct wt_wavelet_tables *wavelet;   /* lib/wavelet_*.c, NULL for direct */
 } wt_scene;
 
 /* ---- Mapping helpers (lib/mapping.c). Return 1 when the point is visible. */
@@ -83,13 +82,43 @@ double wt_clamp_outside_mean(const wt_scene *sc, double x0, double y0, double me
 
 /* The wavelet method (lib/wavelet_*.c). Work buffers are per thread. */
 typedef struct wt_wavelet_work wt_wavelet_work;
-wt_status wt_wavelet_prepare(wt_scene *sc);            /* builds sc->wavelet */
-void wt_wavelet_release(wt_scene *sc);
-wt_wavelet_work *wt_wavelet_work_create(const wt_scene *sc);
+struct wt_filter_rep;
+wt_wavelet_work *wt_wavelet_work_create(const wt_scene *sc);   /* NULL: out of memory */
 void wt_wavelet_work_free(wt_wavelet_work *w);
-wt_status wt_pixel_wavelet(const wt_scene *sc, wt_wavelet_work *w, const wt_footprint *fp,
-                           double x0, double y0, double sum[4], double *weight,
-                           wt_pixel_stats *st);
+/* Builds the pixel's filter into the work (wt_wavelet_work_rep) and returns
+ * what needs no merge: *weight = W_near, and in sum[] the part of the near
+ * integral outside the texture (border, clamp), else 0. */
+wt_status wt_pixel_wavelet_build(const wt_scene *sc, wt_wavelet_work *w, const wt_footprint *fp,
+                                 double x0, double y0, double sum[4], double *weight,
+                                 wt_pixel_stats *st);
+/* Adds the C merge of the built filter with the texture into sum[]. */
+void wt_pixel_wavelet_merge(const wt_scene *sc, const wt_wavelet_work *w, double sum[4],
+                            wt_pixel_stats *st);
+const struct wt_filter_rep *wt_wavelet_work_rep(const wt_wavelet_work *w);
+
+/* ---- One output pixel (lib/warp.c) and the loop over them (lib/warp_tiles.c). */
+#define WT_WARP_MAX_THREADS 256
+#define WT_WARP_MAX_TILE 1048576
+#define WT_WARP_DEFAULT_TILE 1024
+
+/* The output formula's numerator and denominator (docs/resampling.md):
+ * value = num / den, or the fallback when den is 0. */
+typedef struct wt_pixel_part {
+    double num[4];
+    double den;
+} wt_pixel_part;
+
+/* Everything of pixel (x, y) except, when merge_here is 0, the wavelet
+ * merge (whose sums the caller adds to num). work: the thread's wavelet
+ * buffers (wavelet method only). fp receives the footprint. */
+wt_status wt_warp_pixel(const wt_scene *sc, wt_wavelet_work *work, int merge_here, size_t x,
+                        size_t y, wt_pixel_part *part, wt_pixel_stats *ps, wt_footprint *fp);
+/* The pixel's channels into o. */
+void wt_warp_pixel_value(const wt_scene *sc, size_t x, size_t y, const wt_pixel_part *part,
+                         float *o);
+/* Every pixel in tiles on worker threads, the merge on the host or the
+ * device; fills stats except total_seconds. Messages go on ctx. */
+wt_status wt_warp_run(wt_context *ctx, const wt_scene *sc, float *out, wt_warp_stats *stats);
 
 /* ---- D6 scaling function at arbitrary points (lib/phi_table.c): phi(t),
  * exact at dyadic points of step 2^-WT_PHI_TABLE_BITS, linear between. */

@@ -8,6 +8,7 @@
 #include "texture.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -31,6 +32,7 @@ void wt_texture_params_defaults(wt_texture_params *params)
     params->wrap = WT_WRAP_PERIODIC;
     params->levels = WT_LEVELS_MAX;
     params->project = 1;
+    params->backend = WT_BACKEND_CPU;
 }
 
 void wt_compress_params_defaults(wt_compress_params *params)
@@ -144,6 +146,10 @@ wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, 
         wt_texture_params_defaults(&p);
     if ((int)p.wrap < 0 || p.wrap > WT_WRAP_BORDER)
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "texture: unknown wrap mode %d", (int)p.wrap);
+    if (p.backend != WT_BACKEND_CPU && p.backend != WT_BACKEND_OPENCL)
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "texture: unknown backend %d", (int)p.backend);
+    if (p.backend == WT_BACKEND_OPENCL && !ctx)
+        return WT_ERR_NULL;   /* no context to say it on: the OpenCL backend needs one */
     st = check_pixels(ctx, pixels, width, height, channels);
     if (st != WT_OK)
         return st;
@@ -194,12 +200,18 @@ wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, 
         for (x = 0; x < plane; x++)
             t->v0[(size_t)ch * plane + x] = (float)work[x];
         if (st == WT_OK)
-            st = wt_dwt2d(NULL, WT_BACKEND_CPU, WT_PRECISION_DOUBLE, WT_FORWARD, work, t->pw,
-                          t->ph, levels);
+            st = wt_dwt2d(p.backend == WT_BACKEND_OPENCL ? ctx : NULL, p.backend,
+                          WT_PRECISION_DOUBLE, WT_FORWARD, work, t->pw, t->ph, levels);
         if (st != WT_OK) {
+            /* keep the transform's own detail (a device failure, say) */
+            char detail[512];
+            snprintf(detail, sizeof detail, "%s",
+                     ctx && wt_context_errmsg(ctx)[0] ? wt_context_errmsg(ctx)
+                                                      : wt_status_string(st));
             free(work);
             wt_texture_free(t);
-            return wt_fail(ctx, st, "texture: decomposition failed: %s", wt_status_string(st));
+            return wt_fail(ctx, st, "texture: decomposition on the %s failed: %s",
+                           p.backend == WT_BACKEND_OPENCL ? "OpenCL device" : "CPU", detail);
         }
         for (x = 0; x < plane; x++)
             t->coef[(size_t)ch * plane + x] = (float)work[x];

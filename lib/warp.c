@@ -16,6 +16,10 @@ void wt_warp_params_defaults(wt_warp_params *params)
     params->method = WT_METHOD_WAVELET;
     params->max_depth = 8;
     params->horizon_periods = 4;
+    params->backend = WT_BACKEND_CPU;
+    params->threads = 0;
+    params->tile_pixels = 0;
+    params->merge_precision = WT_PRECISION_DOUBLE;
     wt_warp_params_set_tol(params, 1e-3);
 }
 
@@ -79,6 +83,19 @@ static wt_status check_params(wt_context *ctx, const wt_warp_params *p)
     if (!isfinite(p->horizon_periods) || !(p->horizon_periods > 0))
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
                        "warp: horizon_periods %g must be finite and > 0", p->horizon_periods);
+    if (p->backend != WT_BACKEND_CPU && p->backend != WT_BACKEND_OPENCL)
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: unknown backend %d", (int)p->backend);
+    if (p->threads < 0 || p->threads > WT_WARP_MAX_THREADS)
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                       "warp: threads %d is outside 0 (every core)..%d", p->threads,
+                       WT_WARP_MAX_THREADS);
+    if (p->tile_pixels > WT_WARP_MAX_TILE)
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                       "warp: tile_pixels %zu is outside 0 (default)..%d", p->tile_pixels,
+                       WT_WARP_MAX_TILE);
+    if (p->merge_precision != WT_PRECISION_FLOAT && p->merge_precision != WT_PRECISION_DOUBLE)
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: unknown merge precision %d",
+                       (int)p->merge_precision);
     for (c = 0; c < 4; c++)
         if (!isfinite(p->background[c]) || !isfinite(p->border[c]))
             return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
@@ -119,15 +136,48 @@ static void fallback_value(const wt_scene *sc, double x0, double y0, double val[
         val[c] = sc->params.background[c];
 }
 
-typedef struct accum {
-    double sum, max;
-} accum;
-
-static void accum_add(accum *a, double x)
+wt_status wt_warp_pixel(const wt_scene *sc, wt_wavelet_work *work, int merge_here, size_t x,
+                        size_t y, wt_pixel_part *part, wt_pixel_stats *ps, wt_footprint *fp)
 {
-    a->sum += x;
-    if (x > a->max)
-        a->max = x;
+    double x0 = (double)x + 0.5, y0 = (double)y + 0.5;
+    double sum[4] = { 0, 0, 0, 0 }, wn = 0;
+    wt_status st;
+    int c;
+    memset(ps, 0, sizeof *ps);
+    st = wt_footprint_of(sc, x0, y0, fp);
+    if (st != WT_OK)
+        return st;
+    if (fp->has_near) {
+        if (sc->params.method == WT_METHOD_WAVELET) {
+            st = wt_pixel_wavelet_build(sc, work, fp, x0, y0, sum, &wn, ps);
+            if (st == WT_OK && merge_here)
+                wt_pixel_wavelet_merge(sc, work, sum, ps);
+        } else {
+            st = wt_pixel_direct(sc, fp, x0, y0, sc->params.method == WT_METHOD_DIRECT_D6, sum,
+                                 &wn, ps);
+        }
+        if (st != WT_OK)
+            return st;
+    }
+    part->den = wn + fp->far_weight + fp->sky_weight;
+    for (c = 0; c < 4; c++)
+        part->num[c] = sum[c] + fp->far_sum[c] + sc->params.background[c] * fp->sky_weight;
+    return WT_OK;
+}
+
+void wt_warp_pixel_value(const wt_scene *sc, size_t x, size_t y, const wt_pixel_part *part,
+                         float *o)
+{
+    double val[4] = { 0, 0, 0, 0 };
+    int c;
+    if (part->den != 0 && isfinite(part->den)) {
+        for (c = 0; c < sc->tex.channels; c++)
+            val[c] = part->num[c] / part->den;
+    } else {
+        fallback_value(sc, (double)x + 0.5, (double)y + 0.5, val);
+    }
+    for (c = 0; c < sc->tex.channels; c++)
+        o[c] = (float)val[c];
 }
 
 wt_status wt_warp(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
@@ -135,12 +185,9 @@ wt_status wt_warp(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
                   const wt_warp_params *params, float *out, wt_warp_stats *stats)
 {
     wt_scene sc;
-    wt_wavelet_work *work = NULL;
-    accum patches = { 0, 0 }, coefs = { 0, 0 }, pairs = { 0, 0 }, texels = { 0, 0 };
-    double t_start = now_seconds(), build_s = 0, merge_s = 0;
+    double t_start = now_seconds();
     wt_status st = WT_OK;
-    size_t x, y;
-    int c, nc;
+    int c;
 
     wt_clear_error(ctx);
     if (!tex || !map || !filter || !out)
@@ -159,6 +206,8 @@ wt_status wt_warp(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
     if ((st = check_filter(ctx, filter)) != WT_OK || (st = check_params(ctx, &sc.params)) != WT_OK ||
         (st = scene_mapping(ctx, map, &sc.map)) != WT_OK)
         return st;
+    if (sc.params.backend == WT_BACKEND_OPENCL && !ctx)
+        return WT_ERR_NULL;   /* the OpenCL backend needs a context (and none to say it on) */
 
     sc.texture = tex;
     wt_texture_get_view(tex, &sc.tex);
@@ -170,104 +219,11 @@ wt_status wt_warp(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
     /* Horizon rule: a point whose output pixel covers more than
      * horizon_periods periods (texture areas for clamp and border). */
     sc.far_det = 1.0 / (sc.params.horizon_periods * (double)sc.tex.pw * (double)sc.tex.ph);
-    nc = sc.tex.channels;
     for (c = 0; c < 4; c++)
         sc.far_value[c] = sc.tex.wrap == WT_WRAP_BORDER ? (double)sc.params.border[c]
                                                         : sc.tex.mean[c];
-
-    if (sc.params.method == WT_METHOD_WAVELET) {
-        st = wt_wavelet_prepare(&sc);
-        if (st != WT_OK) {
-            wt_wavelet_release(&sc);
-            return wt_fail(ctx, st,
-                           "warp: the wavelet method could not be set up (texture wrap mode %d, "
-                           "patch_levels %d): %s", (int)sc.tex.wrap, sc.params.patch_levels,
-                           wt_status_string(st));
-        }
-        work = wt_wavelet_work_create(&sc);
-        if (!work) {
-            wt_wavelet_release(&sc);
-            return wt_fail(ctx, WT_ERR_OUT_OF_MEMORY,
-                           "warp: out of memory for the wavelet method's work buffers");
-        }
-    }
-
-    for (y = 0; y < out_h && st == WT_OK; y++) {
-        for (x = 0; x < out_w; x++) {
-            double x0 = (double)x + 0.5, y0 = (double)y + 0.5;
-            double sum[4] = { 0, 0, 0, 0 }, wn = 0, den, val[4] = { 0, 0, 0, 0 };
-            wt_footprint fp;
-            wt_pixel_stats ps;
-            float *o = out + (y * out_w + x) * (size_t)nc;
-            memset(&ps, 0, sizeof ps);
-            st = wt_footprint_of(&sc, x0, y0, &fp);
-            if (st != WT_OK) {
-                wt_fail(ctx, st, "warp: pixel (%zu, %zu): footprint failed: %s", x, y,
-                        wt_status_string(st));
-                break;
-            }
-            if (fp.has_near) {
-                if (sc.params.method == WT_METHOD_WAVELET)
-                    st = wt_pixel_wavelet(&sc, work, &fp, x0, y0, sum, &wn, &ps);
-                else
-                    st = wt_pixel_direct(&sc, &fp, x0, y0,
-                                         sc.params.method == WT_METHOD_DIRECT_D6, sum, &wn, &ps);
-                if (st != WT_OK) {
-                    if (st == WT_ERR_SIZE)
-                        wt_fail(ctx, st,
-                                "warp: pixel (%zu, %zu): footprint box [%g, %g] x [%g, %g] is too "
-                                "large for the %s method (lower horizon_periods)",
-                                x, y, fp.u0, fp.u1, fp.v0, fp.v1,
-                                sc.params.method == WT_METHOD_WAVELET ? "wavelet" : "direct");
-                    else
-                        wt_fail(ctx, st, "warp: pixel (%zu, %zu): the %s method failed: %s", x, y,
-                                sc.params.method == WT_METHOD_WAVELET ? "wavelet" : "direct",
-                                wt_status_string(st));
-                    break;
-                }
-            }
-            den = wn + fp.far_weight + fp.sky_weight;
-            if (den != 0 && isfinite(den)) {
-                for (c = 0; c < nc; c++)
-                    val[c] = (sum[c] + fp.far_sum[c] + sc.params.background[c] * fp.sky_weight) /
-                             den;
-            } else {
-                fallback_value(&sc, x0, y0, val);
-            }
-            for (c = 0; c < nc; c++)
-                o[c] = (float)val[c];
-            accum_add(&patches, (double)ps.patches);
-            accum_add(&coefs, (double)ps.filter_coefs);
-            accum_add(&pairs, (double)ps.merge_pairs);
-            accum_add(&texels, (double)ps.texels);
-            build_s += ps.build_seconds;
-            merge_s += ps.merge_seconds;
-        }
-        if (st == WT_OK && sc.params.progress)
-            sc.params.progress(sc.params.progress_user, (double)(y + 1) / (double)out_h);
-    }
-
-    if (work)
-        wt_wavelet_work_free(work);
-    if (sc.params.method == WT_METHOD_WAVELET)
-        wt_wavelet_release(&sc);
-    if (st != WT_OK)
-        return st;
-    if (stats) {
-        double n = (double)(out_w * out_h);
-        memset(stats, 0, sizeof *stats);
-        stats->pixels = out_w * out_h;
-        stats->patches_mean = patches.sum / n;
-        stats->patches_max = patches.max;
-        stats->filter_coefs_mean = coefs.sum / n;
-        stats->filter_coefs_max = coefs.max;
-        stats->merge_pairs_mean = pairs.sum / n;
-        stats->merge_pairs_max = pairs.max;
-        stats->texels_mean = texels.sum / n;
-        stats->texels_max = texels.max;
-        stats->build_seconds = build_s;
-        stats->merge_seconds = merge_s;
+    st = wt_warp_run(ctx, &sc, out, stats);
+    if (st == WT_OK && stats)
         stats->total_seconds = now_seconds() - t_start;
-    }
-    return WT_OK;
+    return st;
 }

@@ -64,8 +64,17 @@ struct wt_filter_build {
     unsigned *slot_stamp;
     size_t hash_cap;
     unsigned stamp;
-    long *cells, *next_cells;  /* (ax, ay) pairs */
+    long *cells, *next_cells;  /* (ax, ay, chain) triples */
     size_t ncells, cap_cells, nnext, cap_next;
+    /* Per cell of side 2^l: the amplitudes of the level-l vertices at its
+     * four corners and the entry of its parent cell. A point inside the cell
+     * sees, on each level l' >= l, only the corners of its ancestor of side
+     * 2^l', so the approximation there needs no vertex lookups. */
+    struct corner_amps {
+        double a[4];           /* corners (0,0), (1,0), (0,1), (1,1); 0 where absent */
+        long parent;           /* -1 for a root cell */
+    } *chain;
+    size_t nchain, cap_chain;
     int root_level;
     double fpeak;
     /* windows: scaling per level j in [0, LEVEL_SPAN), details per level/band */
@@ -127,6 +136,7 @@ void wt_filter_build_free(wt_filter_build *b)
     free(b->slot_stamp);
     free(b->cells);
     free(b->next_cells);
+    free(b->chain);
     for (j = 0; j < LEVEL_SPAN; j++)
         free(b->s[j].v);
     for (j = 0; j <= WT_MAX_LEVELS; j++)
@@ -211,9 +221,12 @@ static double cos_pi_unit(double w)
     return -x * s;
 }
 
-/* Sum of the patches of levels >= min_level at (tx, ty): on each level only
- * the four vertices around the point can be non-zero. */
-static double approx_at(const wt_filter_build *b, double tx, double ty, int min_level)
+/* Sum of the patches of levels >= min_level at (tx, ty), a point of the
+ * closed cell (cell_x, cell_y) of side 2^min_level whose chain entry is
+ * `chain`: on each level only the four corners of the point's ancestor cell
+ * can be non-zero. */
+static double approx_at(const wt_filter_build *b, double tx, double ty, int min_level,
+                        long cell_x, long cell_y, long chain)
 {
     /* grid coordinates double from one level to the next (exact: powers of
      * two), and so do the angles: cos(pi frac(2w)) = +-(2 cos^2(pi w) - 1),
@@ -222,10 +235,23 @@ static double approx_at(const wt_filter_build *b, double tx, double ty, int min_
      * below 4^6 ulp = 1e-12). */
     double sum = 0, gx = ldexp(tx, -b->root_level), gy = ldexp(ty, -b->root_level);
     double cx = 0, cy = 0, wxp = 0, wyp = 0;
-    int l;
+    const double *amps[WT_MAX_LEVELS + 24];
+    long anc_x[WT_MAX_LEVELS + 24], anc_y[WT_MAX_LEVELS + 24];
+    int l, depth = b->root_level - min_level, d;
+    /* the ancestors, finest first: entry d is the cell of side 2^(min_level + d) */
+    for (d = 0; d <= depth; d++) {
+        amps[d] = b->chain[chain].a;
+        anc_x[d] = cell_x;
+        anc_y[d] = cell_y;
+        chain = b->chain[chain].parent;
+        (void)floor_div_pow2(cell_x, 1, &cell_x);
+        (void)floor_div_pow2(cell_y, 1, &cell_y);
+    }
     for (l = b->root_level; l >= min_level; l--, gx *= 2.0, gy *= 2.0) {
         double fx = floor(gx), fy = floor(gy), ux = gx - fx, uy = gy - fy;
         long ax = (long)fx, ay = (long)fy;
+        const double *a = amps[l - min_level];
+        long ox = ax - anc_x[l - min_level], oy = ay - anc_y[l - min_level];
         double wx[2], wy[2];
         int i, k;
         if ((b->root_level - l) % 6 == 0) {
@@ -242,26 +268,43 @@ static double approx_at(const wt_filter_build *b, double tx, double ty, int min_
         wx[1] = 0.5 * (1.0 - cx);
         wy[0] = 0.5 * (1.0 + cy);
         wy[1] = 0.5 * (1.0 - cy);
+        /* On the cell's far edges floor() picks the next grid cell (ox or oy
+         * = 1); its corners beyond the ancestor then carry zero weight. */
         for (k = 0; k < 2; k++)
             for (i = 0; i < 2; i++) {
-                long vi;
-                if (wx[i] * wy[k] == 0.0)
+                long qx = ox + i, qy = oy + k;
+                if (wx[i] * wy[k] == 0.0 || qx > 1 || qy > 1)
                     continue;
-                vi = find_vertex(b, l, ax + i, ay + k);
-                if (vi >= 0)
-                    sum += b->verts[vi].amp * wx[i] * wy[k];
+                sum += a[qy * 2 + qx] * wx[i] * wy[k];
             }
     }
     return sum;
 }
 
-static wt_status push_cell(long **arr, size_t *n, size_t *cap, long ax, long ay)
+static wt_status push_cell(long **arr, size_t *n, size_t *cap, long ax, long ay, long chain)
 {
-    if (grow((void **)arr, cap, 2 * (*n + 1), sizeof **arr) != WT_OK)
+    if (grow((void **)arr, cap, 3 * (*n + 1), sizeof **arr) != WT_OK)
         return WT_ERR_OUT_OF_MEMORY;
-    (*arr)[2 * *n] = ax;
-    (*arr)[2 * *n + 1] = ay;
+    (*arr)[3 * *n] = ax;
+    (*arr)[3 * *n + 1] = ay;
+    (*arr)[3 * *n + 2] = chain;
     (*n)++;
+    return WT_OK;
+}
+
+/* A chain entry for the cell (ax, ay) of side 2^l: its corners' level-l
+ * amplitudes, looked up once here. *out receives its index. */
+static wt_status push_chain(wt_filter_build *b, int l, long ax, long ay, long parent, long *out)
+{
+    int i;
+    if (grow((void **)&b->chain, &b->cap_chain, b->nchain + 1, sizeof *b->chain) != WT_OK)
+        return WT_ERR_OUT_OF_MEMORY;
+    for (i = 0; i < 4; i++) {
+        long vi = find_vertex(b, l, ax + (i & 1), ay + (i >> 1));
+        b->chain[b->nchain].a[i] = vi >= 0 ? b->verts[vi].amp : 0.0;
+    }
+    b->chain[b->nchain].parent = parent;
+    *out = (long)b->nchain++;
     return WT_OK;
 }
 
@@ -354,10 +397,14 @@ static wt_status refine(wt_filter_build *b, const wt_footprint *fp, const wt_war
                                         ldexp((double)ay, b->root_level)))) != WT_OK)
                 return st;
     b->ncells = 0;
+    b->nchain = 0;
     for (ay = ay0; ay < ay1; ay++)
-        for (ax = ax0; ax < ax1; ax++)
-            if ((st = push_cell(&b->cells, &b->ncells, &b->cap_cells, ax, ay)) != WT_OK)
+        for (ax = ax0; ax < ax1; ax++) {
+            long ch;
+            if ((st = push_chain(b, b->root_level, ax, ay, -1, &ch)) != WT_OK ||
+                (st = push_cell(&b->cells, &b->ncells, &b->cap_cells, ax, ay, ch)) != WT_OK)
                 return st;
+        }
 
     for (depth = 0; depth < max_depth && b->ncells > 0; depth++) {
         int l = b->root_level - depth;     /* cells of side 2^l; new vertices at l - 1 */
@@ -365,7 +412,7 @@ static wt_status refine(wt_filter_build *b, const wt_footprint *fp, const wt_war
         size_t c;
         b->nnext = 0;
         for (c = 0; c < b->ncells; c++) {
-            long cx = b->cells[2 * c], cy = b->cells[2 * c + 1];
+            long cx = b->cells[3 * c], cy = b->cells[3 * c + 1], chain = b->cells[3 * c + 2];
             double x0c = (double)cx * side, y0c = (double)cy * side, err = 0;
             static const double probe[9][2] = { { .5, .5 }, { .5, 0 }, { .5, 1 }, { 0, .5 },
                                                 { 1, .5 }, { .25, .25 }, { .75, .25 },
@@ -375,7 +422,7 @@ static wt_status refine(wt_filter_build *b, const wt_footprint *fp, const wt_war
             for (k = 0; k < 9; k++) {
                 double tx = x0c + probe[k][0] * side, ty = y0c + probe[k][1] * side;
                 fv[k] = eval_f(b, tx, ty);
-                av[k] = approx_at(b, tx, ty, l);
+                av[k] = approx_at(b, tx, ty, l, cx, cy, chain);
                 if (fabs(fv[k] - av[k]) > err) err = fabs(fv[k] - av[k]);
             }
             must = (depth < MIN_DEPTH && x0c < t1x && x0c + side > t0x && y0c < t1y &&
@@ -395,10 +442,13 @@ static wt_status refine(wt_filter_build *b, const wt_footprint *fp, const wt_war
                 (st = new_vertex(b, l - 1, 2 * cx, 2 * cy + 1, fv[3], av[3])) != WT_OK ||
                 (st = new_vertex(b, l - 1, 2 * cx + 2, 2 * cy + 1, fv[4], av[4])) != WT_OK)
                 return st;
-            for (k = 0; k < 4; k++)
-                if ((st = push_cell(&b->next_cells, &b->nnext, &b->cap_next,
-                                    2 * cx + (k & 1), 2 * cy + (k >> 1))) != WT_OK)
+            for (k = 0; k < 4; k++) {
+                long ch, kx = 2 * cx + (k & 1), ky = 2 * cy + (k >> 1);
+                if ((st = push_chain(b, l - 1, kx, ky, chain, &ch)) != WT_OK ||
+                    (st = push_cell(&b->next_cells, &b->nnext, &b->cap_next, kx, ky, ch)) !=
+                        WT_OK)
                     return st;
+            }
         }
         {   /* the refined cells' children are the next level's candidates */
             long *t = b->cells;

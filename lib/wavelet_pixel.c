@@ -1,6 +1,7 @@
 /* The wavelet method for one output pixel: build the filter's sparse
  * representation (lib/wavelet_filter.c), then merge it with the texture's
- * CRS matrices level by level and subband by subband (Eq. 11, Fig. 1). */
+ * CRS matrices level by level and subband by subband (Eq. 11, Fig. 1), here
+ * or on the device (lib/merge_opencl.c, driven by lib/warp_tiles.c). */
 #include "context.h"
 #include "crs.h"
 #include "merge.h"
@@ -11,12 +12,11 @@
 #include <string.h>
 #include <time.h>
 
-struct wt_wavelet_tables {
-    wt_rho_tables *rho;
-};
-
+/* Per worker thread: the refinement's buffers, the filter representation
+ * and the lazily filled rho tables (so no table is shared between threads). */
 struct wt_wavelet_work {
     wt_filter_build *build;
+    wt_rho_tables *rho;
     wt_filter_rep rep;
 };
 
@@ -27,39 +27,15 @@ static double seconds_now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-wt_status wt_wavelet_prepare(wt_scene *sc)
-{
-    struct wt_wavelet_tables *t;
-    t = calloc(1, sizeof *t);
-    if (!t)
-        return WT_ERR_OUT_OF_MEMORY;
-    t->rho = wt_rho_tables_create(sc->params.patch_levels);
-    if (!t->rho) {
-        free(t);
-        return WT_ERR_OUT_OF_MEMORY;
-    }
-    sc->wavelet = t;
-    return WT_OK;
-}
-
-void wt_wavelet_release(wt_scene *sc)
-{
-    if (!sc || !sc->wavelet)
-        return;
-    wt_rho_tables_free(sc->wavelet->rho);
-    free(sc->wavelet);
-    sc->wavelet = NULL;
-}
-
 wt_wavelet_work *wt_wavelet_work_create(const wt_scene *sc)
 {
     wt_wavelet_work *w = calloc(1, sizeof *w);
-    (void)sc;
     if (!w)
         return NULL;
     w->build = wt_filter_build_create();
-    if (!w->build) {
-        free(w);
+    w->rho = wt_rho_tables_create(sc->params.patch_levels);
+    if (!w->build || !w->rho) {
+        wt_wavelet_work_free(w);
         return NULL;
     }
     return w;
@@ -71,32 +47,30 @@ void wt_wavelet_work_free(wt_wavelet_work *w)
     if (!w)
         return;
     wt_filter_build_free(w->build);
+    wt_rho_tables_free(w->rho);
     for (j = 0; j <= WT_MAX_LEVELS; j++)
         for (b = 0; b < 4; b++)
             wt_crs_free(&w->rep.bands[j][b]);
     free(w);
 }
 
-wt_status wt_pixel_wavelet(const wt_scene *sc, wt_wavelet_work *w, const wt_footprint *fp,
-                           double x0, double y0, double sum[4], double *weight,
-                           wt_pixel_stats *st)
+const wt_filter_rep *wt_wavelet_work_rep(const wt_wavelet_work *w)
 {
-    double t0 = seconds_now(), t1;
-    int depth, j, b, L = sc->tex.levels;
-    size_t pairs = 0;
+    return &w->rep;
+}
+
+wt_status wt_pixel_wavelet_build(const wt_scene *sc, wt_wavelet_work *w, const wt_footprint *fp,
+                                 double x0, double y0, double sum[4], double *weight,
+                                 wt_pixel_stats *st)
+{
+    double t0 = seconds_now();
+    int depth;
     double near = sc->h_integral - fp->sky_weight - fp->far_weight;
-    wt_status s = wt_filter_build_run(w->build, sc, sc->wavelet->rho, fp, x0, y0,
-                                      near > 0 ? near : 0.0, &w->rep, &depth);
+    wt_status s = wt_filter_build_run(w->build, sc, w->rho, fp, x0, y0, near > 0 ? near : 0.0,
+                                      &w->rep, &depth);
     if (s != WT_OK)
         return s;
-    t1 = seconds_now();
     memset(sum, 0, 4 * sizeof *sum);
-    for (j = 0; j <= L; j++)
-        for (b = 0; b < 4; b++) {
-            const wt_crs *tb = wt_texture_band(sc->texture, j, (wt_subband)b);
-            if (tb)
-                pairs += wt_crs_merge(&w->rep.bands[j][b], tb, sum);
-        }
     *weight = w->rep.integral;
     if ((sc->tex.wrap == WT_WRAP_BORDER || sc->tex.wrap == WT_WRAP_CLAMP) &&
         !(fp->u0 >= 0 && fp->v0 >= 0 && fp->u1 <= (double)sc->tex.width &&
@@ -124,9 +98,25 @@ wt_status wt_pixel_wavelet(const wt_scene *sc, wt_wavelet_work *w, const wt_foot
     if (st) {
         st->patches = w->rep.patches;
         st->filter_coefs = w->rep.coefficients;
-        st->merge_pairs = pairs;
-        st->build_seconds = t1 - t0;
-        st->merge_seconds = seconds_now() - t1;
+        st->build_seconds = seconds_now() - t0;
     }
     return WT_OK;
+}
+
+void wt_pixel_wavelet_merge(const wt_scene *sc, const wt_wavelet_work *w, double sum[4],
+                            wt_pixel_stats *st)
+{
+    double t0 = seconds_now();
+    size_t pairs = 0;
+    int j, b;
+    for (j = 0; j <= sc->tex.levels; j++)
+        for (b = 0; b < 4; b++) {
+            const wt_crs *tb = wt_texture_band(sc->texture, j, (wt_subband)b);
+            if (tb)
+                pairs += wt_crs_merge(&w->rep.bands[j][b], tb, sum);
+        }
+    if (st) {
+        st->merge_pairs = pairs;
+        st->merge_seconds = seconds_now() - t0;
+    }
 }

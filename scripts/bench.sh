@@ -4,7 +4,8 @@
 #
 # Usage: sh scripts/bench.sh build/wavetex       (make bench)
 # Environment: BENCH_SIZE (default 2048), BENCH_RUNS (default 7); BENCH_WARP=0
-# skips the resampling benchmark that follows (scripts/bench_warp.sh).
+# skips the resampling benchmark that follows (scripts/bench_warp.sh),
+# BENCH_PIPELINE=0 the OpenCL merge benchmark after it (scripts/bench_pipeline.sh).
 #
 # wavetex: `wavetex bench dwt --size N --backend B --precision P`: one warm-up
 # run, then the median of BENCH_RUNS timed in-place transforms with the most
@@ -109,4 +110,10 @@ END {
 if [ "${BENCH_WARP:-1}" != 0 ]; then
     echo
     sh "$(dirname "$0")/bench_warp.sh" "$BIN"
+fi
+
+# ---- the OpenCL merge and the pipelined host (scripts/bench_pipeline.sh)
+if [ "${BENCH_PIPELINE:-1}" != 0 ]; then
+    echo
+    sh "$(dirname "$0")/bench_pipeline.sh" "$BIN"
 fi

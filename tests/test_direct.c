@@ -579,6 +579,8 @@ START_TEST(horizon_sky_progress_and_stats)
     params_for(&p, WT_METHOD_DIRECT, bg);
     p.progress = progress_cb;
     p.progress_user = prog;
+    /* progress comes once per tile: 192 pixels in tiles of 16 */
+    p.tile_pixels = 16;
     out = warp_ok(t, &m, &f, 16, 12, &p, &st);
     ck_assert_double_eq(prog[0], 12);
     ck_assert_double_eq(prog[1], 1.0);

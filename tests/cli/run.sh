@@ -75,26 +75,29 @@ run() {
     RC=$?
 }
 
+# golden_stream NAME GOLDEN STREAM: compare $RES/NAME.STREAM (out or err) with
+# expected/GOLDEN.STREAM.
+golden_stream() {
+    _got=$RES/$1.$3
+    _want=$EXP/$2.$3
+    if [ -n "$UPDATE" ]; then
+        if [ -s "$_got" ]; then cp "$_got" "$_want"; else rm -f "$_want"; fi
+        return
+    fi
+    if [ -f "$_want" ]; then
+        if ! cmp -s "$_got" "$_want"; then
+            t_why "std$3 differs from expected/$2.$3"
+            diff "$_want" "$_got" | sed -n '1,12s/^/    /p'
+        fi
+    elif [ -s "$_got" ]; then
+        t_why "unexpected std$3: $(head -n 2 "$_got" | tr '\n' ' ')"
+    fi
+}
+
 # golden NAME [GOLDEN]: compare $RES/NAME.{out,err} with expected/GOLDEN.{out,err}.
 golden() {
-    _n=$1
-    _g=${2:-$1}
-    for _s in out err; do
-        _got=$RES/$_n.$_s
-        _want=$EXP/$_g.$_s
-        if [ -n "$UPDATE" ]; then
-            if [ -s "$_got" ]; then cp "$_got" "$_want"; else rm -f "$_want"; fi
-            continue
-        fi
-        if [ -f "$_want" ]; then
-            if ! cmp -s "$_got" "$_want"; then
-                t_why "std$_s differs from expected/$_g.$_s"
-                diff "$_want" "$_got" | sed -n '1,12s/^/    /p'
-            fi
-        elif [ -s "$_got" ]; then
-            t_why "unexpected std$_s: $(head -n 2 "$_got" | tr '\n' ' ')"
-        fi
-    done
+    golden_stream "$1" "${2:-$1}" out
+    golden_stream "$1" "${2:-$1}" err
 }
 
 sum_of() {
@@ -155,10 +158,12 @@ expect_ok() {
     [ -s "$RES/$_name.err" ] && [ "$RC" = 0 ] && t_why "stderr: $(head -n 2 "$RES/$_name.err" | tr '\n' ' ')"
 }
 
-# pfm_max_diff A B: largest absolute difference of two PFM files ("shape" if
-# they differ in size); Python standard library only.
+# pfm_max_diff A B [rel]: largest absolute difference of two PFM files ("shape"
+# if they differ in size); with rel, largest |a - b| / max(|a|, |b|, 1e-3):
+# relative, except that values near 0 (a black sky) count against 1e-3.
+# Python standard library only.
 pfm_max_diff() {
-    "$PY" - "$WORK/$1" "$WORK/$2" <<'EOF'
+    "$PY" - "$WORK/$1" "$WORK/$2" "${3:-abs}" <<'EOF'
 import struct, sys
 def read(path):
     data = open(path, "rb").read()
@@ -180,6 +185,8 @@ sa, a = read(sys.argv[1])
 sb, b = read(sys.argv[2])
 if sa != sb:
     print("shape")
+elif sys.argv[3] == "rel":
+    print("%.9g" % max(abs(x - y) / max(abs(x), abs(y), 1e-3) for x, y in zip(a, b)))
 else:
     print("%.9g" % max(abs(x - y) for x, y in zip(a, b)))
 EOF
@@ -242,6 +249,11 @@ EOF
 # lt A B: true when the number A < B.
 lt() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a + 0 < b + 0) }'; }
 
+# Tests about something other than the backend pass --backend cpu, so that
+# they neither depend on this machine's OpenCL device nor see the note that
+# the default backend prints without one; the backend tests at the end
+# exercise the default rule.
+
 # ---------------------------------------------------------------- inputs
 make_inputs() {
     # Random PFMs (1 and 3 channels), one with a NaN, one with -inf, an odd size.
@@ -284,7 +296,7 @@ EOF
 
 make_inputs
 # A real PNG, written by the CLI itself, and a truncated copy of it.
-(cd "$WORK" && "$BIN" demo --size 32 --warp-size 0 --out png >/dev/null 2>&1)
+(cd "$WORK" && "$BIN" demo --size 32 --warp-size 0 --out png --backend cpu >/dev/null 2>&1)
 if [ -f "$WORK/png/original.png" ]; then
     cp "$WORK/png/original.png" "$WORK/image.png"
     head -c 600 "$WORK/image.png" >"$WORK/trunc.png"
@@ -396,11 +408,11 @@ if [ -f "$WORK/five.exr" ]; then
 else
     skip five-channels "no oiiotool to make a 5-channel image"
 fi
-expect_failure dwt-output-dir-missing 1 gray.pfm no/such/dir/out.exr "" "$BIN" dwt gray.pfm no/such/dir/out.exr
-expect_failure compress-output-dir-missing 1 image.png no/such/dir/out.png "" "$BIN" compress image.png no/such/dir/out.png --keep 0.1
+expect_failure dwt-output-dir-missing 1 gray.pfm no/such/dir/out.exr "" "$BIN" dwt gray.pfm no/such/dir/out.exr --backend cpu
+expect_failure compress-output-dir-missing 1 image.png no/such/dir/out.png "" "$BIN" compress image.png no/such/dir/out.png --keep 0.1 --backend cpu
 mkdir -p "$WORK/adir.exr"
-expect_failure dwt-output-is-directory 1 gray.pfm - "" "$BIN" dwt gray.pfm adir.exr
-expect_failure demo-out-is-file 1 - - "" "$BIN" demo --size 16 --out image.png/sub
+expect_failure dwt-output-is-directory 1 gray.pfm - "" "$BIN" dwt gray.pfm adir.exr --backend cpu
+expect_failure demo-out-is-file 1 - - "" "$BIN" demo --size 16 --out image.png/sub --backend cpu
 
 # ---------------------------------------------------------------- dwt success
 # round_trip NAME IN MID TOL ARGS...: dwt IN MID ARGS, dwt --inverse MID back.pfm ARGS,
@@ -410,10 +422,10 @@ round_trip() {
     shift 4
     _insum=$(sum_of "$_in")
     rm -f "$WORK/$_mid" "$WORK/back.pfm"
-    expect_ok "$_name" "$BIN" dwt "$_in" "$_mid" "$@"
+    expect_ok "$_name" "$BIN" dwt "$_in" "$_mid" --backend cpu "$@"
     golden "$_name"
     if [ "$RC" = 0 ]; then
-        run "$_name.inverse" "$BIN" dwt --inverse "$_mid" back.pfm "$@"
+        run "$_name.inverse" "$BIN" dwt --inverse "$_mid" back.pfm --backend cpu "$@"
         if [ "$RC" != 0 ]; then
             t_why "inverse: exit $RC: $(head -n 1 "$RES/$_name.inverse.err")"
         else
@@ -438,12 +450,12 @@ round_trip dwt-roundtrip-one-level rgb.pfm coef.pfm 1e-5 --levels 1
 
 # On success a pre-existing OUT is replaced.
 printf 'old\n' >"$WORK/replace.pfm"
-expect_ok dwt-replaces-existing-out "$BIN" dwt gray.pfm replace.pfm
+expect_ok dwt-replaces-existing-out "$BIN" dwt gray.pfm replace.pfm --backend cpu
 [ "$(head -c 2 "$WORK/replace.pfm")" = Pf ] || t_why "OUT was not replaced"
 t_end
 
 # ---------------------------------------------------------------- compress success
-expect_ok compress-keep-all "$BIN" compress image.png recon.exr --keep 1
+expect_ok compress-keep-all "$BIN" compress image.png recon.exr --keep 1 --backend cpu
 psnr=$(sed -n 's/^PSNR: \([^ ]*\) dB$/\1/p' "$RES/compress-keep-all.out")
 case $psnr in
 inf) ;;
@@ -455,12 +467,12 @@ grep -q '^  level          s          h          v          d$' "$RES/compress-k
 [ -f "$WORK/recon.exr" ] || t_why "OUT not written"
 t_end
 
-expect_ok compress-keep-png "$BIN" compress image.png recon.png --keep 0.05
+expect_ok compress-keep-png "$BIN" compress image.png recon.png --keep 0.05 --backend cpu
 grep -q '^kept: 51 of 1024 positions' "$RES/compress-keep-png.out" || t_why "expected round(0.05 * 1024) = 51 kept"
 [ -f "$WORK/recon.png" ] || t_why "OUT not written"
 t_end
 
-expect_ok compress-threshold-mirror "$BIN" compress image.png recon-m.png --threshold 0.01 --wrap mirror --levels 2
+expect_ok compress-threshold-mirror "$BIN" compress image.png recon-m.png --threshold 0.01 --wrap mirror --levels 2 --backend cpu
 grep -q '^levels: 2; wrap: mirror; period: 64x64$' "$RES/compress-threshold-mirror.out" || t_why "levels/wrap line wrong"
 [ -f "$WORK/recon-m.png" ] || t_why "OUT not written"
 t_end
@@ -545,13 +557,13 @@ fi
 expect_failure warp-missing-input 1 - out.png "" "$BIN" warp missing.png out.png --homography $ID
 expect_failure warp-nan-pixel 1 nan.pfm out.pfm "" "$BIN" warp nan.pfm out.pfm --homography $ID --method direct
 expect_failure warp-output-dir-missing 1 image.png no/such/dir/out.png "" \
-    "$BIN" warp image.png no/such/dir/out.png --homography $ID --method direct
+    "$BIN" warp image.png no/such/dir/out.png --homography $ID --method direct --backend cpu
 # A failure of the resampler itself: exit 1 with the library's message. The
 # direct method refuses a footprint of 10^11 texels (minify by 10^5, the
 # horizon rule pushed out of the way) rather than run for hours.
 expect_failure warp-library-refuses 1 checker.pfm out.pfm "^wavetex: warp: warping \(direct method\): [a-z]" \
     "$BIN" warp checker.pfm out.pfm --homography 1e-5,0,0,0,1e-5,0,0,0,1 --size 1x1 \
-    --method direct --horizon-periods 1e12
+    --method direct --horizon-periods 1e12 --backend cpu
 if [ -f "$WORK/five.exr" ]; then
     expect_failure warp-five-channels 1 five.exr out.exr "" "$BIN" warp five.exr out.exr --homography $ID
 else
@@ -571,7 +583,7 @@ warp_identity() {
     shift 3
     _insum=$(sum_of "$_in")
     rm -f "$WORK/id.pfm"
-    expect_ok "$_name" "$BIN" warp "$_in" id.pfm --homography $ID "$@"
+    expect_ok "$_name" "$BIN" warp "$_in" id.pfm --homography $ID --backend cpu "$@"
     if [ "$RC" = 0 ]; then
         _d=$(pfm_max_diff "$_in" id.pfm)
         if [ "$_d" = shape ] || ! lt "$_d" "$_tol"; then
@@ -592,16 +604,16 @@ warp_identity warp-identity-gaussian-direct rgb.pfm 1e-6 --method direct --sigma
 warp_identity warp-identity-mirror-direct rgb.pfm 1e-6 --method direct --filter box --wrap mirror
 warp_identity warp-identity-clamp-direct gray.pfm 1e-6 --method direct --filter box --wrap clamp
 
-expect_ok warp-size "$BIN" warp gray.pfm small.pfm --homography 0.5,0,0,0,0.5,0,0,0,1 --size 32x24 --method direct
+expect_ok warp-size "$BIN" warp gray.pfm small.pfm --homography 0.5,0,0,0,0.5,0,0,0,1 --size 32x24 --method direct --backend cpu
 [ "$(pfm_info small.pfm)" = 32x24x1 ] || t_why "OUT is $(pfm_info small.pfm), expected 32x24x1"
 grep -q '^output: 32x24, method direct, ' "$RES/warp-size.out" || t_why "no output line"
 t_end
 
 # The detailed settings override --tol: a shallower quadtree changes the
 # wavelet result (a coarser approximation of the warped filter).
-expect_ok warp-depth-default "$BIN" warp gray.pfm depth8.pfm --homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8
+expect_ok warp-depth-default "$BIN" warp gray.pfm depth8.pfm --homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8 --backend cpu
 t_end
-expect_ok warp-depth-override "$BIN" warp gray.pfm depth2.pfm --homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8 \
+expect_ok warp-depth-override "$BIN" warp gray.pfm depth2.pfm --homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8 --backend cpu \
     --tol 1e-3 --max-depth 2 --patch-levels 2 --refine-tol 1e-3 --filter-threshold 0
 d=$(pfm_max_diff depth8.pfm depth2.pfm)
 lt 1e-6 "$d" || t_why "--max-depth 2 gave the same image as the default (max diff $d)"
@@ -611,7 +623,7 @@ t_end
 # constant everywhere (the weights are normalised), relative 1e-6.
 for m in direct direct-d6; do
     rm -f "$WORK/const-out.pfm"
-    expect_ok "warp-constant-horizon-$m" "$BIN" warp const.pfm const-out.pfm \
+    expect_ok "warp-constant-horizon-$m" "$BIN" warp const.pfm const-out.pfm --backend cpu \
         --perspective "$HORIZON" --size 16x16 --background 0.25,0.5,0.75 --method $m
     if [ -f "$WORK/const-out.pfm" ]; then
         d=$(pfm_const_dev const-out.pfm 0.25,0.5,0.75)
@@ -627,7 +639,7 @@ done
 for t in "border:--wrap border --border 0.25,0.5,0.75" "clamp:--wrap clamp"; do
     rm -f "$WORK/const-out.pfm"
     # shellcheck disable=SC2086
-    expect_ok "warp-constant-${t%%:*}" "$BIN" warp const.pfm const-out.pfm \
+    expect_ok "warp-constant-${t%%:*}" "$BIN" warp const.pfm const-out.pfm --backend cpu \
         --homography 0.375,0,0,0,0.375,0,0,0,1 --size 24x24 --method direct ${t#*:}
     if [ -f "$WORK/const-out.pfm" ]; then
         d=$(pfm_const_dev const-out.pfm 0.25,0.5,0.75)
@@ -647,7 +659,7 @@ done
 # The wavelet method with clamp: the constant again (inside from the
 # texture's representation, outside from the clamped edge).
 rm -f "$WORK/const-out.pfm"
-expect_ok warp-constant-clamp-wavelet "$BIN" warp const.pfm const-out.pfm \
+expect_ok warp-constant-clamp-wavelet "$BIN" warp const.pfm const-out.pfm --backend cpu \
     --homography 0.375,0,0,0,0.375,0,0,0,1 --size 24x24 --method wavelet --wrap clamp
 if [ -f "$WORK/const-out.pfm" ]; then
     d=$(pfm_const_dev const-out.pfm 0.25,0.5,0.75)
@@ -660,7 +672,7 @@ t_end
 # Another border colour: it fills the output beyond the texture (which covers
 # [0, 9) x [0, 6) here), the texture keeps its value well inside.
 rm -f "$WORK/border-out.pfm"
-expect_ok warp-border-colour "$BIN" warp const.pfm border-out.pfm \
+expect_ok warp-border-colour "$BIN" warp const.pfm border-out.pfm --backend cpu \
     --homography 0.375,0,0,0,0.375,0,0,0,1 --size 24x24 --method direct --wrap border --border 1,0,0.5
 if [ -f "$WORK/border-out.pfm" ]; then
     [ "$(pfm_pixel border-out.pfm 20 20)" = 1.000000,0.000000,0.500000 ] ||
@@ -674,7 +686,7 @@ t_end
 
 # Ground truth against ground truth on a checkerboard plane to the horizon:
 # the lines exist (the values vary with the library).
-expect_ok warp-compare-stats-direct "$BIN" warp checker.pfm cmp.png --perspective "$HORIZON" \
+expect_ok warp-compare-stats-direct "$BIN" warp checker.pfm cmp.png --perspective "$HORIZON" --backend cpu \
     --size 16x16 --method direct-d6 --compare direct --stats
 o=$RES/warp-compare-stats-direct.out
 grep -Eq '^time direct-d6: [0-9]+\.[0-9]+ ms$' "$o" || t_why "no 'time direct-d6:' line"
@@ -698,12 +710,12 @@ sed -n 's/^homography: //p' "$o" | awk -F, '{
 t_end
 
 printf 'old\n' >"$WORK/replace.pfm"
-expect_ok warp-replaces-existing-out "$BIN" warp gray.pfm replace.pfm --homography $ID --method direct
+expect_ok warp-replaces-existing-out "$BIN" warp gray.pfm replace.pfm --homography $ID --method direct --backend cpu
 [ "$(head -c 2 "$WORK/replace.pfm")" = Pf ] || t_why "OUT was not replaced"
 t_end
 
 for scene in minify horizon; do
-    expect_ok "bench-warp-direct-$scene" "$BIN" bench warp --method direct --scene $scene --scale 3 --size 8 --texture 32
+    expect_ok "bench-warp-direct-$scene" "$BIN" bench warp --method direct --scene $scene --scale 3 --size 8 --texture 32 --backend cpu
     o=$RES/bench-warp-direct-$scene.out
     tail -n 1 "$o" | grep -Eq '^us_per_pixel=[0-9]+(\.[0-9]+)?$' || t_why "last line is not us_per_pixel=<number>"
     grep -q '^pixels: 64$' "$o" || t_why "no pixels line"
@@ -712,11 +724,11 @@ for scene in minify horizon; do
 done
 
 # ---------------------------------------------------------------- warp, wavelet method
-expect_ok warp-wavelet-tiny "$BIN" warp tiny.pfm tiny-out.pfm --homography $ID --method wavelet
+expect_ok warp-wavelet-tiny "$BIN" warp tiny.pfm tiny-out.pfm --homography $ID --method wavelet --backend cpu
 [ "$(pfm_info tiny-out.pfm)" = 4x4x1 ] || t_why "OUT is $(pfm_info tiny-out.pfm), expected 4x4x1"
 t_end
 rm -f "$WORK/const-out.pfm"
-expect_ok warp-constant-horizon-wavelet "$BIN" warp const.pfm const-out.pfm \
+expect_ok warp-constant-horizon-wavelet "$BIN" warp const.pfm const-out.pfm --backend cpu \
     --perspective "$HORIZON" --size 16x16 --background 0.25,0.5,0.75
 if [ -f "$WORK/const-out.pfm" ]; then
     d=$(pfm_const_dev const-out.pfm 0.25,0.5,0.75)
@@ -726,7 +738,7 @@ else
 fi
 t_end
 
-expect_ok warp-compare-stats-wavelet "$BIN" warp checker.pfm cmp.png --perspective "$HORIZON" \
+expect_ok warp-compare-stats-wavelet "$BIN" warp checker.pfm cmp.png --perspective "$HORIZON" --backend cpu \
     --size 16x16 --compare direct --stats
 o=$RES/warp-compare-stats-wavelet.out
 grep -Eq '^time wavelet: [0-9]+\.[0-9]+ ms$' "$o" || t_why "no 'time wavelet:' line"
@@ -742,7 +754,7 @@ grep -Eq '^  texels per pixel: mean [0-9.]+, max [0-9]+$' "$o" || t_why "no texe
 t_end
 
 # Against the D6 ground truth, which integrates the same texture model.
-expect_ok warp-wavelet-vs-d6 "$BIN" warp checker.pfm cmp.pfm --perspective "$HORIZON" \
+expect_ok warp-wavelet-vs-d6 "$BIN" warp checker.pfm cmp.pfm --perspective "$HORIZON" --backend cpu \
     --size 16x16 --compare direct-d6
 psnr=$(sed -n 's/^PSNR: \([^ ]*\) dB .*/\1/p' "$RES/warp-wavelet-vs-d6.out")
 case $psnr in
@@ -752,24 +764,24 @@ inf) ;;
 esac
 t_end
 
-expect_ok warp-wavelet-keep "$BIN" warp image.png keep.png --homography 0.5,0,0,0,0.5,0,0,0,1 --size 16x16 --keep 0.1
+expect_ok warp-wavelet-keep "$BIN" warp image.png keep.png --homography 0.5,0,0,0,0.5,0,0,0,1 --size 16x16 --keep 0.1 --backend cpu
 grep -Eq '; kept 102 of 1024 positions$' "$RES/warp-wavelet-keep.out" || t_why "no kept count on the input line"
 [ -f "$WORK/keep.png" ] || t_why "OUT not written"
 t_end
 
-expect_ok bench-warp-wavelet "$BIN" bench warp --scene horizon --size 16 --texture 64
+expect_ok bench-warp-wavelet "$BIN" bench warp --scene horizon --size 16 --texture 64 --backend cpu
 tail -n 1 "$RES/bench-warp-wavelet.out" | grep -Eq '^us_per_pixel=[0-9]+(\.[0-9]+)?$' || t_why "last line is not us_per_pixel=<number>"
 grep -Eq '^merge pairs per pixel: mean [0-9.]+, max [0-9]+$' "$RES/bench-warp-wavelet.out" || t_why "no merge pairs line"
 t_end
 
 # ---------------------------------------------------------------- bench, demo
-expect_ok bench-cpu "$BIN" bench dwt --size 64 --runs 3
+expect_ok bench-cpu "$BIN" bench dwt --size 64 --runs 3 --backend cpu
 tail -n 1 "$RES/bench-cpu.out" | grep -Eq '^median_ms=[0-9]+(\.[0-9]+)?$' || t_why "last line is not median_ms=<number>"
 [ "$(grep -c '^run [0-9]*: ' "$RES/bench-cpu.out")" = 3 ] || t_why "expected 3 run lines"
 grep -q '^backend: cpu$' "$RES/bench-cpu.out" || t_why "no backend line"
 t_end
 
-expect_ok demo-small "$BIN" demo --size 32 --warp-size 8 --out demo/nested
+expect_ok demo-small "$BIN" demo --size 32 --warp-size 8 --out demo/nested --backend cpu
 for f in original keep-0.005 keep-0.010 keep-0.020 keep-0.050 keep-0.100 keep-0.250 keep-1.000 \
     plane-wavelet plane-direct; do
     [ -f "$WORK/demo/nested/$f.png" ] || t_why "missing $f.png"
@@ -780,20 +792,142 @@ grep -q 'merge pairs per pixel' "$RES/demo-small.out" || t_why "no wavelet cost 
 t_end
 expect_failure demo-warp-size-big 2 - - "" "$BIN" demo --warp-size 2000 --out demo-bad
 
-# ---------------------------------------------------------------- OpenCL present or not
+# ---------------------------------------------------------------- backends
+# The rule, the same for every command (cli/backend.c): --backend not given:
+# OpenCL when a device exists, else the C path with a note on stderr;
+# --backend opencl: a device that cannot be used is an error (exit 1);
+# --backend cpu: OpenCL is never touched; --fallback-cpu: a device failure,
+# when opening it or during the work, is a note and the work on the C path.
+
+# Usage errors on every command (dwt-bad-backend is above).
+expect_failure compress-bad-backend 2 image.png out.png "" "$BIN" compress image.png out.png --keep 0.1 --backend bogus
+expect_failure warp-bad-backend 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --backend bogus
+expect_failure bench-dwt-bad-backend 2 - - "" "$BIN" bench dwt --size 64 --backend bogus
+expect_failure bench-warp-bad-backend 2 - - "" "$BIN" bench warp --backend bogus
+expect_failure demo-bad-backend 2 - - "" "$BIN" demo --out demo-bad --backend bogus
+expect_failure info-bad-backend 2 - - "" "$BIN" info --backend bogus
+expect_failure dwt-backend-missing-value 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm --backend
+expect_failure dwt-fallback-with-value 2 gray.pfm out.pfm "" "$BIN" dwt gray.pfm out.pfm --fallback-cpu=yes
+expect_failure warp-threads-too-many 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --threads 257
+expect_failure warp-threads-negative 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --threads -1
+expect_failure warp-tile-abc 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --tile abc
+expect_failure warp-tile-too-large 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --tile 1048577
+expect_failure bench-warp-threads-abc 2 - - "" "$BIN" bench warp --threads abc
+[ -e "$WORK/demo-bad" ] && echo "FAIL demo-bad-backend: created demo-bad" && fail=$((fail + 1))
+
+# --threads and --tile change how the work is split, not the image.
+rm -f "$WORK/split.pfm" "$WORK/whole.pfm"
+expect_ok warp-threads-tile "$BIN" warp checker.pfm split.pfm --perspective "$HORIZON" --size 16x16 \
+    --threads 1 --tile 7 --stats --backend cpu
+grep -Eq '^backend: cpu; threads 1$' "$RES/warp-threads-tile.out" || t_why "backend line: $(grep '^backend' "$RES/warp-threads-tile.out")"
+grep -Eq '^  execution: 1 thread, merge on cpu in double$' "$RES/warp-threads-tile.out" || t_why "no execution line for 1 thread"
+run warp-threads-default "$BIN" warp checker.pfm whole.pfm --perspective "$HORIZON" --size 16x16 --backend cpu
+d=$(pfm_max_diff split.pfm whole.pfm)
+[ "$d" = 0 ] || t_why "--threads 1 --tile 7 changed the image: max |diff| = $d"
+t_end
+
+# expect_note NAME CMD...: exit 0 and stderr exactly expected/NAME.err (the
+# note); stdout is checked by the caller, who ends the test.
+expect_note() {
+    _name=$1
+    shift
+    t_begin "$_name"
+    run "$_name" "$@"
+    [ "$RC" = 0 ] || t_why "exit $RC: $(head -n 2 "$RES/$_name.err" | tr '\n' ' ')"
+    golden_stream "$_name" "$_name" err
+}
+
+# Without any OpenCL platform: the default is the C path with a note, the
+# output is written (the same as --backend cpu); --backend opencl is exit 1
+# with nothing written, unless --fallback-cpu.
+NOCL=/nonexistent-dir
+expect_ok info-no-opencl env OCL_ICD_VENDORS=$NOCL "$BIN" info
+golden info-no-opencl
+t_end
+t_begin info-no-opencl-opencl
+run info-no-opencl-opencl env OCL_ICD_VENDORS=$NOCL "$BIN" info --backend opencl
+[ "$RC" = 1 ] || t_why "exit $RC, expected 1"
+golden_stream info-no-opencl-opencl info-no-opencl-opencl err
+t_end
+expect_ok dwt-no-opencl-cpu env OCL_ICD_VENDORS=$NOCL "$BIN" dwt gray.pfm nocl.pfm --backend cpu
+golden dwt-no-opencl-cpu
+[ -f "$WORK/nocl.pfm" ] || t_why "OUT not written"
+t_end
+rm -f "$WORK/nocl-default.pfm"
+expect_note dwt-no-opencl-default env OCL_ICD_VENDORS=$NOCL "$BIN" dwt gray.pfm nocl-default.pfm
+golden_stream dwt-no-opencl-default dwt-no-opencl-default out
+d=$(pfm_max_diff nocl.pfm nocl-default.pfm)
+[ "$d" = 0 ] || t_why "the default differs from --backend cpu: $d"
+t_end
+rm -f "$WORK/nocl-recon.pfm"
+expect_note compress-no-opencl-default env OCL_ICD_VENDORS=$NOCL "$BIN" compress gray.pfm nocl-recon.pfm --keep 0.5
+grep -q '^backend: cpu$' "$RES/compress-no-opencl-default.out" || t_why "no 'backend: cpu' line"
+[ -f "$WORK/nocl-recon.pfm" ] || t_why "OUT not written"
+t_end
+rm -f "$WORK/nocl-warp.pfm"
+expect_note warp-no-opencl-default env OCL_ICD_VENDORS=$NOCL "$BIN" warp checker.pfm nocl-warp.pfm \
+    --perspective "$HORIZON" --size 16x16
+grep -Eq '^backend: cpu; threads [0-9]+$' "$RES/warp-no-opencl-default.out" || t_why "no 'backend: cpu' line"
+d=$(pfm_max_diff whole.pfm nocl-warp.pfm)
+[ "$d" = 0 ] || t_why "the default differs from --backend cpu: $d"
+t_end
+expect_note bench-dwt-no-opencl-default env OCL_ICD_VENDORS=$NOCL "$BIN" bench dwt --size 16 --runs 1
+grep -q '^backend: cpu$' "$RES/bench-dwt-no-opencl-default.out" || t_why "no 'backend: cpu' line"
+t_end
+expect_note bench-warp-no-opencl-default env OCL_ICD_VENDORS=$NOCL "$BIN" bench warp --method direct --size 4 --texture 16
+grep -q '^backend: cpu$' "$RES/bench-warp-no-opencl-default.out" || t_why "no 'backend: cpu' line"
+t_end
+expect_note demo-no-opencl-default env OCL_ICD_VENDORS=$NOCL "$BIN" demo --size 16 --warp-size 4 --out demo-nocl
+grep -q '^backend: cpu$' "$RES/demo-no-opencl-default.out" || t_why "no 'backend: cpu' line"
+[ -f "$WORK/demo-nocl/plane-wavelet.png" ] || t_why "plane-wavelet.png not written"
+t_end
+
+expect_failure dwt-no-opencl-opencl 1 gray.pfm out.pfm "" \
+    env OCL_ICD_VENDORS=$NOCL "$BIN" dwt gray.pfm out.pfm --backend opencl
+expect_failure compress-no-opencl-opencl 1 gray.pfm out.pfm "" \
+    env OCL_ICD_VENDORS=$NOCL "$BIN" compress gray.pfm out.pfm --keep 0.5 --backend opencl
+expect_failure warp-no-opencl-opencl 1 checker.pfm out.pfm "" \
+    env OCL_ICD_VENDORS=$NOCL "$BIN" warp checker.pfm out.pfm --homography $ID --backend opencl
+expect_failure bench-no-opencl-opencl 1 - - "" \
+    env OCL_ICD_VENDORS=$NOCL "$BIN" bench dwt --size 64 --backend opencl
+expect_failure bench-warp-no-opencl-opencl 1 - - "" \
+    env OCL_ICD_VENDORS=$NOCL "$BIN" bench warp --backend opencl
+expect_failure demo-no-opencl-opencl 1 - - "" \
+    env OCL_ICD_VENDORS=$NOCL "$BIN" demo --size 16 --out demo-nocl-opencl --backend opencl
+[ -e "$WORK/demo-nocl-opencl" ] && echo "FAIL demo-no-opencl-opencl: created demo-nocl-opencl" && fail=$((fail + 1))
+rm -f "$WORK/nocl-fallback.pfm"
+expect_note dwt-no-opencl-fallback env OCL_ICD_VENDORS=$NOCL "$BIN" dwt gray.pfm nocl-fallback.pfm \
+    --backend opencl --fallback-cpu
+grep -q '^backend: cpu$' "$RES/dwt-no-opencl-fallback.out" || t_why "no 'backend: cpu' line"
+d=$(pfm_max_diff nocl.pfm nocl-fallback.pfm)
+[ "$d" = 0 ] || t_why "the fallback differs from --backend cpu: $d"
+t_end
+
+# With a device: info names the default backend; --backend cpu leaves it alone.
 expect_ok info "$BIN" info
 head -n 1 "$RES/info.out" | grep -q '^wavetex [0-9]' || t_why "no version line"
 if grep -q '^OpenCL: no platform' "$RES/info.out"; then
     have_opencl=no
+    grep -q '^default backend: cpu (no OpenCL device)$' "$RES/info.out" || t_why "no default backend line"
 else
     have_opencl=yes
     grep -Eq '^OpenCL devices: [1-9]' "$RES/info.out" || t_why "no device count"
     grep -Eq '^  \[0\] (CPU|GPU|ACCEL|OTHER) ' "$RES/info.out" || t_why "no device line"
     grep -Eq '^selected: \[[0-9]+\] ' "$RES/info.out" || t_why "no selected line"
+    grep -Eq '^default backend: opencl, device \[[0-9]+\] ' "$RES/info.out" || t_why "no default backend line"
 fi
+t_end
+expect_ok info-backend-cpu "$BIN" info --backend cpu
+grep -q '^backend: cpu (--backend cpu)$' "$RES/info-backend-cpu.out" || t_why "no 'backend: cpu' line"
+grep -q '^selected:' "$RES/info-backend-cpu.out" && t_why "a device was opened"
 t_end
 
 if [ "$have_opencl" = yes ]; then
+    # fp64 of the selected device: the decomposition (compress, warp) needs it.
+    sel=$(sed -n 's/^selected: \[\([0-9]*\)\].*/\1/p' "$RES/info.out")
+    have_fp64=$(awk -v sel="$sel" '/^  \[[0-9]+\] / { cur = substr($1, 2, length($1) - 2) }
+        /fp64: yes/ && cur == sel { print "yes"; exit }' "$RES/info.out")
+
     # The device list goes to stdout first; only the error is checked here.
     t_begin info-bad-device
     run info-bad-device env WAVETEX_DEVICE=no-such-device-xyz "$BIN" info
@@ -801,43 +935,178 @@ if [ "$have_opencl" = yes ]; then
     grep -Eq "^wavetex: info: selecting a device \(WAVETEX_DEVICE=no-such-device-xyz\): " \
         "$RES/info-bad-device.err" || t_why "stderr: $(head -n 1 "$RES/info-bad-device.err")"
     t_end
-fi
 
-if [ "$have_opencl" = yes ]; then
-    # OpenCL forward, CPU inverse: the two backends compute the same transform.
+    # WAVETEX_DEVICE matching nothing: the default backend is an error (the
+    # user asked for a device), --fallback-cpu a note, --backend cpu silent.
+    BADDEV="WAVETEX_DEVICE=no-such-device"
+    NOTFOUND='WAVETEX_DEVICE matches no OpenCL device \(ERR_DEVICE_NOT_FOUND\): WAVETEX_DEVICE="no-such-device" matches no OpenCL device'
+    for t in "dwt:gray.pfm:out.pfm:" "compress:gray.pfm:out.pfm:--keep 0.5" \
+        "warp:checker.pfm:out.pfm:--homography $ID --size 8x8"; do
+        cmd=${t%%:*} rest=${t#*:}
+        in=${rest%%:*} rest=${rest#*:}
+        out=${rest%%:*} args=${rest#*:}
+        # shellcheck disable=SC2086
+        expect_failure "$cmd-bad-device" 1 "$in" "$out" "^wavetex: $cmd: OpenCL backend unavailable: $NOTFOUND" \
+            env "$BADDEV" "$BIN" $cmd "$in" "$out" $args
+        t_begin "$cmd-bad-device-hint"
+        grep -q "^Use '--backend cpu' for the C path, or '--fallback-cpu'" "$RES/$cmd-bad-device.err" ||
+            t_why "no hint at --backend cpu and --fallback-cpu"
+        t_end
+        rm -f "$WORK/$out"
+        t_begin "$cmd-bad-device-fallback"
+        # shellcheck disable=SC2086
+        run "$cmd-bad-device-fallback" env "$BADDEV" "$BIN" $cmd "$in" "$out" $args --fallback-cpu
+        [ "$RC" = 0 ] || t_why "exit $RC, expected 0"
+        grep -Eq "^wavetex: $cmd: note: OpenCL backend unavailable, using the C path \(--fallback-cpu\): $NOTFOUND" \
+            "$RES/$cmd-bad-device-fallback.err" || t_why "stderr: $(head -n 1 "$RES/$cmd-bad-device-fallback.err")"
+        [ "$(wc -l <"$RES/$cmd-bad-device-fallback.err")" -eq 1 ] || t_why "more than the note on stderr"
+        grep -Eq '^backend: cpu(;|$)' "$RES/$cmd-bad-device-fallback.out" || t_why "no 'backend: cpu' line"
+        [ -f "$WORK/$out" ] || t_why "OUT not written"
+        t_end
+        rm -f "$WORK/$out"
+        # shellcheck disable=SC2086
+        expect_ok "$cmd-bad-device-cpu" env "$BADDEV" "$BIN" $cmd "$in" "$out" $args --backend cpu
+        [ -f "$WORK/$out" ] || t_why "OUT not written"
+        t_end
+        rm -f "$WORK/$out"
+    done
+
+    # The default is OpenCL; the two backends compute the same transform.
+    # Device names vary between machines: golden without them.
     rm -f "$WORK/ocl.pfm" "$WORK/back.pfm"
-    expect_ok dwt-opencl-forward "$BIN" dwt rgb.pfm ocl.pfm --backend opencl
+    expect_ok dwt-opencl-forward "$BIN" dwt rgb.pfm ocl.pfm
+    grep -q '^backend: opencl, device \[' "$RES/dwt-opencl-forward.out" || t_why "no device line"
+    sed 's/^backend: opencl, device .*/backend: opencl, device DEVICE/' "$RES/dwt-opencl-forward.out" \
+        >"$RES/dwt-opencl-forward.tmp" && mv "$RES/dwt-opencl-forward.tmp" "$RES/dwt-opencl-forward.out"
     golden dwt-opencl-forward
-    run dwt-opencl-cpu-inverse "$BIN" dwt --inverse ocl.pfm back.pfm
+    run dwt-opencl-cpu-inverse "$BIN" dwt --inverse ocl.pfm back.pfm --backend cpu
     d=$(pfm_max_diff rgb.pfm back.pfm)
     { [ "$d" != shape ] && lt "$d" 1e-5; } || t_why "OpenCL forward + CPU inverse differs: $d"
-    run dwt-cpu-forward "$BIN" dwt rgb.pfm cpu.pfm
+    run dwt-cpu-forward "$BIN" dwt rgb.pfm cpu.pfm --backend cpu
+    # float32 on both: 1e-5 of the coefficients' scale (order 1), not of each
     d=$(pfm_max_diff cpu.pfm ocl.pfm)
     { [ "$d" != shape ] && lt "$d" 1e-5; } || t_why "OpenCL and CPU coefficients differ: $d"
     t_end
+    if [ "$have_fp64" = yes ]; then
+        expect_ok dwt-opencl-double "$BIN" dwt rgb.pfm ocl-d.pfm --precision double --backend opencl
+        run dwt-cpu-double "$BIN" dwt rgb.pfm cpu-d.pfm --precision double --backend cpu
+        d=$(pfm_max_diff cpu-d.pfm ocl-d.pfm rel)
+        { [ "$d" != shape ] && lt "$d" 1e-5; } || t_why "OpenCL and CPU coefficients differ: relative $d"
+        t_end
+
+        expect_ok compress-opencl "$BIN" compress rgb.pfm recon-ocl.pfm --keep 0.2 --backend opencl
+        grep -q '^backend: opencl, device \[' "$RES/compress-opencl.out" || t_why "no device line"
+        run compress-cpu "$BIN" compress rgb.pfm recon-cpu.pfm --keep 0.2 --backend cpu
+        d=$(pfm_max_diff recon-cpu.pfm recon-ocl.pfm rel)
+        { [ "$d" != shape ] && lt "$d" 1e-5; } || t_why "OpenCL and CPU reconstructions differ: relative $d"
+        t_end
+    else
+        skip dwt-opencl-double "the OpenCL device has no fp64"
+    fi
+
+    # The wavelet method's merge (and the decomposition) on the device: the
+    # same image as on the CPU within 1e-5 relative, on a plane to the
+    # horizon, a rotated minification of a mirrored texture and a clamped one.
+    for t in "horizon:checker.pfm:--perspective:$HORIZON:--size 16x16" \
+        "mirror:rgb.pfm:--homography:0.5,0.1,0,-0.1,0.5,0,0,0,1:--size 16x16 --wrap mirror" \
+        "clamp:checker.pfm:--homography:0.375,0,0,0,0.375,0,0,0,1:--size 24x24 --wrap clamp"; do
+        name=${t%%:*} rest=${t#*:}
+        in=${rest%%:*} rest=${rest#*:}
+        mopt=${rest%%:*} rest=${rest#*:}
+        mval=${rest%%:*} args=${rest#*:}
+        rm -f "$WORK/warp-ocl.pfm" "$WORK/warp-cpu.pfm"
+        # shellcheck disable=SC2086
+        expect_ok "warp-opencl-$name" "$BIN" warp "$in" warp-ocl.pfm "$mopt" "$mval" $args --stats --backend opencl
+        o=$RES/warp-opencl-$name.out
+        grep -q '^backend: opencl, device \[' "$o" || t_why "no device line"
+        grep -Eq '^  execution: [0-9]+ threads?, merge on opencl in (double|float \(compensated\))$' "$o" ||
+            t_why "the merge did not run on OpenCL: $(grep '^  execution' "$o")"
+        # shellcheck disable=SC2086
+        run "warp-cpu-$name" "$BIN" warp "$in" warp-cpu.pfm "$mopt" "$mval" $args --backend cpu
+        [ "$RC" = 0 ] || t_why "--backend cpu: exit $RC"
+        d=$(pfm_max_diff warp-cpu.pfm warp-ocl.pfm rel)
+        { [ "$d" != shape ] && lt "$d" 1e-5; } || t_why "OpenCL and CPU images differ: relative $d"
+        t_end
+    done
 
     expect_ok bench-opencl "$BIN" bench dwt --size 64 --runs 2 --backend opencl
     tail -n 1 "$RES/bench-opencl.out" | grep -Eq '^median_ms=[0-9]+(\.[0-9]+)?$' || t_why "last line is not median_ms=<number>"
     grep -q '^backend: opencl, device \[' "$RES/bench-opencl.out" || t_why "no device line"
     t_end
-else
-    skip dwt-opencl "no OpenCL device"
-fi
+    expect_ok bench-warp-opencl "$BIN" bench warp --scene horizon --size 8 --texture 32 --backend opencl
+    grep -q '^backend: opencl, device \[' "$RES/bench-warp-opencl.out" || t_why "no device line"
+    grep -Eq '^execution: [0-9]+ threads?, merge on opencl in ' "$RES/bench-warp-opencl.out" ||
+        t_why "the merge did not run on OpenCL"
+    t_end
+    expect_ok demo-opencl "$BIN" demo --size 16 --warp-size 4 --out demo-ocl
+    grep -q '^backend: opencl, device \[' "$RES/demo-opencl.out" || t_why "no device line"
+    [ -f "$WORK/demo-ocl/plane-wavelet.png" ] || t_why "plane-wavelet.png not written"
+    t_end
 
-# Without any OpenCL platform: info says so and exits 0, the CPU path works,
-# the OpenCL backend fails with exit 1 and a clear message.
-NOCL=/nonexistent-dir
-expect_ok info-no-opencl env OCL_ICD_VENDORS=$NOCL "$BIN" info
-golden info-no-opencl
-t_end
-expect_ok dwt-no-opencl-cpu env OCL_ICD_VENDORS=$NOCL "$BIN" dwt gray.pfm nocl.pfm --backend cpu
-golden dwt-no-opencl-cpu
-[ -f "$WORK/nocl.pfm" ] || t_why "OUT not written"
-t_end
-expect_failure dwt-no-opencl-opencl 1 gray.pfm out.pfm "" \
-    env OCL_ICD_VENDORS=$NOCL "$BIN" dwt gray.pfm out.pfm --backend opencl
-expect_failure bench-no-opencl-opencl 1 - - "" \
-    env OCL_ICD_VENDORS=$NOCL "$BIN" bench dwt --size 64 --backend opencl
+    # A device that fails during the work (PoCL refuses the kernel build with a
+    # bad option): exit 1 and nothing written, or with --fallback-cpu a note
+    # and the CPU's result.
+    if grep -q '^selected: .*(Portable Computing Language)' "$RES/info.out" && [ "$have_fp64" = yes ]; then
+        BADBUILD=POCL_EXTRA_BUILD_FLAGS=-fno-such-option-xyz
+        FAILED='OpenCL program build failed \(ERR_CL_BUILD\)'
+        REDO='note: the OpenCL device failed, redoing the work on the C path \(--fallback-cpu\): '
+        expect_failure dwt-device-fails 1 rgb.pfm out.pfm "^wavetex: dwt: forward transform of channel 0: $FAILED" \
+            env "$BADBUILD" "$BIN" dwt rgb.pfm out.pfm
+        rm -f "$WORK/redo.pfm"
+        t_begin dwt-device-fails-fallback
+        run dwt-device-fails-fallback env "$BADBUILD" "$BIN" dwt rgb.pfm redo.pfm --fallback-cpu
+        [ "$RC" = 0 ] || t_why "exit $RC, expected 0"
+        grep -Eq "^wavetex: dwt: $REDO$FAILED" "$RES/dwt-device-fails-fallback.err" ||
+            t_why "stderr: $(head -n 1 "$RES/dwt-device-fails-fallback.err")"
+        grep -q '^backend: cpu (the OpenCL device failed; --fallback-cpu)$' "$RES/dwt-device-fails-fallback.out" ||
+            t_why "backend line: $(grep '^backend' "$RES/dwt-device-fails-fallback.out")"
+        d=$(pfm_max_diff cpu.pfm redo.pfm)
+        [ "$d" = 0 ] || t_why "differs from --backend cpu: $d"
+        t_end
+
+        expect_failure compress-device-fails 1 rgb.pfm out.pfm "^wavetex: compress: decomposing 'rgb.pfm': $FAILED" \
+            env "$BADBUILD" "$BIN" compress rgb.pfm out.pfm --keep 0.2
+        expect_failure warp-device-fails 1 checker.pfm out.pfm "^wavetex: warp: decomposing 'checker.pfm': $FAILED" \
+            env "$BADBUILD" "$BIN" warp checker.pfm out.pfm --perspective "$HORIZON" --size 16x16
+        rm -f "$WORK/redo.pfm"
+        t_begin warp-device-fails-fallback
+        run warp-device-fails-fallback env "$BADBUILD" "$BIN" warp checker.pfm redo.pfm \
+            --perspective "$HORIZON" --size 16x16 --fallback-cpu
+        [ "$RC" = 0 ] || t_why "exit $RC, expected 0"
+        grep -Eq "^wavetex: warp: $REDO$FAILED" "$RES/warp-device-fails-fallback.err" ||
+            t_why "stderr: $(head -n 1 "$RES/warp-device-fails-fallback.err")"
+        grep -Eq '^backend: cpu \(the OpenCL device failed; --fallback-cpu\); threads [0-9]+$' \
+            "$RES/warp-device-fails-fallback.out" || t_why "backend line: $(grep '^backend' "$RES/warp-device-fails-fallback.out")"
+        d=$(pfm_max_diff whole.pfm redo.pfm)
+        [ "$d" = 0 ] || t_why "differs from --backend cpu: $d"
+        t_end
+
+        # The merge alone failing: a 33x17 texture has 0 levels, so its
+        # decomposition does no device work and the merge's build comes first.
+        ODDWARP="--homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8"
+        # shellcheck disable=SC2086
+        expect_failure warp-merge-fails 1 odd.pfm out.pfm "^wavetex: warp: warping \(wavelet method\): $FAILED" \
+            env "$BADBUILD" "$BIN" warp odd.pfm out.pfm $ODDWARP
+        rm -f "$WORK/redo.pfm" "$WORK/odd-cpu.pfm"
+        t_begin warp-merge-fails-fallback
+        # shellcheck disable=SC2086
+        run warp-merge-fails-fallback env "$BADBUILD" "$BIN" warp odd.pfm redo.pfm $ODDWARP --fallback-cpu --stats
+        [ "$RC" = 0 ] || t_why "exit $RC, expected 0"
+        grep -Eq "^wavetex: warp: $REDO$FAILED" "$RES/warp-merge-fails-fallback.err" ||
+            t_why "stderr: $(head -n 1 "$RES/warp-merge-fails-fallback.err")"
+        grep -q '^  execution: .*, merge on cpu in double$' "$RES/warp-merge-fails-fallback.out" ||
+            t_why "the merge was not redone on the CPU"
+        # shellcheck disable=SC2086
+        run warp-merge-cpu "$BIN" warp odd.pfm odd-cpu.pfm $ODDWARP --backend cpu
+        d=$(pfm_max_diff odd-cpu.pfm redo.pfm)
+        [ "$d" = 0 ] || t_why "differs from --backend cpu: $d"
+        t_end
+    else
+        skip device-fails "needs a PoCL device with fp64 (a bad POCL_EXTRA_BUILD_FLAGS fails its builds)"
+    fi
+else
+    skip backend-opencl "no OpenCL device"
+fi
 
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

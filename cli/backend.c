@@ -1,0 +1,185 @@
+/* The --backend cpu|opencl and --fallback-cpu rule, the same for every command:
+ * not given: OpenCL when a device exists, else the C path with a note;
+ * --backend opencl: a device failure is an error; --backend cpu: OpenCL is
+ * never touched; --fallback-cpu turns a device failure (at the start or in
+ * the middle of the work) into a note and the C path. */
+#include "cli.h"
+
+#include <stdarg.h>
+#include <string.h>
+
+static const char *const backend_names[] = { "cpu", "opencl", NULL };
+
+void cli_backend_hint(void)
+{
+    fputs("Use '--backend cpu' for the C path, or '--fallback-cpu' to fall back to it "
+          "when the device fails.\n",
+          stderr);
+}
+
+void cli_backend_init(cli_backend *b)
+{
+    memset(b, 0, sizeof *b);
+    b->requested = -1;
+    b->backend = WT_BACKEND_CPU;
+}
+
+int cli_backend_option(cli_backend *b, int opt, const char *arg)
+{
+    int choice;
+    if (opt == CLI_OPT_FALLBACK_CPU) {
+        b->fallback_cpu = 1;
+        return 0;
+    }
+    if (cli_parse_choice("--backend", arg, backend_names, &choice) != 0)
+        return -1;
+    b->requested = choice; /* the index is the wt_backend value */
+    return 0;
+}
+
+const char *cli_backend_name(wt_backend backend)
+{
+    return backend == WT_BACKEND_OPENCL ? "opencl" : "cpu";
+}
+
+void cli_backend_describe(const cli_backend *b, char *buf, size_t cap)
+{
+    if (b->backend == WT_BACKEND_OPENCL && b->have_device)
+        snprintf(buf, cap, "opencl, device [%d] %s (%s)", b->device.index,
+                 b->device.device_name, b->device.platform_name);
+    else if (b->device_failed)
+        snprintf(buf, cap, "cpu (the OpenCL device failed; --fallback-cpu)");
+    else
+        snprintf(buf, cap, "%s", cli_backend_name(b->backend));
+}
+
+wt_backend cli_backend_double(const cli_backend *b)
+{
+    return b->backend == WT_BACKEND_OPENCL && b->have_device && b->device.has_fp64
+               ? WT_BACKEND_OPENCL
+               : WT_BACKEND_CPU;
+}
+
+int cli_device_status(wt_status st)
+{
+    switch (st) {
+    case WT_ERR_NO_OPENCL:
+    case WT_ERR_DEVICE_NOT_FOUND:
+    case WT_ERR_NO_FP64:
+    case WT_ERR_CL_BUILD:
+    case WT_ERR_CL_RESOURCES:
+    case WT_ERR_CL:
+        return 1;
+    default:
+        return 0;
+    }
+}
+
+static void print_note_prefix(void)
+{
+    cli_progress_end(); /* the note never lands on the progress bar's line */
+    if (cli_command() != NULL)
+        fprintf(stderr, "wavetex: %s: note: ", cli_command());
+    else
+        fprintf(stderr, "wavetex: note: ");
+}
+
+wt_status cli_backend_choose(cli_backend *b, wt_context *ctx, int needs_fp64,
+                             wt_status *why_cpu)
+{
+    wt_status st;
+    *why_cpu = WT_OK;
+    b->have_device = 0;
+    b->backend = WT_BACKEND_CPU;
+    if (b->requested == WT_BACKEND_CPU)
+        return WT_OK;
+    st = wt_context_opencl(ctx);
+    if (st == WT_OK)
+        st = wt_context_device(ctx, &b->device);
+    if (st == WT_OK) {
+        b->have_device = 1;
+        /* Unasked, a device without fp64 is no reason to fail work in double. */
+        if (b->requested < 0 && needs_fp64 && !b->device.has_fp64) {
+            *why_cpu = WT_ERR_NO_FP64;
+            return WT_OK;
+        }
+        b->backend = WT_BACKEND_OPENCL;
+        return WT_OK;
+    }
+    /* Unasked, no OpenCL at all is the plain C path; anything else (a
+     * WAVETEX_DEVICE that matches nothing, a device that cannot be opened)
+     * is a failure the user should see, unless told to fall back. */
+    if ((b->requested < 0 && st == WT_ERR_NO_OPENCL) || b->fallback_cpu) {
+        *why_cpu = st;
+        return WT_OK;
+    }
+    return st;
+}
+
+int cli_backend_resolve(cli_backend *b, wt_context *ctx, int needs_fp64)
+{
+    wt_status why_cpu;
+    const wt_status st = cli_backend_choose(b, ctx, needs_fp64, &why_cpu);
+    if (st != WT_OK) {
+        cli_status_error(ctx, st, "OpenCL backend unavailable");
+        cli_backend_hint();
+        return CLI_EXIT_FAILURE;
+    }
+    if (why_cpu == WT_OK)
+        return CLI_EXIT_OK;
+    /* What happens first, then the detail, which may span lines (a build log). */
+    print_note_prefix();
+    if (why_cpu == WT_ERR_NO_FP64) {
+        fprintf(stderr,
+                "the OpenCL device has no double precision, using the C path "
+                "(--backend cpu): device [%d] %s (%s)\n",
+                b->device.index, b->device.device_name, b->device.platform_name);
+    } else if (b->requested < 0 && why_cpu == WT_ERR_NO_OPENCL) {
+        const char *detail = wt_context_errmsg(ctx);
+        fprintf(stderr, "no OpenCL device, using the C path (--backend cpu): %s\n",
+                detail[0] != '\0' ? detail : wt_status_string(why_cpu));
+    } else {
+        fprintf(stderr, "OpenCL backend unavailable, using the C path (--fallback-cpu): ");
+        cli_print_status(ctx, why_cpu);
+        fputc('\n', stderr);
+    }
+    return CLI_EXIT_OK;
+}
+
+int cli_backend_retry(cli_backend *b, const wt_context *ctx, wt_status st)
+{
+    if (st == WT_OK || b->backend != WT_BACKEND_OPENCL || !b->fallback_cpu ||
+        !cli_device_status(st))
+        return 0;
+    print_note_prefix();
+    fprintf(stderr, "the OpenCL device failed, redoing the work on the C path "
+                    "(--fallback-cpu): ");
+    cli_print_status(ctx, st);
+    fputc('\n', stderr);
+    b->backend = WT_BACKEND_CPU;
+    b->device_failed = 1;
+    return 1;
+}
+
+int cli_backend_error(const cli_backend *b, const wt_context *ctx, wt_status st,
+                      const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    cli_status_verror(ctx, st, fmt, ap);
+    va_end(ap);
+    if (b->backend == WT_BACKEND_OPENCL && cli_device_status(st))
+        cli_backend_hint();
+    return CLI_EXIT_FAILURE;
+}
+
+void cli_backend_help(FILE *f)
+{
+    fprintf(f,
+            "  --backend B         opencl or cpu (default: opencl when a device exists,\n"
+            "                      else cpu with a note on stderr); the device is the\n"
+            "                      one WAVETEX_DEVICE selects (see 'wavetex info')\n"
+            "  --fallback-cpu      when the OpenCL device cannot be opened or fails\n"
+            "                      during the work, say so on stderr and do the work on\n"
+            "                      the C path (default: exit 1)\n");
+}

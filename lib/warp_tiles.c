@@ -1,0 +1,381 @@
+/* The loop over output pixels: tiles of pixels, worker threads that take
+ * small chunks of a tile, and for the OpenCL merge a two-slot pipeline in
+ * which the workers build (and pack) the filters of tile t while the device
+ * merges tile t - 1.
+ *
+ * Each pixel is computed by the same code whatever the thread count or the
+ * tile size, and nothing is summed across pixels, so the output is the same
+ * bit for bit; only the statistics' sums may differ in their last digits. */
+#include "context.h"
+#include "merge_tile.h"
+#include "resample.h"
+#include "wavelet.h"
+
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+/* Pixels a worker takes at a time: small enough to balance cheap sky rows
+ * against costly near ones, large enough that the lock is rare. */
+#define CHUNK 8
+
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+typedef struct accum {
+    double sum, max;
+} accum;
+
+static void accum_add(accum *a, double x)
+{
+    a->sum += x;
+    if (x > a->max)
+        a->max = x;
+}
+
+static void accum_merge(accum *a, const accum *b)
+{
+    a->sum += b->sum;
+    if (b->max > a->max)
+        a->max = b->max;
+}
+
+typedef struct worker_stats {
+    accum patches, coefs, pairs, texels;
+    double build_s, merge_s, pack_s;
+} worker_stats;
+
+static void stats_merge(worker_stats *a, const worker_stats *b)
+{
+    accum_merge(&a->patches, &b->patches);
+    accum_merge(&a->coefs, &b->coefs);
+    accum_merge(&a->pairs, &b->pairs);
+    accum_merge(&a->texels, &b->texels);
+    a->build_s += b->build_s;
+    a->merge_s += b->merge_s;
+    a->pack_s += b->pack_s;
+}
+
+/* One tile being built. */
+typedef struct tile_job {
+    const wt_scene *sc;
+    size_t first, count;        /* pixel indices first .. first + count - 1 */
+    int device;                 /* 1: pack the filters, 0: merge here */
+    wt_pixel_part *parts;       /* count entries */
+    int32_t *pix;               /* device: 2 per pixel, ranges in the worker's pack */
+    unsigned short *worker_of;  /* device: which worker's pack holds the pixel */
+    float *out;                 /* the whole output; written here when !device */
+    pthread_mutex_t lock;
+    size_t next;                /* next chunk start (relative), under lock */
+    int failed;                 /* stop taking chunks, under lock */
+} tile_job;
+
+typedef struct worker {
+    tile_job *job;
+    int id;
+    wt_wavelet_work *work;      /* wavelet method only */
+    wt_merge_pack pack;
+    worker_stats stats;
+    wt_status st;
+    size_t fail_pixel;          /* absolute index of the first failure */
+    wt_footprint fail_fp;
+} worker;
+
+static void *worker_run(void *arg)
+{
+    worker *w = arg;
+    tile_job *job = w->job;
+    const wt_scene *sc = job->sc;
+    const int nc = sc->tex.channels;
+    for (;;) {
+        size_t start, end, i;
+        pthread_mutex_lock(&job->lock);
+        start = job->failed ? job->count : job->next;
+        job->next = start + CHUNK < job->count ? start + CHUNK : job->count;
+        end = job->next;
+        pthread_mutex_unlock(&job->lock);
+        if (start >= end)
+            break;
+        for (i = start; i < end; i++) {
+            size_t p = job->first + i, x = p % sc->out_w, y = p / sc->out_w;
+            wt_pixel_stats ps;
+            wt_footprint fp;
+            wt_status st = wt_warp_pixel(sc, w->work, !job->device, x, y, &job->parts[i], &ps,
+                                         &fp);
+            if (st == WT_OK && job->device) {
+                double t0 = now_seconds();
+                job->worker_of[i] = (unsigned short)w->id;
+                if (fp.has_near && sc->params.method == WT_METHOD_WAVELET)
+                    st = wt_merge_pack_add(&w->pack, wt_wavelet_work_rep(w->work),
+                                           &job->pix[2 * i], &job->pix[2 * i + 1]);
+                else
+                    job->pix[2 * i] = job->pix[2 * i + 1] = 0;
+                w->stats.pack_s += now_seconds() - t0;
+            }
+            if (st != WT_OK) {
+                if (w->st == WT_OK || p < w->fail_pixel) {
+                    w->st = st;
+                    w->fail_pixel = p;
+                    w->fail_fp = fp;
+                }
+                pthread_mutex_lock(&job->lock);
+                job->failed = 1;
+                pthread_mutex_unlock(&job->lock);
+                return NULL;
+            }
+            if (!job->device)
+                wt_warp_pixel_value(sc, x, y, &job->parts[i], job->out + p * (size_t)nc);
+            accum_add(&w->stats.patches, (double)ps.patches);
+            accum_add(&w->stats.coefs, (double)ps.filter_coefs);
+            accum_add(&w->stats.pairs, (double)ps.merge_pairs);
+            accum_add(&w->stats.texels, (double)ps.texels);
+            w->stats.build_s += ps.build_seconds;
+            w->stats.merge_s += ps.merge_seconds;
+        }
+    }
+    return NULL;
+}
+
+/* Builds one tile on every worker (the calling thread runs the first). */
+static wt_status build_tile(wt_context *ctx, const wt_scene *sc, tile_job *job, worker *workers,
+                            int nworkers)
+{
+    pthread_t threads[WT_WARP_MAX_THREADS];
+    int started[WT_WARP_MAX_THREADS];
+    int i, failed_at = -1;
+    const char *method;
+    job->next = 0;
+    job->failed = 0;
+    for (i = 0; i < nworkers; i++) {
+        workers[i].job = job;
+        workers[i].st = WT_OK;
+        wt_merge_pack_reset(&workers[i].pack);
+    }
+    for (i = 1; i < nworkers; i++)
+        started[i] = pthread_create(&threads[i], NULL, worker_run, &workers[i]) == 0;
+    worker_run(&workers[0]);
+    for (i = 1; i < nworkers; i++) {
+        if (started[i])
+            pthread_join(threads[i], NULL);
+        else
+            worker_run(&workers[i]);   /* no thread: the caller does its share */
+    }
+    for (i = 0; i < nworkers; i++)
+        if (workers[i].st != WT_OK &&
+            (failed_at < 0 || workers[i].fail_pixel < workers[failed_at].fail_pixel))
+            failed_at = i;
+    if (failed_at < 0)
+        return WT_OK;
+    {
+        const worker *w = &workers[failed_at];
+        size_t x = w->fail_pixel % sc->out_w, y = w->fail_pixel / sc->out_w;
+        method = sc->params.method == WT_METHOD_WAVELET ? "wavelet" : "direct";
+        if (w->st == WT_ERR_SIZE)
+            return wt_fail(ctx, w->st,
+                           "warp: pixel (%zu, %zu): footprint box [%g, %g] x [%g, %g] is too "
+                           "large for the %s method (lower horizon_periods)",
+                           x, y, w->fail_fp.u0, w->fail_fp.u1, w->fail_fp.v0, w->fail_fp.v1,
+                           method);
+        return wt_fail(ctx, w->st, "warp: pixel (%zu, %zu): the %s method failed: %s", x, y,
+                       method, wt_status_string(w->st));
+    }
+}
+
+static int thread_count(int requested)
+{
+    long n;
+    if (requested > 0)
+        return requested;
+    n = sysconf(_SC_NPROCESSORS_ONLN);
+    if (n < 1)
+        n = 1;
+    return n > WT_WARP_MAX_THREADS ? WT_WARP_MAX_THREADS : (int)n;
+}
+
+/* Device side of a tile: packs of every worker into one, then the start. */
+static wt_status start_tile(wt_cl_merge *m, int slot, tile_job *job, worker *workers,
+                            int nworkers, wt_merge_pack *all, double *pack_s)
+{
+    int32_t shift[WT_WARP_MAX_THREADS];
+    double t0 = now_seconds();
+    size_t i;
+    int k;
+    wt_status st;
+    wt_merge_pack_reset(all);
+    for (k = 0; k < nworkers; k++) {
+        st = wt_merge_pack_append(all, &workers[k].pack, &shift[k]);
+        if (st != WT_OK)
+            return st;
+    }
+    for (i = 0; i < job->count; i++) {
+        job->pix[2 * i] += shift[job->worker_of[i]];
+        job->pix[2 * i + 1] += shift[job->worker_of[i]];
+    }
+    *pack_s += now_seconds() - t0;
+    return wt_cl_merge_start(m, slot, all, job->pix, (int32_t)job->count);
+}
+
+/* Adds the device sums to the tile's parts and writes its pixels. */
+static wt_status finish_tile(wt_cl_merge *m, int slot, const wt_scene *sc, const tile_job *job,
+                             double *sums, int32_t *pairs, float *out, wt_cl_merge_times *times,
+                             worker_stats *stats)
+{
+    const int nc = sc->tex.channels;
+    size_t i;
+    int c;
+    wt_status st = wt_cl_merge_finish(m, slot, sums, pairs, times);
+    if (st != WT_OK)
+        return st;
+    for (i = 0; i < job->count; i++) {
+        size_t p = job->first + i;
+        wt_pixel_part part = job->parts[i];
+        for (c = 0; c < 4; c++)
+            part.num[c] += sums[4 * i + (size_t)c];
+        wt_warp_pixel_value(sc, p % sc->out_w, p / sc->out_w, &part, out + p * (size_t)nc);
+        accum_add(&stats->pairs, (double)pairs[i]);
+    }
+    return WT_OK;
+}
+
+wt_status wt_warp_run(wt_context *ctx, const wt_scene *sc, float *out, wt_warp_stats *stats)
+{
+    const size_t total = sc->out_w * sc->out_h;
+    const size_t tile = sc->params.tile_pixels ? sc->params.tile_pixels : WT_WARP_DEFAULT_TILE;
+    const int wavelet = sc->params.method == WT_METHOD_WAVELET;
+    const int device = wavelet && sc->params.backend == WT_BACKEND_OPENCL;
+    const int nworkers = thread_count(sc->params.threads);
+    worker *workers = calloc((size_t)nworkers, sizeof *workers);
+    tile_job job[2];
+    wt_merge_pack all;
+    wt_cl_merge *m = NULL;
+    wt_cl_merge_times times = { 0, 0 };
+    wt_precision used = WT_PRECISION_DOUBLE;
+    worker_stats total_stats, device_stats;
+    double *sums = NULL, pack_s = 0;
+    int32_t *pairs = NULL, *pix = NULL;
+    wt_status st = WT_OK;
+    size_t t, ntiles = (total + tile - 1) / tile;
+    int k, in_flight = 0, lock_ok[2] = { 0, 0 };
+
+    memset(&all, 0, sizeof all);
+    memset(&total_stats, 0, sizeof total_stats);
+    memset(&device_stats, 0, sizeof device_stats);
+    memset(job, 0, sizeof job);
+    if (!workers)
+        return wt_fail(ctx, WT_ERR_OUT_OF_MEMORY, "warp: out of memory for %d workers", nworkers);
+    for (k = 0; k < 2; k++) {
+        job[k].sc = sc;
+        job[k].device = device;
+        job[k].out = out;
+        job[k].parts = malloc(tile * sizeof *job[k].parts);
+        job[k].worker_of = malloc(tile * sizeof *job[k].worker_of);
+        lock_ok[k] = pthread_mutex_init(&job[k].lock, NULL) == 0;
+        if (!job[k].parts || !job[k].worker_of || !lock_ok[k])
+            st = wt_fail(ctx, WT_ERR_OUT_OF_MEMORY, "warp: out of memory for tiles of %zu pixels",
+                         tile);
+    }
+    if (st == WT_OK && device) {
+        pix = malloc(2 * tile * sizeof *pix);
+        sums = malloc(4 * tile * sizeof *sums);
+        pairs = malloc(tile * sizeof *pairs);
+        if (!pix || !sums || !pairs)
+            st = wt_fail(ctx, WT_ERR_OUT_OF_MEMORY, "warp: out of memory for tiles of %zu pixels",
+                         tile);
+        job[0].pix = job[1].pix = pix;   /* copied to the device at each start */
+    }
+    for (k = 0; k < nworkers && st == WT_OK; k++) {
+        workers[k].id = k;
+        if (wavelet && !(workers[k].work = wt_wavelet_work_create(sc)))
+            st = wt_fail(ctx, WT_ERR_OUT_OF_MEMORY,
+                         "warp: out of memory for the wavelet method's work buffers");
+    }
+    if (st == WT_OK && device) {
+        st = wt_cl_merge_create(ctx, sc->texture, sc->params.merge_precision, &m, &used);
+        if (st != WT_OK) {
+            /* keep the device's detail, say where it came from */
+            char detail[WT_ERRMSG_CAP / 2];
+            snprintf(detail, sizeof detail, "%s", wt_context_errmsg(ctx));
+            st = wt_fail(ctx, st, "warp: the OpenCL merge could not be set up: %s",
+                         detail[0] ? detail : wt_status_string(st));
+        }
+    }
+
+    for (t = 0; t < ntiles && st == WT_OK; t++) {
+        tile_job *jb = &job[t & 1];
+        jb->first = t * tile;
+        jb->count = total - jb->first < tile ? total - jb->first : tile;
+        /* With the device, this overlaps the merge of tile t - 1. */
+        st = build_tile(ctx, sc, jb, workers, nworkers);
+        if (st == WT_OK && device && in_flight) {
+            st = finish_tile(m, (int)((t - 1) & 1), sc, &job[(t - 1) & 1], sums, pairs, out,
+                             &times, &device_stats);
+            in_flight = 0;
+            if (st == WT_OK && sc->params.progress)
+                sc->params.progress(sc->params.progress_user, (double)job[(t - 1) & 1].first /
+                                                                  (double)total);
+        }
+        if (st == WT_OK && device) {
+            st = start_tile(m, (int)(t & 1), jb, workers, nworkers, &all, &pack_s);
+            in_flight = st == WT_OK;
+        }
+        if (st == WT_OK && !device && sc->params.progress)
+            sc->params.progress(sc->params.progress_user,
+                                (double)(jb->first + jb->count) / (double)total);
+    }
+    if (st == WT_OK && device && in_flight) {
+        st = finish_tile(m, (int)((ntiles - 1) & 1), sc, &job[(ntiles - 1) & 1], sums, pairs,
+                         out, &times, &device_stats);
+        if (st == WT_OK && sc->params.progress)
+            sc->params.progress(sc->params.progress_user, 1.0);
+    }
+    if (st != WT_OK && m && wt_context_errmsg(ctx)[0] == '\0')
+        wt_fail(ctx, st, "warp: the OpenCL merge failed: %s", wt_status_string(st));
+
+    for (k = 0; k < nworkers; k++) {
+        stats_merge(&total_stats, &workers[k].stats);
+        wt_wavelet_work_free(workers[k].work);
+        wt_merge_pack_free(&workers[k].pack);
+    }
+    wt_cl_merge_free(m);
+    wt_merge_pack_free(&all);
+    for (k = 0; k < 2; k++) {
+        free(job[k].parts);
+        free(job[k].worker_of);
+        if (lock_ok[k])
+            pthread_mutex_destroy(&job[k].lock);
+    }
+    free(workers);
+    free(pix);
+    free(sums);
+    free(pairs);
+    if (st != WT_OK || !stats)
+        return st;
+
+    if (device)
+        total_stats.pairs = device_stats.pairs;
+    memset(stats, 0, sizeof *stats);
+    stats->pixels = total;
+    stats->patches_mean = total_stats.patches.sum / (double)total;
+    stats->patches_max = total_stats.patches.max;
+    stats->filter_coefs_mean = total_stats.coefs.sum / (double)total;
+    stats->filter_coefs_max = total_stats.coefs.max;
+    stats->merge_pairs_mean = total_stats.pairs.sum / (double)total;
+    stats->merge_pairs_max = total_stats.pairs.max;
+    stats->texels_mean = total_stats.texels.sum / (double)total;
+    stats->texels_max = total_stats.texels.max;
+    stats->build_seconds = total_stats.build_s;
+    stats->merge_seconds = device ? times.kernel_seconds : total_stats.merge_s;
+    stats->transfer_seconds = times.transfer_seconds;
+    stats->pack_seconds = total_stats.pack_s + pack_s;
+    stats->threads = nworkers;
+    stats->backend = device ? WT_BACKEND_OPENCL : WT_BACKEND_CPU;
+    stats->merge_precision = device ? used : WT_PRECISION_DOUBLE;
+    return WT_OK;
+}
