@@ -56,10 +56,11 @@ SHLIB     := $(BUILD)/libwavetex.so
 STLIB     := $(BUILD)/libwavetex.a
 CLI       := $(BUILD)/wavetex
 TESTBIN   := $(BUILD)/check_wavetex
+MERGEBENCH := $(BUILD)/merge_bench
 PCFILE    := $(BUILD)/wavetex.pc
 
 .PHONY: all check check-unit check-cli check-pywt check-oclgrind sanitize bench demo install clean
-all: $(SHLIB) $(STLIB) $(CLI) $(PCFILE)
+all: $(SHLIB) $(STLIB) $(CLI) $(PCFILE) $(MERGEBENCH)
 
 $(BUILD)/obj/lib/%.o: lib/%.c include/wavetex.h $(wildcard lib/*.h lib/*.inc)
 	@mkdir -p $(dir $@)
@@ -110,6 +111,11 @@ $(TESTBIN): $(TEST_OBJ) $(STLIB)
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CC) -o $@ $(TEST_OBJ) $(STLIB) $(LDFLAGS_ALL) $(CHECK_LIBS) $(CL_LIBS) -lm
 
+# The merge benchmark links the static library (internal functions).
+$(MERGEBENCH): bench/merge_bench.c $(STLIB) include/wavetex.h $(wildcard lib/*.h)
+	@$(if $(Q),echo "  CCLD    $@")
+	$(Q)$(CC) $(CFLAGS_ALL) -o $@ bench/merge_bench.c $(STLIB) $(LDFLAGS_ALL) $(CL_LIBS) -lm
+
 # The portability program links the static library too (internal functions).
 PORT_SRC  := $(sort $(wildcard tests/portability/*.c))
 PORTBIN   := $(BUILD)/portability
@@ -152,8 +158,9 @@ sanitize:
 	$(MAKE) BUILD=$(BUILD)/asan SANITIZE=1 OPT="-O1 -g" $(BUILD)/asan/check_wavetex
 	ASAN_OPTIONS=detect_leaks=1 CK_EXCLUDE_TAGS=opencl CK_FORK=no CK_DEFAULT_TIMEOUT=300 $(BUILD)/asan/check_wavetex
 
-bench: $(CLI)
+bench: $(CLI) $(MERGEBENCH)
 	sh scripts/bench.sh $(CLI)
+	$(MERGEBENCH)
 
 demo: $(CLI)
 	$(CLI) demo --out demo-out

@@ -148,8 +148,8 @@ int cli_check_output_format(const char *out)
 
 int cli_check_texture_levels(size_t w, size_t h, int wrap, long levels_opt)
 {
-    size_t pw = wrap == WT_WRAP_MIRROR ? 2 * w : w, ph = wrap == WT_WRAP_MIRROR ? 2 * h : h;
-    int max_levels = wt_dwt_levels_2d(pw, ph);
+    size_t pw = w, ph = h;
+    int max_levels = wt_texture_levels_max(w, h, (wt_wrap)wrap, &pw, &ph);
     if (levels_opt <= max_levels)
         return CLI_EXIT_OK;
     return cli_usage_error("--levels %ld: a %zux%zu period allows at most %d level%s (" CLI_LEVEL_RULE ")",

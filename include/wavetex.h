@@ -212,6 +212,13 @@ WT_API wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t 
                                    size_t height, int channels,
                                    const wt_texture_params *params, wt_texture **out);
 WT_API void wt_texture_free(wt_texture *tex); /* accepts NULL */
+/* The most levels wt_texture_create allows for a width x height texture
+ * with this wrap: the level rule applied to the represented period (the
+ * texture itself, or its 2w x 2h symmetric extension for mirror), which is
+ * stored in *period_w, *period_h when they are not NULL. -1 for an unknown
+ * wrap. */
+WT_API int wt_texture_levels_max(size_t width, size_t height, wt_wrap wrap, size_t *period_w,
+                                 size_t *period_h);
 
 typedef struct wt_texture_info {
     size_t width, height;        /* of the input */

@@ -233,15 +233,16 @@ static wt_status ensure(wt_cl_merge *m, merge_slot *s, int k, size_t bytes, cl_m
     return st;
 }
 
-/* The work-group size the context asks for (lx * ly) when it suits this
- * kernel, else NULL: the runtime's choice. */
-static const size_t *pick_local(const wt_cl_merge *m, size_t global, size_t *local)
+/* Items per work-group: the context's lx * ly when set; else, on CPU
+ * devices, 8 (among the fastest of 1 to 256 on PoCL in bench/merge_bench,
+ * where the runtime's own choice was 1.4x slower), elsewhere the runtime's
+ * choice (0). */
+static size_t wanted_local(const wt_cl_merge *m)
 {
     size_t want = m->ctx->wg_x * m->ctx->wg_y;
-    if (want == 0 || want > m->kernel_wg || global % want != 0)
-        return NULL;
-    *local = want;
-    return local;
+    if (want == 0 && strcmp(m->ctx->device.type, "CPU") == 0)
+        want = 8;
+    return want <= m->kernel_wg ? want : 0;
 }
 
 wt_status wt_cl_merge_start(wt_cl_merge *m, int slot, const wt_merge_pack *pack,
@@ -323,11 +324,14 @@ wt_status wt_cl_merge_start(wt_cl_merge *m, int slot, const wt_merge_pack *pack,
         return wt_cl_check(ctx, err, "clSetKernelArg(wt_merge)");
     }
     /* One item per pixel, the count rounded up to the work-group size. */
-    want = ctx->wg_x * ctx->wg_y;
+    want = wanted_local(m);
     global = (size_t)n;
-    if (want > 0 && want <= m->kernel_wg)
+    lp = NULL;
+    if (want > 0) {
         global = (global + want - 1) / want * want;
-    lp = pick_local(m, global, &local);
+        local = want;
+        lp = &local;
+    }
     err = clEnqueueNDRangeKernel(ctx->queue, m->kernel, 1, NULL, &global, lp, 0, NULL,
                                  &s->ev[s->nev]);
     if (err == CL_SUCCESS)

@@ -108,6 +108,11 @@ typedef struct wt_pixel_part {
     double den;
 } wt_pixel_part;
 
+/* Validates the inputs of a warp and fills the scene (lib/warp.c). */
+wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
+                        const wt_prefilter *filter, size_t out_w, size_t out_h,
+                        const wt_warp_params *params, wt_scene *sc);
+
 /* Everything of pixel (x, y) except, when merge_here is 0, the wavelet
  * merge (whose sums the caller adds to num). work: the thread's wavelet
  * buffers (wavelet method only). fp receives the footprint. */

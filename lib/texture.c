@@ -117,6 +117,21 @@ static wt_status check_pixels(wt_context *ctx, const float *pixels, size_t width
     return WT_OK;
 }
 
+int wt_texture_levels_max(size_t width, size_t height, wt_wrap wrap, size_t *period_w,
+                          size_t *period_h)
+{
+    /* Mirror decomposes the half-sample symmetric extension periodically. */
+    size_t pw = wrap == WT_WRAP_MIRROR ? 2 * width : width;
+    size_t ph = wrap == WT_WRAP_MIRROR ? 2 * height : height;
+    if ((int)wrap < 0 || wrap > WT_WRAP_BORDER)
+        return -1;
+    if (period_w)
+        *period_w = pw;
+    if (period_h)
+        *period_h = ph;
+    return wt_dwt_levels_2d(pw, ph);
+}
+
 wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, size_t height,
                             int channels, const wt_texture_params *params, wt_texture **out)
 {
@@ -124,7 +139,7 @@ wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, 
     wt_texture *t;
     double *work;
     size_t plane, x, y;
-    int ch, levels;
+    int ch, levels, max_levels;
     wt_status st;
 
     wt_clear_error(ctx);
@@ -162,11 +177,10 @@ wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, 
     t->channels = channels;
     t->wrap = p.wrap;
     t->project = p.project ? 1 : 0;
-    t->pw = p.wrap == WT_WRAP_MIRROR ? 2 * width : width;
-    t->ph = p.wrap == WT_WRAP_MIRROR ? 2 * height : height;
+    max_levels = wt_texture_levels_max(width, height, p.wrap, &t->pw, &t->ph);
     levels = wt_dwt_resolve_levels_2d(t->pw, t->ph, p.levels);
     if (levels < 0) {
-        int max = wt_dwt_levels_2d(t->pw, t->ph);
+        int max = max_levels;
         wt_status fail = wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
                        "texture: %d levels requested; the %zu x %zu%s image allows at most %d",
                        p.levels, t->pw, t->ph,

@@ -180,49 +180,62 @@ void wt_warp_pixel_value(const wt_scene *sc, size_t x, size_t y, const wt_pixel_
         o[c] = (float)val[c];
 }
 
+wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
+                        const wt_prefilter *filter, size_t out_w, size_t out_h,
+                        const wt_warp_params *params, wt_scene *sc)
+{
+    wt_status st;
+    int c;
+    if (!tex || !map || !filter)
+        return wt_fail(ctx, WT_ERR_NULL, "warp: the %s pointer is NULL",
+                       !tex ? "texture" : !map ? "mapping" : "prefilter");
+    if (out_w == 0 || out_h == 0 || out_w > WT_MAX_SIDE || out_h > WT_MAX_SIDE ||
+        out_w * out_h > WT_MAX_PIXELS)
+        return wt_fail(ctx, WT_ERR_SIZE,
+                       "warp: output size %zu x %zu is outside 1..%zu per side, %zu pixels",
+                       out_w, out_h, (size_t)WT_MAX_SIDE, (size_t)WT_MAX_PIXELS);
+    memset(sc, 0, sizeof *sc);
+    if (params)
+        sc->params = *params;
+    else
+        wt_warp_params_defaults(&sc->params);
+    if ((st = check_filter(ctx, filter)) != WT_OK ||
+        (st = check_params(ctx, &sc->params)) != WT_OK ||
+        (st = scene_mapping(ctx, map, &sc->map)) != WT_OK)
+        return st;
+    if (sc->params.backend == WT_BACKEND_OPENCL && !ctx)
+        return WT_ERR_NULL;   /* the OpenCL backend needs a context (and none to say it on) */
+
+    sc->texture = tex;
+    wt_texture_get_view(tex, &sc->tex);
+    sc->filter = *filter;
+    sc->filter_half_side = wt_prefilter_half_side(filter);
+    sc->h_integral = wt_prefilter_screen_integral(sc);
+    sc->out_w = out_w;
+    sc->out_h = out_h;
+    /* Horizon rule: a point whose output pixel covers more than
+     * horizon_periods periods (texture areas for clamp and border). */
+    sc->far_det = 1.0 / (sc->params.horizon_periods * (double)sc->tex.pw * (double)sc->tex.ph);
+    for (c = 0; c < 4; c++)
+        sc->far_value[c] = sc->tex.wrap == WT_WRAP_BORDER ? (double)sc->params.border[c]
+                                                          : sc->tex.mean[c];
+    return WT_OK;
+}
+
 wt_status wt_warp(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
                   const wt_prefilter *filter, size_t out_w, size_t out_h,
                   const wt_warp_params *params, float *out, wt_warp_stats *stats)
 {
     wt_scene sc;
     double t_start = now_seconds();
-    wt_status st = WT_OK;
-    int c;
+    wt_status st;
 
     wt_clear_error(ctx);
-    if (!tex || !map || !filter || !out)
-        return wt_fail(ctx, WT_ERR_NULL, "warp: the %s pointer is NULL",
-                       !tex ? "texture" : !map ? "mapping" : !filter ? "prefilter" : "output");
-    if (out_w == 0 || out_h == 0 || out_w > WT_MAX_SIDE || out_h > WT_MAX_SIDE ||
-        out_w * out_h > WT_MAX_PIXELS)
-        return wt_fail(ctx, WT_ERR_SIZE,
-                       "warp: output size %zu x %zu is outside 1..%zu per side, %zu pixels",
-                       out_w, out_h, (size_t)WT_MAX_SIDE, (size_t)WT_MAX_PIXELS);
-    memset(&sc, 0, sizeof sc);
-    if (params)
-        sc.params = *params;
-    else
-        wt_warp_params_defaults(&sc.params);
-    if ((st = check_filter(ctx, filter)) != WT_OK || (st = check_params(ctx, &sc.params)) != WT_OK ||
-        (st = scene_mapping(ctx, map, &sc.map)) != WT_OK)
-        return st;
-    if (sc.params.backend == WT_BACKEND_OPENCL && !ctx)
-        return WT_ERR_NULL;   /* the OpenCL backend needs a context (and none to say it on) */
-
-    sc.texture = tex;
-    wt_texture_get_view(tex, &sc.tex);
-    sc.filter = *filter;
-    sc.filter_half_side = wt_prefilter_half_side(filter);
-    sc.h_integral = wt_prefilter_screen_integral(&sc);
-    sc.out_w = out_w;
-    sc.out_h = out_h;
-    /* Horizon rule: a point whose output pixel covers more than
-     * horizon_periods periods (texture areas for clamp and border). */
-    sc.far_det = 1.0 / (sc.params.horizon_periods * (double)sc.tex.pw * (double)sc.tex.ph);
-    for (c = 0; c < 4; c++)
-        sc.far_value[c] = sc.tex.wrap == WT_WRAP_BORDER ? (double)sc.params.border[c]
-                                                        : sc.tex.mean[c];
-    st = wt_warp_run(ctx, &sc, out, stats);
+    if (!out)
+        return wt_fail(ctx, WT_ERR_NULL, "warp: the output pointer is NULL");
+    st = wt_scene_init(ctx, tex, map, filter, out_w, out_h, params, &sc);
+    if (st == WT_OK)
+        st = wt_warp_run(ctx, &sc, out, stats);
     if (st == WT_OK && stats)
         stats->total_seconds = now_seconds() - t_start;
     return st;

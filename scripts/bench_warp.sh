@@ -2,7 +2,8 @@
 # Cost of the resampler against the size of the footprint: `wavetex bench warp`
 # for the wavelet method and the direct ground truth (the texel-centre sum) on
 # the built-in checkerboard texture (periodic), gaussian prefilter (sigma 0.5,
-# radius 2).
+# radius 2), on the C path and one thread (per-pixel cost, not throughput;
+# scripts/bench_pipeline.sh measures threads and the OpenCL merge).
 #
 # Usage: sh scripts/bench_warp.sh build/wavetex       (also run by make bench)
 # Environment:
@@ -49,7 +50,8 @@ run() {
     _log=$TMP/$1-$2-$3.log
     _m=$1 _scene=$2 _s=$3 _n=$4
     shift 4
-    if "$BIN" bench warp --method "$_m" --scene "$_scene" --scale "$_s" --size "$_n" \
+    if "$BIN" bench warp --backend cpu --threads 1 --method "$_m" --scene "$_scene" \
+        --scale "$_s" --size "$_n" \
         --texture "$TEXTURE" "$@" >"$_log" 2>&1; then
         _us=$(tail -n 1 "$_log" | sed -n 's/^us_per_pixel=//p')
         if [ "$_m" = wavelet ]; then

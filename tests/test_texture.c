@@ -300,6 +300,37 @@ START_TEST(bad_input_is_refused)
 }
 END_TEST
 
+/* The bound that wt_texture_create enforces, for the CLI's --levels check. */
+START_TEST(levels_max_follows_the_period)
+{
+    size_t pw = 0, ph = 0;
+    float px[32 * 32];
+    wt_texture_params tp;
+    wt_texture *t = NULL;
+    int i;
+    /* 32: 32, 16, 8 split (even, >= 6), 4 does not */
+    ck_assert_int_eq(wt_texture_levels_max(32, 32, WT_WRAP_PERIODIC, &pw, &ph), 3);
+    ck_assert_uint_eq(pw, 32);
+    ck_assert_uint_eq(ph, 32);
+    /* mirror: the 64 x 64 extension, one more */
+    ck_assert_int_eq(wt_texture_levels_max(32, 32, WT_WRAP_MIRROR, &pw, &ph), 4);
+    ck_assert_uint_eq(pw, 64);
+    /* 12: 12 and 6 split, 3 does not; the 2-D count is the smaller */
+    ck_assert_int_eq(wt_texture_levels_max(32, 12, WT_WRAP_CLAMP, NULL, NULL), 2);
+    ck_assert_int_eq(wt_texture_levels_max(7, 9, WT_WRAP_BORDER, NULL, NULL), 0);
+    ck_assert_int_eq(wt_texture_levels_max(7, 9, (wt_wrap)9, NULL, NULL), -1);
+    /* the bound is exactly what wt_texture_create takes */
+    for (i = 0; i < 32 * 32; i++) px[i] = (float)(i % 7) / 7.0f;
+    wt_texture_params_defaults(&tp);
+    tp.wrap = WT_WRAP_MIRROR;
+    tp.levels = 4;
+    ck_assert_int_eq(wt_texture_create(NULL, px, 32, 32, 1, &tp, &t), WT_OK);
+    wt_texture_free(t);
+    tp.levels = 5;
+    ck_assert_int_eq(wt_texture_create(NULL, px, 32, 32, 1, &tp, &t), WT_ERR_INVALID_ARGUMENT);
+}
+END_TEST
+
 Suite *suite_texture(void)
 {
     Suite *s = suite_create("texture");
@@ -312,6 +343,7 @@ Suite *suite_texture(void)
     tcase_add_test(tc, dropped_energy_is_the_error);
     tcase_add_test(tc, psnr_rises_with_budget);
     tcase_add_test(tc, bad_input_is_refused);
+    tcase_add_test(tc, levels_max_follows_the_period);
     suite_add_tcase(s, tc);
     return s;
 }
