@@ -59,7 +59,7 @@ TESTBIN   := $(BUILD)/check_wavetex
 MERGEBENCH := $(BUILD)/merge_bench
 PCFILE    := $(BUILD)/wavetex.pc
 
-.PHONY: all check check-unit check-cli check-pywt check-oclgrind sanitize bench demo install clean
+.PHONY: all check check-unit check-cli check-pywt check-oclgrind sanitize tsan bench demo install clean
 all: $(SHLIB) $(STLIB) $(CLI) $(PCFILE) $(MERGEBENCH)
 
 $(BUILD)/obj/lib/%.o: lib/%.c include/wavetex.h $(wildcard lib/*.h lib/*.inc)
@@ -151,6 +151,14 @@ check-oclgrind: $(TESTBIN) $(PORTBIN)
 .PHONY: check-portability
 check-portability: $(PORTBIN)
 	$(PORTBIN)
+
+# The worker threads of the warp under ThreadSanitizer (C path, OpenCL
+# suites excluded as for sanitize): any data race fails the run.
+tsan:
+	$(MAKE) BUILD=$(BUILD)/tsan OPT="-O1 -g" EXTRA_CFLAGS=-fsanitize=thread \
+	    EXTRA_LDFLAGS=-fsanitize=thread $(BUILD)/tsan/check_wavetex
+	TSAN_OPTIONS=halt_on_error=1 CK_EXCLUDE_TAGS=opencl CK_FORK=no CK_DEFAULT_TIMEOUT=600 \
+	    $(BUILD)/tsan/check_wavetex
 
 # C path under AddressSanitizer + UndefinedBehaviorSanitizer (OpenCL suites
 # excluded: the ICD and PoCL are not instrumented).
