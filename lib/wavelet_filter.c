@@ -253,7 +253,6 @@ static double approx_at(const wt_filter_build *b, double tx, double ty, int min_
         const double *a = amps[l - min_level];
         long ox = ax - anc_x[l - min_level], oy = ay - anc_y[l - min_level];
         double wx[2], wy[2];
-        int i, k;
         if ((b->root_level - l) % 6 == 0) {
             cx = cos_pi_unit(ux);
             cy = cos_pi_unit(uy);
@@ -269,14 +268,21 @@ static double approx_at(const wt_filter_build *b, double tx, double ty, int min_
         wy[0] = 0.5 * (1.0 + cy);
         wy[1] = 0.5 * (1.0 - cy);
         /* On the cell's far edges floor() picks the next grid cell (ox or oy
-         * = 1); its corners beyond the ancestor then carry zero weight. */
-        for (k = 0; k < 2; k++)
-            for (i = 0; i < 2; i++) {
-                long qx = ox + i, qy = oy + k;
-                if (wx[i] * wy[k] == 0.0 || qx > 1 || qy > 1)
-                    continue;
-                sum += a[qy * 2 + qx] * wx[i] * wy[k];
-            }
+         * = 1): its near corner is the ancestor's far one, and its far
+         * corners carry zero weight (rho(-1) = 0). Zero-weight terms add
+         * exact zeros, so no test is needed per corner. */
+        if (ox) {
+            wx[1] = wx[0];
+            wx[0] = 0.0;
+        }
+        if (oy) {
+            wy[1] = wy[0];
+            wy[0] = 0.0;
+        }
+        sum += a[0] * wx[0] * wy[0];
+        sum += a[1] * wx[1] * wy[0];
+        sum += a[2] * wx[0] * wy[1];
+        sum += a[3] * wx[1] * wy[1];
     }
     return sum;
 }
@@ -653,9 +659,20 @@ static wt_status fold_to_crs(wt_filter_build *b, const window *w, long pw, long 
         return st;
     f = b->scratch;
     memset(f, 0, (size_t)(fx * fy) * sizeof *f);
-    for (y = 0; y < w->ny; y++)
-        for (x = 0; x < w->nx; x++)
-            f[(y % fy) * fx + (x % fx)] += w->v[y * w->nx + x];
+    {   /* wrapped indices advance with the loop: no division per element */
+        long yi = 0, xi;
+        for (y = 0; y < w->ny; y++) {
+            double *frow = f + yi * fx;
+            const double *src = w->v + y * w->nx;
+            for (x = 0, xi = 0; x < w->nx; x++) {
+                frow[xi] += src[x];
+                if (++xi == fx)
+                    xi = 0;
+            }
+            if (++yi == fy)
+                yi = 0;
+        }
+    }
     /* folded index i holds wrapped index (k0 + i) mod period; the smallest
      * wrapped index sits at i = (-k0) mod period when that is < f, else 0 */
     rot_x = ((-w->k0x) % pw + pw) % pw;
@@ -681,12 +698,20 @@ static wt_status fold_to_crs(wt_filter_build *b, const window *w, long pw, long 
             long row = ((w->k0y + iy) % ph + ph) % ph;
             const double *fr = f + iy * fx;
             int32_t begin = e;
+            long ix = rot_x, col = ((w->k0x + ix) % pw + pw) % pw;
             for (i = 0; i < fx; i++) {
-                long ix = (rot_x + i) % fx;
                 if (fabs(fr[ix]) > thr) {
-                    out->col_ind[e] = (int32_t)(((w->k0x + ix) % pw + pw) % pw);
+                    out->col_ind[e] = (int32_t)col;
                     out->vals[e] = (float)fr[ix];
                     e++;
+                }
+                /* next folded index, and its wrapped column (recomputed
+                 * where the folded index wraps) */
+                if (++ix == fx) {
+                    ix = 0;
+                    col = ((w->k0x + ix) % pw + pw) % pw;
+                } else if (++col == pw) {
+                    col = 0;
                 }
             }
             if (e > begin) {
