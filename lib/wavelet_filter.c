@@ -116,7 +116,10 @@ wt_filter_build *wt_filter_build_create(void)
     wt_filter_build *b = calloc(1, sizeof *b);
     if (!b)
         return NULL;
-    b->hash_cap = 1u << 18;   /* > 4 * MAX_VERTICES: short probe chains */
+    /* Grown (add_vertex) to stay at least 4x the vertex count, for short
+     * probe chains; small, so that the hash of a typical pixel (~500
+     * vertices) stays in the core's own cache. */
+    b->hash_cap = 1u << 12;
     b->slot_vertex = malloc(b->hash_cap * sizeof *b->slot_vertex);
     b->slot_stamp = calloc(b->hash_cap, sizeof *b->slot_stamp);
     if (!b->slot_vertex || !b->slot_stamp) {
@@ -169,9 +172,40 @@ static long find_vertex(const wt_filter_build *b, int level, long ax, long ay)
     return -1;
 }
 
+/* Doubles the hash and inserts this pixel's vertices again (fresh stamps). */
+static wt_status grow_hash(wt_filter_build *b)
+{
+    size_t cap = 2 * b->hash_cap, v;
+    long *slots = malloc(cap * sizeof *slots);
+    unsigned *stamps = calloc(cap, sizeof *stamps);
+    if (!slots || !stamps) {
+        free(slots);
+        free(stamps);
+        return WT_ERR_OUT_OF_MEMORY;
+    }
+    free(b->slot_vertex);
+    free(b->slot_stamp);
+    b->slot_vertex = slots;
+    b->slot_stamp = stamps;
+    b->hash_cap = cap;
+    b->stamp = 1;
+    for (v = 0; v < b->nverts; v++) {
+        const vertex *x = &b->verts[v];
+        size_t i = hash_of(x->level, x->ax, x->ay, cap);
+        while (b->slot_stamp[i] == b->stamp)
+            i = (i + 1) & (cap - 1);
+        b->slot_stamp[i] = b->stamp;
+        b->slot_vertex[i] = (long)v;
+    }
+    return WT_OK;
+}
+
 static wt_status add_vertex(wt_filter_build *b, int level, long ax, long ay, double amp)
 {
-    size_t i = hash_of(level, ax, ay, b->hash_cap);
+    size_t i;
+    if (4 * (b->nverts + 1) > b->hash_cap && grow_hash(b) != WT_OK)
+        return WT_ERR_OUT_OF_MEMORY;
+    i = hash_of(level, ax, ay, b->hash_cap);
     if (grow((void **)&b->verts, &b->cap_verts, b->nverts + 1, sizeof *b->verts) != WT_OK)
         return WT_ERR_OUT_OF_MEMORY;
     while (b->slot_stamp[i] == b->stamp)
