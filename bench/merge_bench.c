@@ -20,16 +20,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #define TILE 1024
-
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int fail(wt_context *ctx, const char *what, wt_status st)
 {
@@ -121,9 +113,9 @@ int main(int argc, char **argv)
                 return fail(ctx, "pixel", st);
             if (!fp.has_near)
                 continue;
-            t0 = now_seconds();
+            t0 = wt_seconds_now();
             wt_pixel_wavelet_merge(&sc, work, sum, NULL);
-            c_seconds += now_seconds() - t0;
+            c_seconds += wt_seconds_now() - t0;
             check += sum[0];
             if ((st = wt_merge_pack_add(&packs[t], wt_wavelet_work_rep(work), &pix[t][2 * i],
                                         &pix[t][2 * i + 1])) != WT_OK)
@@ -138,11 +130,11 @@ int main(int argc, char **argv)
     printf("C merge (lib/merge.c, one thread): %.1f ms, %.2f us per pixel\n", 1e3 * c_seconds,
            1e6 * c_seconds / (double)pixels);
     {
-        double t0 = now_seconds();
+        double t0 = wt_seconds_now();
         for (t = 0; t < ntiles; t++)
             wt_merge_pack_cpu(&packs[t], pix[t], TILE, tex, sums, pairs);
         printf("C merge on the packed tiles (lib/merge_tile.c, one thread): %.1f ms\n",
-               1e3 * (now_seconds() - t0));
+               1e3 * (wt_seconds_now() - t0));
     }
 
     for (prec = 1; prec >= 0; prec--) {
@@ -161,7 +153,7 @@ int main(int argc, char **argv)
             if ((st = wt_cl_merge_start(m, 0, &packs[0], pix[0], TILE)) != WT_OK ||
                 (st = wt_cl_merge_finish(m, 0, sums, pairs, NULL)) != WT_OK)
                 return fail(ctx, "OpenCL merge", st);
-            t0 = now_seconds();
+            t0 = wt_seconds_now();
             for (t = 0; t < ntiles; t++) {
                 if ((st = wt_cl_merge_start(m, 0, &packs[t], pix[t], TILE)) != WT_OK ||
                     (st = wt_cl_merge_finish(m, 0, sums, pairs, &times)) != WT_OK)
@@ -169,7 +161,7 @@ int main(int argc, char **argv)
                 for (i = 0; i < TILE; i++)
                     dev_check += sums[4 * i];
             }
-            wall = now_seconds() - t0;
+            wall = wt_seconds_now() - t0;
             printf("OpenCL merge, %s accumulation, work-group %s%zu: kernel %.1f ms (C/kernel "
                    "%.2fx), with transfers %.1f ms wall (C/wall %.2fx)%s\n",
                    used == WT_PRECISION_DOUBLE ? "double" : "float",

@@ -8,4 +8,10 @@
  * and returns the number of matching pairs. */
 size_t wt_crs_merge(const wt_crs *filter, const wt_crs *texture, double *sum);
 
+/* One filter row of `row`: entries f .. f_end - 1 of (col, val), columns
+ * ascending, against the same row of `texture` (which must hold it). The
+ * walk of Fig. 1 that both wt_crs_merge and the packed-tile reference use. */
+size_t wt_crs_merge_row(const int32_t *col, const float *val, int32_t f, int32_t f_end,
+                        const wt_crs *texture, int32_t row, double *sum);
+
 #endif

@@ -1,5 +1,6 @@
 /* Packing the filters of a tile for the merge kernel, and the kernel's C
  * reference on the packed data (layout: lib/merge_tile.h). */
+#include "merge.h"
 #include "merge_tile.h"
 
 #include <stdlib.h>
@@ -122,34 +123,16 @@ void wt_merge_pack_cpu(const wt_merge_pack *pack, const int32_t *pix, int32_t n,
     int32_t i, s;
     for (i = 0; i < n; i++) {
         double *sum = sums + 4 * (size_t)i;
-        int32_t count = 0;
+        size_t count = 0;
         memset(sum, 0, 4 * sizeof *sum);
         for (s = pix[2 * i]; s < pix[2 * i + 1]; s++) {
             const int32_t *sg = pack->segs + 4 * (size_t)s;
             const wt_crs *tb = wt_texture_band(tex, sg[0] / 4, (wt_subband)(sg[0] % 4));
-            int32_t f = sg[2], t, t_end, ch;
-            if (!tb || tb->nnz == 0 || sg[1] < tb->start_row || sg[1] > tb->end_row)
+            if (!tb || tb->nnz == 0 || sg[2] == sg[3] || sg[1] < tb->start_row ||
+                sg[1] > tb->end_row)
                 continue;
-            ch = tb->channels;
-            t = wt_crs_row_lower_bound(tb, sg[1], pack->col[f]);
-            t_end = tb->row_ptr[sg[1] - tb->start_row + 1];
-            while (f < sg[3] && t < t_end) {
-                int32_t fc = pack->col[f], tc = tb->col_ind[t];
-                if (fc < tc) {
-                    f++;
-                } else if (tc < fc) {
-                    t++;
-                } else {
-                    double w = pack->val[f];
-                    int32_t c;
-                    for (c = 0; c < ch; c++)
-                        sum[c] += w * (double)tb->vals[(size_t)t * (size_t)ch + (size_t)c];
-                    count++;
-                    f++;
-                    t++;
-                }
-            }
+            count += wt_crs_merge_row(pack->col, pack->val, sg[2], sg[3], tb, sg[1], sum);
         }
-        pairs[i] = count;
+        pairs[i] = (int32_t)count;
     }
 }

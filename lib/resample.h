@@ -96,6 +96,9 @@ void wt_pixel_wavelet_merge(const wt_scene *sc, const wt_wavelet_work *w, double
                             wt_pixel_stats *st);
 const struct wt_filter_rep *wt_wavelet_work_rep(const wt_wavelet_work *w);
 
+/* Monotonic wall clock in seconds, for the timings in wt_warp_stats. */
+double wt_seconds_now(void);
+
 /* ---- One output pixel (lib/warp.c) and the loop over them (lib/warp_tiles.c). */
 #define WT_WARP_MAX_THREADS 256
 #define WT_WARP_MAX_TILE 1048576

@@ -36,7 +36,7 @@ void wt_warp_params_set_tol(wt_warp_params *params, double tol)
     params->patch_levels = tol > 3e-3 ? 2 : tol > 3e-4 ? 3 : 4;
 }
 
-static double now_seconds(void)
+double wt_seconds_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -227,7 +227,7 @@ wt_status wt_warp(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
                   const wt_warp_params *params, float *out, wt_warp_stats *stats)
 {
     wt_scene sc;
-    double t_start = now_seconds();
+    double t_start = wt_seconds_now();
     wt_status st;
 
     wt_clear_error(ctx);
@@ -237,6 +237,6 @@ wt_status wt_warp(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
     if (st == WT_OK)
         st = wt_warp_run(ctx, &sc, out, stats);
     if (st == WT_OK && stats)
-        stats->total_seconds = now_seconds() - t_start;
+        stats->total_seconds = wt_seconds_now() - t_start;
     return st;
 }

@@ -15,19 +15,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 /* Pixels a worker takes at a time: small enough to balance cheap sky rows
  * against costly near ones, large enough that the lock is rare. */
 #define CHUNK 8
-
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 typedef struct accum {
     double sum, max;
@@ -110,14 +102,14 @@ static void *worker_run(void *arg)
             wt_status st = wt_warp_pixel(sc, w->work, !job->device, x, y, &job->parts[i], &ps,
                                          &fp);
             if (st == WT_OK && job->device) {
-                double t0 = now_seconds();
+                double t0 = wt_seconds_now();
                 job->worker_of[i] = (unsigned short)w->id;
                 if (fp.has_near && sc->params.method == WT_METHOD_WAVELET)
                     st = wt_merge_pack_add(&w->pack, wt_wavelet_work_rep(w->work),
                                            &job->pix[2 * i], &job->pix[2 * i + 1]);
                 else
                     job->pix[2 * i] = job->pix[2 * i + 1] = 0;
-                w->stats.pack_s += now_seconds() - t0;
+                w->stats.pack_s += wt_seconds_now() - t0;
             }
             if (st != WT_OK) {
                 if (w->st == WT_OK || p < w->fail_pixel) {
@@ -204,7 +196,7 @@ static wt_status start_tile(wt_cl_merge *m, int slot, tile_job *job, worker *wor
                             int nworkers, wt_merge_pack *all, double *pack_s)
 {
     int32_t shift[WT_WARP_MAX_THREADS];
-    double t0 = now_seconds();
+    double t0 = wt_seconds_now();
     size_t i;
     int k;
     wt_status st;
@@ -218,7 +210,7 @@ static wt_status start_tile(wt_cl_merge *m, int slot, tile_job *job, worker *wor
         job->pix[2 * i] += shift[job->worker_of[i]];
         job->pix[2 * i + 1] += shift[job->worker_of[i]];
     }
-    *pack_s += now_seconds() - t0;
+    *pack_s += wt_seconds_now() - t0;
     return wt_cl_merge_start(m, slot, all, job->pix, (int32_t)job->count);
 }
 

@@ -10,7 +10,6 @@
 
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 /* Per worker thread: the refinement's buffers, the filter representation
  * and the lazily filled rho tables (so no table is shared between threads). */
@@ -19,13 +18,6 @@ struct wt_wavelet_work {
     wt_rho_tables *rho;
     wt_filter_rep rep;
 };
-
-static double seconds_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 wt_wavelet_work *wt_wavelet_work_create(const wt_scene *sc)
 {
@@ -63,7 +55,7 @@ wt_status wt_pixel_wavelet_build(const wt_scene *sc, wt_wavelet_work *w, const w
                                  double x0, double y0, double sum[4], double *weight,
                                  wt_pixel_stats *st)
 {
-    double t0 = seconds_now();
+    double t0 = wt_seconds_now();
     int depth;
     double near = sc->h_integral - fp->sky_weight - fp->far_weight;
     wt_status s = wt_filter_build_run(w->build, sc, w->rho, fp, x0, y0, near > 0 ? near : 0.0,
@@ -98,7 +90,7 @@ wt_status wt_pixel_wavelet_build(const wt_scene *sc, wt_wavelet_work *w, const w
     if (st) {
         st->patches = w->rep.patches;
         st->filter_coefs = w->rep.coefficients;
-        st->build_seconds = seconds_now() - t0;
+        st->build_seconds = wt_seconds_now() - t0;
     }
     return WT_OK;
 }
@@ -106,7 +98,7 @@ wt_status wt_pixel_wavelet_build(const wt_scene *sc, wt_wavelet_work *w, const w
 void wt_pixel_wavelet_merge(const wt_scene *sc, const wt_wavelet_work *w, double sum[4],
                             wt_pixel_stats *st)
 {
-    double t0 = seconds_now();
+    double t0 = wt_seconds_now();
     size_t pairs = 0;
     int j, b;
     for (j = 0; j <= sc->tex.levels; j++)
@@ -117,6 +109,6 @@ void wt_pixel_wavelet_merge(const wt_scene *sc, const wt_wavelet_work *w, double
         }
     if (st) {
         st->merge_pairs = pairs;
-        st->merge_seconds = seconds_now() - t0;
+        st->merge_seconds = wt_seconds_now() - t0;
     }
 }
