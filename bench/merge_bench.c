@@ -74,6 +74,7 @@ int main(int argc, char **argv)
         return fail(ctx, "mapping", st);
     wt_prefilter_defaults(&filter, WT_FILTER_GAUSSIAN);
     wt_warp_params_defaults(&params);
+    params.method = WT_METHOD_WAVELET;   /* the merge of the wavelet method */
     wt_warp_params_set_tol(&params, tol);
     if ((st = wt_scene_init(ctx, tex, &map, &filter, (size_t)n_out, (size_t)n_out, &params,
                             &sc)) != WT_OK)
@@ -107,7 +108,7 @@ int main(int argc, char **argv)
             wt_pixel_stats ps;
             wt_footprint fp;
             double sum[4] = { 0, 0, 0, 0 }, t0;
-            st = wt_warp_pixel(&sc, work, 0, p % (size_t)n_out, p / (size_t)n_out, &part, &ps,
+            st = wt_warp_pixel(&sc, work, NULL, 0, p % (size_t)n_out, p / (size_t)n_out, &part, &ps,
                                &fp);
             if (st != WT_OK)
                 return fail(ctx, "pixel", st);

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-const char *const cli_method_names[] = { "wavelet", "direct", "direct-d6", NULL };
+const char *const cli_method_names[] = { "wavelet", "direct", "direct-d6", "interp", NULL };
 
 
 void cmd_warp_help(FILE *f)
@@ -160,7 +160,11 @@ enum {
     OPT_MAX_DEPTH,
     OPT_THREADS,
     OPT_TILE,
-    OPT_MERGE_PRECISION
+    OPT_MERGE_PRECISION,
+    OPT_ALPHA,
+    OPT_DETAIL_TOL,
+    OPT_MODEL,
+    OPT_ERROR_MAP
 };
 
 static const char *const wrap_names[] = { "periodic", "mirror", "clamp", "border", NULL };
@@ -210,6 +214,18 @@ void cli_print_warp_stats(const char *indent, wt_method method, const wt_warp_st
         printf("%sexecution: %d thread%s, merge on %s in %s\n", indent, s->threads,
                s->threads == 1 ? "" : "s", cli_backend_name(s->backend),
                s->merge_precision == WT_PRECISION_FLOAT ? "float (compensated)" : "double");
+    } else if (method == WT_METHOD_INTERP) {
+        printf("%ssampled level: mean %.2f, max %.0f; pyramid levels 0..%d, %.1f MiB\n", indent,
+               s->level_mean, s->level_max, s->pyramid_levels,
+               (double)s->pyramid_bytes / 1048576.0);
+        printf("%sfilter samples per pixel: mean %.2f, max %.0f\n", indent, s->samples_mean,
+               s->samples_max);
+        printf("%sfilter coefficients per pixel: mean %.2f, max %.0f\n", indent,
+               s->filter_coefs_mean, s->filter_coefs_max);
+        printf("%serror estimate: mean %.3g, max %.3g\n", indent, s->error_mean, s->error_max);
+        printf("%stime: filter build %.3f ms, merge %.3f ms, total %.3f ms\n", indent,
+               1e3 * s->build_seconds, 1e3 * s->merge_seconds, 1e3 * s->total_seconds);
+        printf("%sexecution: %d thread%s\n", indent, s->threads, s->threads == 1 ? "" : "s");
     } else {
         printf("%stexels per pixel: mean %.2f, max %.0f\n", indent, s->texels_mean,
                s->texels_max);
@@ -373,6 +389,10 @@ int cmd_warp(int argc, char **argv)
         { "threads", required_argument, NULL, OPT_THREADS },
         { "tile", required_argument, NULL, OPT_TILE },
         { "merge-precision", required_argument, NULL, OPT_MERGE_PRECISION },
+        { "alpha", required_argument, NULL, OPT_ALPHA },
+        { "detail-tol", required_argument, NULL, OPT_DETAIL_TOL },
+        { "model", required_argument, NULL, OPT_MODEL },
+        { "error-map", required_argument, NULL, OPT_ERROR_MAP },
         CLI_BACKEND_LONGOPTS,
         { "help", no_argument, NULL, 'h' },
         { NULL, 0, NULL, 0 },
@@ -380,10 +400,13 @@ int cmd_warp(int argc, char **argv)
     double hom[9], src[8], dst[8];
     int have_hom = 0, have_persp = 0, have_size = 0, have_sigma = 0, have_radius = 0;
     int have_keep = 0, have_tol = 0, have_horizon = 0, stats_opt = 0;
-    int method = WT_METHOD_WAVELET, compare = -1, wrap = WT_WRAP_PERIODIC, n;
+    int method = WT_METHOD_INTERP, compare = -1, wrap = WT_WRAP_PERIODIC, n;
+    int model = WT_MODEL_TEXEL;
     double sigma = 0.0, radius = 0.0, tol = 0.0, keep = 1.0, horizon = 0.0;
     /* detailed settings; negative = not given, taken from --tol */
-    double refine_tol = -1.0, filter_threshold = -1.0;
+    double refine_tol = -1.0, filter_threshold = -1.0, alpha = -1.0, detail_tol = -1.0;
+    const char *error_map = NULL;
+    float *error_values = NULL;
     long patch_levels = -1, max_depth = -1;
     long levels_opt = -1, threads = 0, tile = 0;
     int merge_precision = WT_PRECISION_DOUBLE;
@@ -512,8 +535,26 @@ int cmd_warp(int argc, char **argv)
                 return CLI_EXIT_USAGE;
             break;
         case OPT_MAX_DEPTH:
-            if (cli_parse_long("--max-depth", optarg, 1, 16, &max_depth) != 0)
+            if (cli_parse_long("--max-depth", optarg, 0, 16, &max_depth) != 0)
                 return CLI_EXIT_USAGE;
+            break;
+        case OPT_ALPHA:
+            if (cli_parse_positive("--alpha", optarg, 64.0, 0, &alpha) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_DETAIL_TOL:
+            if (cli_parse_double("--detail-tol", optarg, 0.0, 1.0, &detail_tol) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_MODEL: {
+            /* in wt_texel_model's order */
+            static const char *const model_names[] = { "texel", "d6", NULL };
+            if (cli_parse_choice("--model", optarg, model_names, &model) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        }
+        case OPT_ERROR_MAP:
+            error_map = optarg;
             break;
         case OPT_THREADS:
             if (cli_parse_long("--threads", optarg, 0, CLI_MAX_THREADS, &threads) != 0)
@@ -558,6 +599,13 @@ int cmd_warp(int argc, char **argv)
         filter.radius = radius;
     if (border.given && wrap != WT_WRAP_BORDER)
         return cli_usage_error("--border applies only to --wrap border");
+    if (error_map && (rc = cli_check_output_format(error_map)) != CLI_EXIT_OK)
+        return rc;
+    if (error_map && method != WT_METHOD_INTERP) {
+        cli_usage_error("--error-map: the error estimate comes from the interp method "
+                        "(this run uses %s)", cli_method_names[method]);
+        return CLI_EXIT_USAGE;
+    }
     if ((rc = cli_check_output_format(out)) != CLI_EXIT_OK)
         return rc;
     if ((rc = cli_check_distinct(in, out)) != CLI_EXIT_OK)
@@ -597,6 +645,11 @@ int cmd_warp(int argc, char **argv)
         params.patch_levels = (int)patch_levels;
     if (max_depth >= 0)
         params.max_depth = (int)max_depth;
+    if (alpha >= 0)
+        params.interp_alpha = alpha;
+    if (detail_tol >= 0)
+        params.detail_tol = detail_tol;
+    params.model = (wt_texel_model)model;
     if (have_horizon)
         params.horizon_periods = horizon;
     params.threads = (int)threads;
@@ -644,13 +697,17 @@ int cmd_warp(int argc, char **argv)
     result = malloc(count * sizeof *result);
     if (compare >= 0)
         reference = malloc(count * sizeof *reference);
-    if (result == NULL || (compare >= 0 && reference == NULL)) {
+    if (error_map)
+        error_values = malloc(out_w * out_h * sizeof *error_values);
+    if (result == NULL || (compare >= 0 && reference == NULL) ||
+        (error_map && error_values == NULL)) {
         cli_error("out of memory for a %zux%zu output", out_w, out_h);
         rc = CLI_EXIT_FAILURE;
         goto done;
     }
     params.method = (wt_method)method;
     params.backend = be.backend;
+    params.error_map = error_values;
     st = run_warp(ctx, tex, &map, &filter, out_w, out_h, &params, "warp", result, &stats, &ms);
     if (cli_backend_retry(&be, ctx, st)) {
         params.backend = be.backend;
@@ -663,6 +720,7 @@ int cmd_warp(int argc, char **argv)
     }
     if (compare >= 0) {
         params.method = (wt_method)compare;
+        params.error_map = NULL;
         st = run_warp(ctx, tex, &map, &filter, out_w, out_h, &params, cli_method_names[compare],
                       reference, &ref_stats, &ref_ms);
         if (st != WT_OK) {
@@ -683,6 +741,9 @@ int cmd_warp(int argc, char **argv)
     if ((rc = cli_write_image(out, result, (int)out_w, (int)out_h, img.channels)) !=
         CLI_EXIT_OK)
         goto done;
+    if (error_map &&
+        (rc = cli_write_image(error_map, error_values, (int)out_w, (int)out_h, 1)) != CLI_EXIT_OK)
+        goto done;
 
     printf("input: %s, %zux%zu, %d channel%s; levels %d, wrap %s", in, w, h, img.channels,
            img.channels == 1 ? "" : "s", info.levels, wrap_names[wrap]);
@@ -700,8 +761,10 @@ int cmd_warp(int argc, char **argv)
         printf(", sigma %g", filter.sigma);
     printf(", radius %g\n", filter.radius);
     printf("output: %zux%zu, method %s", out_w, out_h, cli_method_names[method]);
-    if (method == WT_METHOD_WAVELET)
+    if (method == WT_METHOD_WAVELET || method == WT_METHOD_INTERP)
         printf(", tol %g", params.tol);
+    if (method == WT_METHOD_INTERP)
+        printf(", model %s", params.model == WT_MODEL_D6 ? "d6" : "texel");
     printf(", ");
     print_colour("background", params.background, img.channels);
     printf(", horizon periods %g\n", params.horizon_periods);
@@ -730,10 +793,13 @@ int cmd_warp(int argc, char **argv)
         }
     }
     printf("wrote: %s\n", out);
+    if (error_map)
+        printf("wrote: %s (error estimate)\n", error_map);
     rc = CLI_EXIT_OK;
 done:
     free(result);
     free(reference);
+    free(error_values);
     wt_texture_free(tex);
     wt_context_free(ctx);
     wtio_image_free(&img);

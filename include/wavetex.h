@@ -89,6 +89,11 @@ typedef enum wt_wrap {
     WT_WRAP_CLAMP = 2,
     WT_WRAP_BORDER = 3
 } wt_wrap;
+/* How texel values become a function on the plane (docs/resampling.md):
+ * TEXEL = the texel-centre model, sum_i T_i delta(u - c_i) (the `direct`
+ * method, EWA, ImageMagick); D6 = the paper's D6 reconstruction from the
+ * Eq. (8) coefficients (the `direct-d6` method). */
+typedef enum wt_texel_model { WT_MODEL_TEXEL = 0, WT_MODEL_D6 = 1 } wt_texel_model;
 typedef enum wt_subband {
     WT_SUBBAND_S = 0, /* scaling (average) coefficients, coarsest level only */
     WT_SUBBAND_H = 1, /* phi(x) psi(y): horizontal edges */
@@ -355,24 +360,43 @@ WT_API double wt_prefilter_eval(const wt_prefilter *filter, double dx, double dy
 
 /* ---- Methods and parameters. */
 typedef enum wt_method {
-    WT_METHOD_WAVELET = 0,      /* the paper's method */
+    WT_METHOD_WAVELET = 0,      /* the paper's method: raised-cosine patches, orthonormal D6 */
     WT_METHOD_DIRECT = 1,       /* ground truth: texel-centre sum, sum_n T(n) F(n + 1/2) */
-    WT_METHOD_DIRECT_D6 = 2     /* ground truth: integral of F against the D6
+    WT_METHOD_DIRECT_D6 = 2,    /* ground truth: integral of F against the D6
                                    reconstruction sum_k T0[k] Phi_{0,k}(u - 1/2) */
+    WT_METHOD_INTERP = 3        /* the default: F sampled on the lattice of a level
+                                   (plus kept details of the interpolating transform),
+                                   merged with the texture's pyramid in the basis of
+                                   D6's autocorrelation (docs/resampling.md) */
 } wt_method;
 
 typedef struct wt_warp_params {
-    wt_method method;
+    wt_method method;        /* default WT_METHOD_INTERP */
     float background[4];     /* beyond the horizon (default 0) */
     float border[4];         /* WT_WRAP_BORDER colour (default 0) */
-    double tol;              /* the quality knob (default 1e-3); sets the next three */
+    double tol;              /* the quality knob (default 1e-3); sets refine_tol,
+                                patch_levels, filter_threshold (wavelet) and
+                                interp_alpha, detail_tol (interp) */
     double refine_tol;       /* refinement: a cell is refined while its largest
                                 |F - approximation| times its area exceeds this
                                 times the integral of F (default tol) */
     int patch_levels;        /* truncation of rho's representation: 2 for tol >
                                 3e-3, 3 (the paper's) down to 3e-4, else 4 */
     double filter_threshold; /* drop filter coefficients below this * max (default tol/10) */
-    int max_depth;           /* quadtree depth bound (default 8) */
+    int max_depth;           /* wavelet: quadtree depth bound; interp: levels of
+                                details below the sampled level (default 8) */
+    /* interp method */
+    wt_texel_model model;    /* texel-centre (default, as `direct`) or D6 (as
+                                `direct-d6`: periodic and mirror wraps) */
+    double interp_alpha;     /* level rule: the sampled level j is the largest with
+                                2^j <= alpha * sigma_eff * s_min (s_min: texels per
+                                pixel along the footprint's short axis); default
+                                4.74 tol^(1/6), i.e. 1.5 at tol 1e-3 */
+    double detail_tol;       /* a detail d of level j is kept (and refined) where
+                                |d| 4^j exceeds this times the pixel's weight
+                                (default tol / 10) */
+    float *error_map;        /* optional, out_w * out_h floats: the interp method's
+                                per-pixel error estimate (0 for other methods) */
     double horizon_periods;  /* horizon rule: an output pixel covering more than
                                 this many texture periods (or texture areas) is
                                 averaged (default 4) */
@@ -397,7 +421,8 @@ typedef struct wt_warp_params {
 /* Defaults for tol = 1e-3. */
 WT_API void wt_warp_params_defaults(wt_warp_params *params);
 /* Sets tol and the settings it controls (refine_tol, filter_threshold,
- * patch_levels); set any of them afterwards to override it. */
+ * patch_levels, interp_alpha, detail_tol); set any of them afterwards to
+ * override it. */
 WT_API void wt_warp_params_set_tol(wt_warp_params *params, double tol);
 
 typedef struct wt_warp_stats {
@@ -406,6 +431,12 @@ typedef struct wt_warp_stats {
     double filter_coefs_mean, filter_coefs_max;  /* wavelet: filter coefficients */
     double merge_pairs_mean, merge_pairs_max;    /* wavelet: both non-zero */
     double texels_mean, texels_max;              /* direct: texels summed */
+    double samples_mean, samples_max;            /* interp: filter evaluations */
+    double level_mean, level_max;                /* interp: sampled level */
+    double error_mean, error_max;                /* interp: error estimate, in the
+                                                    texture's units (docs/resampling.md) */
+    int pyramid_levels;                          /* interp: pyramid levels built */
+    size_t pyramid_bytes;                        /* interp: their memory */
     double build_seconds;     /* filter build (and direct sums), summed over threads */
     double merge_seconds;     /* CPU: summed over threads; OpenCL: kernel time */
     double transfer_seconds;  /* OpenCL: host <-> device copies (0 on the CPU) */

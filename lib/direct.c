@@ -33,8 +33,8 @@ static void tight_box(const wt_footprint *fp, double *u0, double *v0, double *u1
  * containing tau^-1(x0), carrying the whole near weight: 1 when h's support
  * is all near (the output is then that texel), else the screen integral of h
  * less the sky and far weights, so that it mixes with them in proportion. */
-static void nearest_texel(const wt_scene *sc, const wt_footprint *fp, double x0, double y0,
-                          double sum[4], double *weight)
+void wt_pixel_nearest_texel(const wt_scene *sc, const wt_footprint *fp, double x0, double y0,
+                            double sum[4], double *weight)
 {
     double u, v, det, t[4], wn;
     int c;
@@ -85,7 +85,7 @@ static wt_status texel_centre_sum(const wt_scene *sc, const wt_footprint *fp, do
             wsum += f;
         }
     if (wsum == 0) {
-        nearest_texel(sc, fp, x0, y0, sum, weight);
+        wt_pixel_nearest_texel(sc, fp, x0, y0, sum, weight);
         return WT_OK;
     }
     for (c = 0; c < nc; c++)

@@ -165,6 +165,7 @@ wt_status wt_footprint_of(const wt_scene *sc, double x0, double y0, wt_footprint
     sample grid[GRID * GRID], ring[4 * 2 * (GRID - 1)];
     const double s = sc->filter_half_side, step = 2 * s / (GRID - 1);
     box b = { INFINITY, INFINITY, -INFINITY, -INFINITY };
+    double probe_d2 = INFINITY;
     int i, j, k, n_ring = 0, any_other = 0;
     memset(fp, 0, sizeof *fp);
     for (j = 0; j < GRID; j++)
@@ -174,8 +175,18 @@ wt_status wt_footprint_of(const wt_scene *sc, double x0, double y0, wt_footprint
             p->y = y0 - s + j * step;
             p->cls = classify(sc, p->x, p->y, &p->u, &p->v);
             if (p->cls == NEAR_) {
+                /* The probe: the near sample nearest the centre (grid point
+                 * (8, 8) is the centre itself). */
+                double d2 = (double)((i - GRID / 2) * (i - GRID / 2) +
+                                     (j - GRID / 2) * (j - GRID / 2));
                 fp->has_near = 1;
                 box_add(&b, p->u, p->v);
+                if (d2 < probe_d2) {
+                    probe_d2 = d2;
+                    fp->has_probe = 1;
+                    fp->probe_u = p->u;
+                    fp->probe_v = p->v;
+                }
             } else {
                 any_other = 1;
             }

@@ -23,6 +23,10 @@ typedef struct wt_scene {
     double far_det;
     /* Texture value used for the far part, per channel (docs/resampling.md). */
     double far_value[4];
+    /* interp: the texture's pyramid (levels 0 .. pyramid->levels) and half
+     * the texture's range, max - min per channel, for the error estimate. */
+    const struct wt_pyramid *pyramid;
+    double half_range;
 } wt_scene;
 
 /* ---- Mapping helpers (lib/mapping.c). Return 1 when the point is visible. */
@@ -47,6 +51,9 @@ typedef struct wt_footprint {
     double far_weight;         /* integral of h over the far part (screen quadrature) */
     double far_sum[4];         /* integral of h * texture over the far part (clamp: point
                                   samples; other wraps: far_value * far_weight) */
+    int has_probe;             /* a near sample exists: */
+    double probe_u, probe_v;   /* the preimage of the near sample nearest the pixel
+                                  centre (the centre itself when it is near) */
 } wt_footprint;
 
 wt_status wt_footprint_of(const wt_scene *sc, double x0, double y0, wt_footprint *fp);
@@ -60,7 +67,9 @@ double wt_prefilter_screen_integral(const wt_scene *sc);
  * integral against the constant 1 in *weight, so that the combination in
  * lib/warp.c returns constants exactly. */
 typedef struct wt_pixel_stats {
-    size_t patches, filter_coefs, merge_pairs, texels;
+    size_t patches, filter_coefs, merge_pairs, texels, samples;
+    int level;                 /* interp: the sampled level */
+    double error;              /* interp: the error estimate */
     double build_seconds, merge_seconds;
 } wt_pixel_stats;
 
@@ -68,6 +77,12 @@ typedef struct wt_pixel_stats {
  * (d6 = 1) (lib/direct.c). */
 wt_status wt_pixel_direct(const wt_scene *sc, const wt_footprint *fp, double x0, double y0,
                           int d6, double sum[4], double *weight, wt_pixel_stats *st);
+
+/* The texel-centre sum's magnification fallback (lib/direct.c): when no
+ * texel centre carries weight, the texel containing tau^-1(x0) with the
+ * near weight. */
+void wt_pixel_nearest_texel(const wt_scene *sc, const wt_footprint *fp, double x0, double y0,
+                            double sum[4], double *weight);
 
 /* The D6 reconstruction T_rec at texture point (u, v) under the wrap mode
  * (clamp reads it at the clamped point, border gives the border colour), as
@@ -119,8 +134,10 @@ wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping
 /* Everything of pixel (x, y) except, when merge_here is 0, the wavelet
  * merge (whose sums the caller adds to num). work: the thread's wavelet
  * buffers (wavelet method only). fp receives the footprint. */
-wt_status wt_warp_pixel(const wt_scene *sc, wt_wavelet_work *work, int merge_here, size_t x,
-                        size_t y, wt_pixel_part *part, wt_pixel_stats *ps, wt_footprint *fp);
+struct wt_interp_work;
+wt_status wt_warp_pixel(const wt_scene *sc, wt_wavelet_work *work, struct wt_interp_work *iwork,
+                        int merge_here, size_t x, size_t y, wt_pixel_part *part,
+                        wt_pixel_stats *ps, wt_footprint *fp);
 /* The pixel's channels into o. */
 void wt_warp_pixel_value(const wt_scene *sc, size_t x, size_t y, const wt_pixel_part *part,
                          float *o);

@@ -5,9 +5,11 @@
 #include "context.h"
 #include "crs.h"
 #include "dwt.h"
+#include "pyramid.h"
 #include "texture.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,6 +25,15 @@ struct wt_texture {
     double mean[4];
     wt_crs bands[WT_MAX_LEVELS + 1][4];
     size_t kept;
+    /* Built on first need (model only what a warp or command requires):
+     * the projection, decomposition and CRS matrices, and the interp
+     * method's pyramids (one per texel model; border wrap: for one border
+     * colour). `lock` guards them: warps on one texture may run at once. */
+    pthread_mutex_t lock;
+    int decomposed;
+    int compressed;            /* the CRS matrices hold fewer than every position */
+    wt_backend backend;        /* where the decomposition runs */
+    wt_pyramid *pyramid[2];
 };
 
 void wt_texture_params_defaults(wt_texture_params *params)
@@ -117,6 +128,95 @@ static wt_status check_pixels(wt_context *ctx, const float *pixels, size_t width
     return WT_OK;
 }
 
+/* Projection (Eq. 8), full decomposition and the CRS matrices. Called with
+ * t->lock held or before the texture is shared. */
+static wt_status decompose(wt_context *ctx, wt_texture *t)
+{
+    const wt_texture_params p = { t->wrap, t->levels, t->project, t->backend };
+    const size_t width = t->width, height = t->height;
+    const float *pixels = t->pixels;
+    const int channels = t->channels, levels = t->levels;
+    size_t plane, x, y;
+    double *work;
+    wt_status st = WT_OK;
+    int ch;
+    if (t->decomposed)
+        return WT_OK;
+    plane = t->pw * t->ph;
+    t->coef = malloc(plane * (size_t)channels * sizeof *t->coef);
+    t->v0 = malloc(plane * (size_t)channels * sizeof *t->v0);
+    work = malloc(plane * sizeof *work);
+    if (!t->coef || !t->v0 || !work) {
+        free(work);
+        free(t->coef);
+        free(t->v0);
+        t->coef = NULL;
+        t->v0 = NULL;
+        return wt_fail(ctx, WT_ERR_OUT_OF_MEMORY, "texture: out of memory for %zu coefficients",
+                       plane * (size_t)channels);
+    }
+    for (ch = 0; ch < channels; ch++) {
+        /* Mirror: half-sample symmetric extension, period 2w x 2h. */
+        for (y = 0; y < t->ph; y++) {
+            size_t sy = y < height ? y : 2 * height - 1 - y;
+            for (x = 0; x < t->pw; x++) {
+                size_t sx = x < width ? x : 2 * width - 1 - x;
+                work[y * t->pw + x] = pixels[(sy * width + sx) * (size_t)channels + (size_t)ch];
+            }
+        }
+        if (t->project)
+            st = wt_projection(WT_FORWARD, work, t->pw, t->ph);
+        for (x = 0; x < plane; x++)
+            t->v0[(size_t)ch * plane + x] = (float)work[x];
+        if (st == WT_OK)
+            st = wt_dwt2d(p.backend == WT_BACKEND_OPENCL ? ctx : NULL, p.backend,
+                          WT_PRECISION_DOUBLE, WT_FORWARD, work, t->pw, t->ph, levels);
+        if (st != WT_OK) {
+            /* keep the transform's own detail (a device failure, say) */
+            char detail[512];
+            snprintf(detail, sizeof detail, "%s",
+                     ctx && wt_context_errmsg(ctx)[0] ? wt_context_errmsg(ctx)
+                                                      : wt_status_string(st));
+            free(work);
+            free(t->coef);
+            free(t->v0);
+            t->coef = NULL;
+            t->v0 = NULL;
+            return wt_fail(ctx, st, "texture: decomposition on the %s failed: %s",
+                           p.backend == WT_BACKEND_OPENCL ? "OpenCL device" : "CPU", detail);
+        }
+        for (x = 0; x < plane; x++)
+            t->coef[(size_t)ch * plane + x] = (float)work[x];
+    }
+    free(work);
+    st = build_bands(t, NULL);
+    if (st != WT_OK) {
+        free(t->coef);
+        free(t->v0);
+        t->coef = NULL;
+        t->v0 = NULL;
+        return wt_fail(ctx, st, "texture: out of memory for the CRS matrices");
+    }
+    t->decomposed = 1;
+    return WT_OK;
+}
+
+/* The decomposition of a shared (const) texture, built once under its lock. */
+static wt_status decompose_shared(wt_context *ctx, const wt_texture *tex)
+{
+    wt_texture *t = (wt_texture *)(uintptr_t)tex;   /* the lazily built part is mutable */
+    wt_status st;
+    pthread_mutex_lock(&t->lock);
+    st = decompose(ctx, t);
+    pthread_mutex_unlock(&t->lock);
+    return st;
+}
+
+wt_status wt_texture_require(wt_context *ctx, const wt_texture *tex)
+{
+    return decompose_shared(ctx, tex);
+}
+
 int wt_texture_levels_max(size_t width, size_t height, wt_wrap wrap, size_t *period_w,
                           size_t *period_h)
 {
@@ -137,8 +237,7 @@ wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, 
 {
     wt_texture_params p;
     wt_texture *t;
-    double *work;
-    size_t plane, x, y;
+    size_t x;
     int ch, levels, max_levels;
     wt_status st;
 
@@ -189,48 +288,14 @@ wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, 
         return fail;
     }
     t->levels = levels;
-    plane = t->pw * t->ph;
-    t->coef = malloc(plane * (size_t)channels * sizeof *t->coef);
-    t->v0 = malloc(plane * (size_t)channels * sizeof *t->v0);
+    t->backend = p.backend;
     t->pixels = malloc(width * height * (size_t)channels * sizeof *t->pixels);
-    work = malloc(plane * sizeof *work);
-    if (!t->coef || !t->v0 || !t->pixels || !work) {
-        free(work);
-        wt_texture_free(t);
-        return wt_fail(ctx, WT_ERR_OUT_OF_MEMORY, "texture: out of memory for %zu coefficients",
-                       plane * (size_t)channels);
+    if (!t->pixels || pthread_mutex_init(&t->lock, NULL) != 0) {
+        free(t->pixels);
+        free(t);
+        return wt_fail(ctx, WT_ERR_OUT_OF_MEMORY, "texture: out of memory for %zu texels",
+                       width * height);
     }
-    for (ch = 0; ch < channels; ch++) {
-        /* Mirror: half-sample symmetric extension, period 2w x 2h. */
-        for (y = 0; y < t->ph; y++) {
-            size_t sy = y < height ? y : 2 * height - 1 - y;
-            for (x = 0; x < t->pw; x++) {
-                size_t sx = x < width ? x : 2 * width - 1 - x;
-                work[y * t->pw + x] = pixels[(sy * width + sx) * (size_t)channels + (size_t)ch];
-            }
-        }
-        if (t->project)
-            st = wt_projection(WT_FORWARD, work, t->pw, t->ph);
-        for (x = 0; x < plane; x++)
-            t->v0[(size_t)ch * plane + x] = (float)work[x];
-        if (st == WT_OK)
-            st = wt_dwt2d(p.backend == WT_BACKEND_OPENCL ? ctx : NULL, p.backend,
-                          WT_PRECISION_DOUBLE, WT_FORWARD, work, t->pw, t->ph, levels);
-        if (st != WT_OK) {
-            /* keep the transform's own detail (a device failure, say) */
-            char detail[512];
-            snprintf(detail, sizeof detail, "%s",
-                     ctx && wt_context_errmsg(ctx)[0] ? wt_context_errmsg(ctx)
-                                                      : wt_status_string(st));
-            free(work);
-            wt_texture_free(t);
-            return wt_fail(ctx, st, "texture: decomposition on the %s failed: %s",
-                           p.backend == WT_BACKEND_OPENCL ? "OpenCL device" : "CPU", detail);
-        }
-        for (x = 0; x < plane; x++)
-            t->coef[(size_t)ch * plane + x] = (float)work[x];
-    }
-    free(work);
     memcpy(t->pixels, pixels, width * height * (size_t)channels * sizeof *t->pixels);
     for (ch = 0; ch < channels; ch++) {
         double sum = 0;
@@ -238,10 +303,11 @@ wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, 
             sum += pixels[x * (size_t)channels + (size_t)ch];
         t->mean[ch] = sum / (double)(width * height);
     }
-    st = build_bands(t, NULL);
-    if (st != WT_OK) {
+    /* A device decomposition was asked for explicitly: do it now, with the
+     * context that reports its failures. On the CPU it waits for a need. */
+    if (p.backend == WT_BACKEND_OPENCL && (st = decompose(ctx, t)) != WT_OK) {
         wt_texture_free(t);
-        return wt_fail(ctx, st, "texture: out of memory for the CRS matrices");
+        return st;
     }
     *out = t;
     return WT_OK;
@@ -251,6 +317,9 @@ void wt_texture_free(wt_texture *tex)
 {
     if (!tex)
         return;
+    wt_pyramid_free(tex->pyramid[0]);
+    wt_pyramid_free(tex->pyramid[1]);
+    pthread_mutex_destroy(&tex->lock);
     free_bands(tex);
     free(tex->coef);
     free(tex->v0);
@@ -277,7 +346,7 @@ void wt_texture_get_view(const wt_texture *tex, wt_texture_view *view)
 
 const wt_crs *wt_texture_band(const wt_texture *tex, int level, wt_subband band)
 {
-    if (!tex || !band_exists(tex, level, band))
+    if (!tex || !band_exists(tex, level, band) || decompose_shared(NULL, tex) != WT_OK)
         return NULL;
     return &tex->bands[level][band];
 }
@@ -295,8 +364,11 @@ static size_t bands_bytes(const wt_texture *t)
 
 wt_status wt_texture_get_info(const wt_texture *tex, wt_texture_info *info)
 {
+    wt_status st;
     if (!tex || !info)
         return WT_ERR_NULL;
+    if ((st = decompose_shared(NULL, tex)) != WT_OK)
+        return st;
     info->width = tex->width;
     info->height = tex->height;
     info->period_w = tex->pw;
@@ -361,6 +433,8 @@ wt_status wt_texture_compress(wt_context *ctx, wt_texture *tex, const wt_compres
     wt_clear_error(ctx);
     if (!tex || !params)
         return wt_fail(ctx, WT_ERR_NULL, "compress: texture or parameters are NULL");
+    if ((st = decompose_shared(ctx, tex)) != WT_OK)
+        return st;
     n = tex->pw * tex->ph;
     switch (params->mode) {
     case WT_KEEP_ALL:
@@ -405,8 +479,16 @@ wt_status wt_texture_compress(wt_context *ctx, wt_texture *tex, const wt_compres
     } else {
         st = mark_largest(mag2, n, k, keep);
     }
-    if (st == WT_OK)
+    if (st == WT_OK) {
+        pthread_mutex_lock(&tex->lock);
         st = build_bands(tex, keep);
+        /* The pyramids were of the uncompressed texture. */
+        tex->compressed = params->mode != WT_KEEP_ALL;
+        wt_pyramid_free(tex->pyramid[0]);
+        wt_pyramid_free(tex->pyramid[1]);
+        tex->pyramid[0] = tex->pyramid[1] = NULL;
+        pthread_mutex_unlock(&tex->lock);
+    }
     free(mag2);
     free(keep);
     if (st != WT_OK)
@@ -425,15 +507,15 @@ wt_status wt_texture_compress(wt_context *ctx, wt_texture *tex, const wt_compres
     return WT_OK;
 }
 
-wt_status wt_texture_reconstruct(const wt_texture *tex, float *out)
+/* The stored coefficients back to the period: channels planes of pw * ph,
+ * V0 coefficients (samples = 0) or samples (samples = 1). */
+static wt_status reconstruct_planes(const wt_texture *tex, int samples, double **out)
 {
-    size_t plane, x, y;
+    size_t plane = tex->pw * tex->ph;
     double *dense;
     int ch, j, b;
     wt_status st = WT_OK;
-    if (!tex || !out)
-        return WT_ERR_NULL;
-    plane = tex->pw * tex->ph;
+    *out = NULL;
     dense = calloc(plane * (size_t)tex->channels, sizeof *dense);
     if (!dense)
         return WT_ERR_OUT_OF_MEMORY;
@@ -449,15 +531,36 @@ wt_status wt_texture_reconstruct(const wt_texture *tex, float *out)
         double *p = dense + (size_t)ch * plane;
         st = wt_dwt2d(NULL, WT_BACKEND_CPU, WT_PRECISION_DOUBLE, WT_INVERSE, p, tex->pw, tex->ph,
                       tex->levels);
-        if (st == WT_OK && tex->project)
+        if (st == WT_OK && samples && tex->project)
             st = wt_projection(WT_INVERSE, p, tex->pw, tex->ph);
-        for (y = 0; y < tex->height && st == WT_OK; y++)
+    }
+    if (st != WT_OK) {
+        free(dense);
+        return st;
+    }
+    *out = dense;
+    return WT_OK;
+}
+
+wt_status wt_texture_reconstruct(const wt_texture *tex, float *out)
+{
+    size_t plane, x, y;
+    double *dense;
+    int ch;
+    wt_status st;
+    if (!tex || !out)
+        return WT_ERR_NULL;
+    if ((st = decompose_shared(NULL, tex)) != WT_OK ||
+        (st = reconstruct_planes(tex, 1, &dense)) != WT_OK)
+        return st;
+    plane = tex->pw * tex->ph;
+    for (ch = 0; ch < tex->channels; ch++)
+        for (y = 0; y < tex->height; y++)
             for (x = 0; x < tex->width; x++)
                 out[(y * tex->width + x) * (size_t)tex->channels + (size_t)ch] =
-                    (float)p[y * tex->pw + x];
-    }
+                    (float)dense[(size_t)ch * plane + y * tex->pw + x];
     free(dense);
-    return st;
+    return WT_OK;
 }
 
 wt_status wt_psnr(const float *reference, const float *approx, size_t n, double peak,
@@ -474,5 +577,89 @@ wt_status wt_psnr(const float *reference, const float *approx, size_t n, double 
         se += d * d;
     }
     *psnr_db = se == 0.0 ? INFINITY : 10.0 * log10(peak * peak / (se / (double)n));
+    return WT_OK;
+}
+
+/* Level 0 of a pyramid: the period's texels (texel model; the
+ * reconstruction when compressed) or its V0 coefficients (D6 model), as
+ * channels float planes of pw * ph. */
+static wt_status pyramid_base(wt_context *ctx, wt_texture *t, wt_texel_model model,
+                              float **planes)
+{
+    const size_t plane = t->pw * t->ph;
+    size_t x, y;
+    int ch;
+    wt_status st;
+    *planes = malloc(plane * (size_t)t->channels * sizeof **planes);
+    if (!*planes)
+        return WT_ERR_OUT_OF_MEMORY;
+    if (t->compressed || model == WT_MODEL_D6) {
+        double *dense;
+        if ((st = decompose(ctx, t)) != WT_OK ||
+            (!t->compressed && model == WT_MODEL_D6)) {
+            if (st == WT_OK)
+                memcpy(*planes, t->v0, plane * (size_t)t->channels * sizeof **planes);
+            return st;
+        }
+        if ((st = reconstruct_planes(t, model == WT_MODEL_TEXEL, &dense)) != WT_OK)
+            return st;
+        for (x = 0; x < plane * (size_t)t->channels; x++)
+            (*planes)[x] = (float)dense[x];
+        free(dense);
+        return WT_OK;
+    }
+    for (ch = 0; ch < t->channels; ch++)
+        for (y = 0; y < t->ph; y++) {
+            size_t sy = y < t->height ? y : 2 * t->height - 1 - y;
+            for (x = 0; x < t->pw; x++) {
+                size_t sx = x < t->width ? x : 2 * t->width - 1 - x;
+                (*planes)[(size_t)ch * plane + y * t->pw + x] =
+                    t->pixels[(sy * t->width + sx) * (size_t)t->channels + (size_t)ch];
+            }
+        }
+    return WT_OK;
+}
+
+wt_status wt_texture_pyramid(wt_context *ctx, const wt_texture *tex, wt_texel_model model,
+                             const float border[4], int levels, const wt_pyramid **out)
+{
+    wt_texture *t = (wt_texture *)(uintptr_t)tex;   /* the lazily built part is mutable */
+    wt_pyramid *p;
+    wt_status st = WT_OK;
+    int c, same = 1;
+    *out = NULL;
+    if (model == WT_MODEL_D6 && (t->wrap == WT_WRAP_CLAMP || t->wrap == WT_WRAP_BORDER))
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                       "warp: the interp method's D6 model supports the periodic and mirror "
+                       "wraps, not %s (use the texel-centre model, or direct-d6)",
+                       t->wrap == WT_WRAP_CLAMP ? "clamp" : "border");
+    pthread_mutex_lock(&t->lock);
+    p = t->pyramid[model];
+    if (p && t->wrap == WT_WRAP_BORDER)
+        for (c = 0; c < t->channels; c++)
+            same &= p->border[c] == (double)border[c];
+    if (p && !same) {
+        wt_pyramid_free(p);
+        p = t->pyramid[model] = NULL;
+    }
+    if (!p) {
+        float *planes = NULL;
+        st = pyramid_base(ctx, t, model, &planes);
+        if (st == WT_OK) {
+            /* Clamp and border: the texture itself; the level-0 planes are the
+             * period, which for those wraps is the texture. */
+            st = wt_pyramid_create(model, t->wrap, planes, t->pw, t->ph, t->channels, border,
+                                   &p);
+            t->pyramid[model] = p;
+        }
+        free(planes);
+    }
+    if (st == WT_OK)
+        st = wt_pyramid_extend(p, levels);
+    pthread_mutex_unlock(&t->lock);
+    if (st != WT_OK)
+        return wt_fail(ctx, st, "warp: the interp method's texture pyramid could not be built: %s",
+                       wt_status_string(st));
+    *out = p;
     return WT_OK;
 }

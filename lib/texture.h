@@ -16,4 +16,16 @@ typedef struct wt_texture_view {
 
 void wt_texture_get_view(const wt_texture *tex, wt_texture_view *view);
 
+/* The projection, decomposition and CRS matrices, built on first need
+ * (the wavelet and direct-d6 methods, compression, wt_texture_band). The
+ * view's v0 is valid only after it. Thread-safe. */
+wt_status wt_texture_require(wt_context *ctx, const wt_texture *tex);
+
+/* The interp method's pyramid of `model` with at least `levels` levels
+ * built (border wrap: of that border colour), built or extended under the
+ * texture's lock. Stays valid until the texture is compressed or freed. */
+struct wt_pyramid;
+wt_status wt_texture_pyramid(wt_context *ctx, const wt_texture *tex, wt_texel_model model,
+                             const float border[4], int levels, const struct wt_pyramid **out);
+
 #endif

@@ -2,6 +2,7 @@
  * combination of the near part (per method) with the far part and the sky
  * (docs/resampling.md). */
 #include "context.h"
+#include "interp.h"
 #include "texel.h"
 
 #include <math.h>
@@ -13,7 +14,8 @@ void wt_warp_params_defaults(wt_warp_params *params)
     if (!params)
         return;
     memset(params, 0, sizeof *params);
-    params->method = WT_METHOD_WAVELET;
+    params->method = WT_METHOD_INTERP;
+    params->model = WT_MODEL_TEXEL;
     params->max_depth = 8;
     params->horizon_periods = 4;
     params->backend = WT_BACKEND_CPU;
@@ -34,6 +36,12 @@ void wt_warp_params_set_tol(wt_warp_params *params, double tol)
     /* Truncation of rho's representation: the paper's three levels around
      * the default, one fewer for coarse work, one more for fine. */
     params->patch_levels = tol > 3e-3 ? 2 : tol > 3e-4 ? 3 : 4;
+    /* interp: the interpolation error of a smooth filter falls like h^6 in
+     * the lattice step h, so the step for a tolerance goes like tol^(1/6);
+     * 1.5 filter scales at 1e-3 (docs/performance.md has the measured
+     * accuracy). Details are kept an order below the tolerance. */
+    params->interp_alpha = 4.74 * pow(tol, 1.0 / 6.0);
+    params->detail_tol = tol / 10;
 }
 
 double wt_seconds_now(void)
@@ -64,7 +72,7 @@ static wt_status check_filter(wt_context *ctx, const wt_prefilter *f)
 static wt_status check_params(wt_context *ctx, const wt_warp_params *p)
 {
     int c;
-    if ((int)p->method < 0 || p->method > WT_METHOD_DIRECT_D6)
+    if ((int)p->method < 0 || p->method > WT_METHOD_INTERP)
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: unknown method %d", (int)p->method);
     if (!isfinite(p->tol) || !(p->tol > 0))
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: tol %g must be finite and > 0", p->tol);
@@ -77,9 +85,18 @@ static wt_status check_params(wt_context *ctx, const wt_warp_params *p)
     if (p->patch_levels < 1 || p->patch_levels > 6)
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: patch_levels %d is outside 1..6",
                        p->patch_levels);
-    if (p->max_depth < 1 || p->max_depth > 16)
-        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: max_depth %d is outside 1..16",
-                       p->max_depth);
+    /* interp: 0 keeps the sampled level alone; the quadtree needs a level. */
+    if (p->max_depth < (p->method == WT_METHOD_INTERP ? 0 : 1) || p->max_depth > 16)
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: max_depth %d is outside %d..16",
+                       p->max_depth, p->method == WT_METHOD_INTERP ? 0 : 1);
+    if (p->model != WT_MODEL_TEXEL && p->model != WT_MODEL_D6)
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: unknown texel model %d", (int)p->model);
+    if (!isfinite(p->interp_alpha) || !(p->interp_alpha > 0))
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: interp_alpha %g must be finite and > 0",
+                       p->interp_alpha);
+    if (!isfinite(p->detail_tol) || p->detail_tol < 0)
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                       "warp: detail_tol %g must be finite and >= 0", p->detail_tol);
     if (!isfinite(p->horizon_periods) || !(p->horizon_periods > 0))
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
                        "warp: horizon_periods %g must be finite and > 0", p->horizon_periods);
@@ -136,8 +153,41 @@ static void fallback_value(const wt_scene *sc, double x0, double y0, double val[
         val[c] = sc->params.background[c];
 }
 
-wt_status wt_warp_pixel(const wt_scene *sc, wt_wavelet_work *work, int merge_here, size_t x,
-                        size_t y, wt_pixel_part *part, wt_pixel_stats *ps, wt_footprint *fp)
+/* The interp method's near part: the representation, its merge with the
+ * pyramid (when merge_here), and the texel-centre sum's fallback where no
+ * lattice point carries weight (magnification onto a sliver). */
+static wt_status interp_near(const wt_scene *sc, wt_interp_work *iw, int merge_here,
+                             const wt_footprint *fp, double x0, double y0, double sum[4],
+                             double *wn, wt_pixel_stats *ps)
+{
+    const wt_interp_rep *rep;
+    double t0 = wt_seconds_now(), t1;
+    wt_status st = wt_interp_build(sc, iw, fp, x0, y0, sc->pyramid->levels);
+    if (st != WT_OK)
+        return st;
+    rep = wt_interp_work_rep(iw);
+    t1 = wt_seconds_now();
+    ps->build_seconds += t1 - t0;
+    ps->samples = rep->samples;
+    ps->filter_coefs = rep->nent;
+    ps->level = rep->level;
+    ps->error = rep->dropped;   /* scaled by the caller once den is known */
+    if (rep->weight == 0) {
+        wt_pixel_nearest_texel(sc, fp, x0, y0, sum, wn);
+        return WT_OK;
+    }
+    *wn = rep->weight;
+    if (merge_here) {
+        wt_interp_merge(rep, sc->pyramid, sum);
+        ps->merge_pairs = rep->nent;
+        ps->merge_seconds += wt_seconds_now() - t1;
+    }
+    return WT_OK;
+}
+
+wt_status wt_warp_pixel(const wt_scene *sc, wt_wavelet_work *work, wt_interp_work *iwork,
+                        int merge_here, size_t x, size_t y, wt_pixel_part *part,
+                        wt_pixel_stats *ps, wt_footprint *fp)
 {
     double x0 = (double)x + 0.5, y0 = (double)y + 0.5;
     double sum[4] = { 0, 0, 0, 0 }, wn = 0;
@@ -152,6 +202,8 @@ wt_status wt_warp_pixel(const wt_scene *sc, wt_wavelet_work *work, int merge_her
             st = wt_pixel_wavelet_build(sc, work, fp, x0, y0, sum, &wn, ps);
             if (st == WT_OK && merge_here)
                 wt_pixel_wavelet_merge(sc, work, sum, ps);
+        } else if (sc->params.method == WT_METHOD_INTERP) {
+            st = interp_near(sc, iwork, merge_here, fp, x0, y0, sum, &wn, ps);
         } else {
             st = wt_pixel_direct(sc, fp, x0, y0, sc->params.method == WT_METHOD_DIRECT_D6, sum,
                                  &wn, ps);
@@ -162,6 +214,9 @@ wt_status wt_warp_pixel(const wt_scene *sc, wt_wavelet_work *work, int merge_her
     part->den = wn + fp->far_weight + fp->sky_weight;
     for (c = 0; c < 4; c++)
         part->num[c] = sum[c] + fp->far_sum[c] + sc->params.background[c] * fp->sky_weight;
+    /* Error estimate: what the tolerance dropped, in weight, times the
+     * largest texture deviation it could meet, over the pixel's weight. */
+    ps->error = part->den != 0 ? sc->half_range * ps->error / fabs(part->den) : 0;
     return WT_OK;
 }
 
@@ -178,6 +233,44 @@ void wt_warp_pixel_value(const wt_scene *sc, size_t x, size_t y, const wt_pixel_
     }
     for (c = 0; c < sc->tex.channels; c++)
         o[c] = (float)val[c];
+}
+
+/* The interp method's part of the scene: the coarsest level any pixel
+ * centre asks for, the pyramid up to it, and the texture's range. */
+static wt_status scene_interp(wt_context *ctx, wt_scene *sc)
+{
+    const wt_texture_view *tv = &sc->tex;
+    const size_t n = tv->width * tv->height;
+    int top = 0, c;
+    size_t x, y, i;
+    wt_status st;
+    for (y = 0; y < sc->out_h; y++)
+        for (x = 0; x < sc->out_w; x++) {
+            int j = wt_interp_level_of_pixel(sc, (double)x + 0.5, (double)y + 0.5,
+                                             WT_PYRAMID_MAX_LEVELS);
+            if (j > top)
+                top = j;
+        }
+    st = wt_texture_pyramid(ctx, sc->texture, sc->params.model, sc->params.border, top,
+                            &sc->pyramid);
+    if (st != WT_OK)
+        return st;
+    sc->half_range = 0;
+    for (c = 0; c < tv->channels; c++) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (i = 0; i < n; i++) {
+            double v = tv->pixels[i * (size_t)tv->channels + (size_t)c];
+            lo = v < lo ? v : lo;
+            hi = v > hi ? v : hi;
+        }
+        if (tv->wrap == WT_WRAP_BORDER) {
+            lo = fmin(lo, sc->params.border[c]);
+            hi = fmax(hi, sc->params.border[c]);
+        }
+        if (0.5 * (hi - lo) > sc->half_range)
+            sc->half_range = 0.5 * (hi - lo);
+    }
+    return WT_OK;
 }
 
 wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
@@ -206,6 +299,12 @@ wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping
     if (sc->params.backend == WT_BACKEND_OPENCL && !ctx)
         return WT_ERR_NULL;   /* the OpenCL backend needs a context (and none to say it on) */
 
+    /* Model only what the method needs: the decomposition for the wavelet
+     * and direct-d6 methods, the pyramid (in wt_scene_prepare_interp) for
+     * interp, nothing for direct. */
+    if ((sc->params.method == WT_METHOD_WAVELET || sc->params.method == WT_METHOD_DIRECT_D6) &&
+        (st = wt_texture_require(ctx, tex)) != WT_OK)
+        return st;
     sc->texture = tex;
     wt_texture_get_view(tex, &sc->tex);
     sc->filter = *filter;
@@ -219,6 +318,8 @@ wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping
     for (c = 0; c < 4; c++)
         sc->far_value[c] = sc->tex.wrap == WT_WRAP_BORDER ? (double)sc->params.border[c]
                                                           : sc->tex.mean[c];
+    if (sc->params.method == WT_METHOD_INTERP)
+        return scene_interp(ctx, sc);
     return WT_OK;
 }
 

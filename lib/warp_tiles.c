@@ -7,6 +7,7 @@
  * tile size, and nothing is summed across pixels, so the output is the same
  * bit for bit; only the statistics' sums may differ in their last digits. */
 #include "context.h"
+#include "interp.h"
 #include "merge_tile.h"
 #include "resample.h"
 #include "wavelet.h"
@@ -40,7 +41,7 @@ static void accum_merge(accum *a, const accum *b)
 }
 
 typedef struct worker_stats {
-    accum patches, coefs, pairs, texels;
+    accum patches, coefs, pairs, texels, samples, level, error;
     double build_s, merge_s, pack_s;
 } worker_stats;
 
@@ -50,6 +51,9 @@ static void stats_merge(worker_stats *a, const worker_stats *b)
     accum_merge(&a->coefs, &b->coefs);
     accum_merge(&a->pairs, &b->pairs);
     accum_merge(&a->texels, &b->texels);
+    accum_merge(&a->samples, &b->samples);
+    accum_merge(&a->level, &b->level);
+    accum_merge(&a->error, &b->error);
     a->build_s += b->build_s;
     a->merge_s += b->merge_s;
     a->pack_s += b->pack_s;
@@ -73,6 +77,7 @@ typedef struct worker {
     tile_job *job;
     int id;
     wt_wavelet_work *work;      /* wavelet method only */
+    wt_interp_work *iwork;      /* interp method only */
     wt_merge_pack pack;
     worker_stats stats;
     wt_status st;
@@ -99,8 +104,8 @@ static void *worker_run(void *arg)
             size_t p = job->first + i, x = p % sc->out_w, y = p / sc->out_w;
             wt_pixel_stats ps;
             wt_footprint fp;
-            wt_status st = wt_warp_pixel(sc, w->work, !job->device, x, y, &job->parts[i], &ps,
-                                         &fp);
+            wt_status st = wt_warp_pixel(sc, w->work, w->iwork, !job->device, x, y,
+                                         &job->parts[i], &ps, &fp);
             if (st == WT_OK && job->device) {
                 double t0 = wt_seconds_now();
                 job->worker_of[i] = (unsigned short)w->id;
@@ -128,6 +133,11 @@ static void *worker_run(void *arg)
             accum_add(&w->stats.coefs, (double)ps.filter_coefs);
             accum_add(&w->stats.pairs, (double)ps.merge_pairs);
             accum_add(&w->stats.texels, (double)ps.texels);
+            accum_add(&w->stats.samples, (double)ps.samples);
+            accum_add(&w->stats.level, (double)ps.level);
+            accum_add(&w->stats.error, ps.error);
+            if (sc->params.error_map)
+                sc->params.error_map[p] = (float)ps.error;
             w->stats.build_s += ps.build_seconds;
             w->stats.merge_s += ps.merge_seconds;
         }
@@ -168,7 +178,9 @@ static wt_status build_tile(wt_context *ctx, const wt_scene *sc, tile_job *job, 
     {
         const worker *w = &workers[failed_at];
         size_t x = w->fail_pixel % sc->out_w, y = w->fail_pixel / sc->out_w;
-        method = sc->params.method == WT_METHOD_WAVELET ? "wavelet" : "direct";
+        method = sc->params.method == WT_METHOD_WAVELET  ? "wavelet"
+                 : sc->params.method == WT_METHOD_INTERP ? "interp"
+                                                         : "direct";
         if (w->st == WT_ERR_SIZE)
             return wt_fail(ctx, w->st,
                            "warp: pixel (%zu, %zu): footprint box [%g, %g] x [%g, %g] is too "
@@ -287,6 +299,9 @@ wt_status wt_warp_run(wt_context *ctx, const wt_scene *sc, float *out, wt_warp_s
         if (wavelet && !(workers[k].work = wt_wavelet_work_create(sc)))
             st = wt_fail(ctx, WT_ERR_OUT_OF_MEMORY,
                          "warp: out of memory for the wavelet method's work buffers");
+        if (sc->params.method == WT_METHOD_INTERP && !(workers[k].iwork = wt_interp_work_create()))
+            st = wt_fail(ctx, WT_ERR_OUT_OF_MEMORY,
+                         "warp: out of memory for the interp method's work buffers");
     }
     if (st == WT_OK && device) {
         st = wt_cl_merge_create(ctx, sc->texture, sc->params.merge_precision, &m, &used);
@@ -333,6 +348,7 @@ wt_status wt_warp_run(wt_context *ctx, const wt_scene *sc, float *out, wt_warp_s
     for (k = 0; k < nworkers; k++) {
         stats_merge(&total_stats, &workers[k].stats);
         wt_wavelet_work_free(workers[k].work);
+        wt_interp_work_free(workers[k].iwork);
         wt_merge_pack_free(&workers[k].pack);
     }
     wt_cl_merge_free(m);
@@ -362,6 +378,16 @@ wt_status wt_warp_run(wt_context *ctx, const wt_scene *sc, float *out, wt_warp_s
     stats->merge_pairs_max = total_stats.pairs.max;
     stats->texels_mean = total_stats.texels.sum / (double)total;
     stats->texels_max = total_stats.texels.max;
+    stats->samples_mean = total_stats.samples.sum / (double)total;
+    stats->samples_max = total_stats.samples.max;
+    stats->level_mean = total_stats.level.sum / (double)total;
+    stats->level_max = total_stats.level.max;
+    stats->error_mean = total_stats.error.sum / (double)total;
+    stats->error_max = total_stats.error.max;
+    if (sc->pyramid) {
+        stats->pyramid_levels = sc->pyramid->levels;
+        stats->pyramid_bytes = sc->pyramid->bytes;
+    }
     stats->build_seconds = total_stats.build_s;
     stats->merge_seconds = device ? times.kernel_seconds : total_stats.merge_s;
     stats->transfer_seconds = times.transfer_seconds;

@@ -473,6 +473,7 @@ START_TEST(magnification)
     size_t x, y;
     smooth_pixels(px);
     t = make_tex(px, 1, WT_WRAP_PERIODIC);
+    ck_assert_int_eq(wt_texture_require(NULL, t), WT_OK);
     wt_texture_get_view(t, &tv);
     scene_scale(h, 50, -0.08, -0.08);
     homography(h, &m);

@@ -69,6 +69,7 @@ START_TEST(cpu_output_independent_of_threads_and_tiles)
     size_t i, j;
     scene_make(&s);
     wt_warp_params_defaults(&p);
+    p.method = WT_METHOD_WAVELET;   /* the pipeline of the wavelet method */
     p.threads = 1;
     run(NULL, &s, &p, ref, &stats);
     ck_assert_int_eq(stats.threads, 1);
@@ -95,6 +96,7 @@ START_TEST(bad_execution_params)
     scene_make(&s);
     ck_assert_int_eq(wt_context_create(&ctx), WT_OK);
     wt_warp_params_defaults(&p);
+    p.method = WT_METHOD_WAVELET;   /* the pipeline of the wavelet method */
     p.threads = -1;
     ck_assert_int_eq(wt_warp(ctx, s.tex, &s.map, &s.filter, OUT, OUT, &p, out, NULL),
                      WT_ERR_INVALID_ARGUMENT);
@@ -103,21 +105,25 @@ START_TEST(bad_execution_params)
     ck_assert_int_eq(wt_warp(ctx, s.tex, &s.map, &s.filter, OUT, OUT, &p, out, NULL),
                      WT_ERR_INVALID_ARGUMENT);
     wt_warp_params_defaults(&p);
+    p.method = WT_METHOD_WAVELET;   /* the pipeline of the wavelet method */
     p.tile_pixels = (size_t)1 << 30;
     ck_assert_int_eq(wt_warp(ctx, s.tex, &s.map, &s.filter, OUT, OUT, &p, out, NULL),
                      WT_ERR_INVALID_ARGUMENT);
     ck_assert_ptr_nonnull(strstr(wt_context_errmsg(ctx), "tile_pixels"));
     wt_warp_params_defaults(&p);
+    p.method = WT_METHOD_WAVELET;   /* the pipeline of the wavelet method */
     p.backend = (wt_backend)7;
     ck_assert_int_eq(wt_warp(ctx, s.tex, &s.map, &s.filter, OUT, OUT, &p, out, NULL),
                      WT_ERR_INVALID_ARGUMENT);
     ck_assert_ptr_nonnull(strstr(wt_context_errmsg(ctx), "backend"));
     wt_warp_params_defaults(&p);
+    p.method = WT_METHOD_WAVELET;   /* the pipeline of the wavelet method */
     p.merge_precision = (wt_precision)5;
     ck_assert_int_eq(wt_warp(ctx, s.tex, &s.map, &s.filter, OUT, OUT, &p, out, NULL),
                      WT_ERR_INVALID_ARGUMENT);
     /* the device merge needs a context to open the device on */
     wt_warp_params_defaults(&p);
+    p.method = WT_METHOD_WAVELET;   /* the pipeline of the wavelet method */
     p.backend = WT_BACKEND_OPENCL;
     ck_assert_int_eq(wt_warp(NULL, s.tex, &s.map, &s.filter, OUT, OUT, &p, out, NULL),
                      WT_ERR_NULL);
@@ -167,6 +173,7 @@ START_TEST(opencl_matches_cpu)
     }
     scene_make(&s);
     wt_warp_params_defaults(&p);
+    p.method = WT_METHOD_WAVELET;   /* the pipeline of the wavelet method */
     run(NULL, &s, &p, cpu, &cs);
     for (d = 0; d < n; d++) {
         wt_context *ctx = open_index(d);
@@ -226,6 +233,7 @@ START_TEST(missing_device_is_a_status)
     setenv("WAVETEX_DEVICE", "no-such-device-anywhere", 1);
     ck_assert_int_eq(wt_context_create(&ctx), WT_OK);
     wt_warp_params_defaults(&p);
+    p.method = WT_METHOD_WAVELET;   /* the pipeline of the wavelet method */
     p.backend = WT_BACKEND_OPENCL;
     st = wt_warp(ctx, s.tex, &s.map, &s.filter, OUT, OUT, &p, out, NULL);
     ck_assert_msg(st == WT_ERR_DEVICE_NOT_FOUND || st == WT_ERR_NO_OPENCL, "status %s",

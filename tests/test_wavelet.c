@@ -387,6 +387,7 @@ START_TEST(thin_footprint_is_found)
     ck_assert_int_eq(wt_mapping_perspective(NULL, src, dst, &m), WT_OK);
     wt_prefilter_defaults(&f, WT_FILTER_GAUSSIAN);
     wt_warp_params_defaults(&p);
+    p.method = WT_METHOD_WAVELET;
     ck_assert_int_eq(wt_warp(NULL, t, &m, &f, 2, 2, &p, a, NULL), WT_OK);
     p.method = WT_METHOD_DIRECT_D6;
     ck_assert_int_eq(wt_warp(NULL, t, &m, &f, 2, 2, &p, b, NULL), WT_OK);

@@ -611,10 +611,11 @@ t_end
 
 # The detailed settings override --tol: a shallower quadtree changes the
 # wavelet result (a coarser approximation of the warped filter).
-expect_ok warp-depth-default "$BIN" warp gray.pfm depth8.pfm --homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8 --backend cpu
+expect_ok warp-depth-default "$BIN" warp gray.pfm depth8.pfm --homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8 --backend cpu \
+    --method wavelet
 t_end
 expect_ok warp-depth-override "$BIN" warp gray.pfm depth2.pfm --homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8 --backend cpu \
-    --tol 1e-3 --max-depth 2 --patch-levels 2 --refine-tol 1e-3 --filter-threshold 0
+    --method wavelet --tol 1e-3 --max-depth 2 --patch-levels 2 --refine-tol 1e-3 --filter-threshold 0
 d=$(pfm_max_diff depth8.pfm depth2.pfm)
 lt 1e-6 "$d" || t_why "--max-depth 2 gave the same image as the default (max diff $d)"
 t_end
@@ -739,7 +740,7 @@ fi
 t_end
 
 expect_ok warp-compare-stats-wavelet "$BIN" warp checker.pfm cmp.png --perspective "$HORIZON" --backend cpu \
-    --size 16x16 --compare direct --stats
+    --method wavelet --size 16x16 --compare direct --stats
 o=$RES/warp-compare-stats-wavelet.out
 grep -Eq '^time wavelet: [0-9]+\.[0-9]+ ms$' "$o" || t_why "no 'time wavelet:' line"
 grep -Eq '^time direct: [0-9]+\.[0-9]+ ms$' "$o" || t_why "no 'time direct:' line"
@@ -818,10 +819,11 @@ expect_failure bench-warp-threads-abc 2 - - "" "$BIN" bench warp --threads abc
 # --threads and --tile change how the work is split, not the image.
 rm -f "$WORK/split.pfm" "$WORK/whole.pfm"
 expect_ok warp-threads-tile "$BIN" warp checker.pfm split.pfm --perspective "$HORIZON" --size 16x16 \
-    --threads 1 --tile 7 --stats --backend cpu
+    --method wavelet --threads 1 --tile 7 --stats --backend cpu
 grep -Eq '^backend: cpu; threads 1$' "$RES/warp-threads-tile.out" || t_why "backend line: $(grep '^backend' "$RES/warp-threads-tile.out")"
 grep -Eq '^  execution: 1 thread, merge on cpu in double$' "$RES/warp-threads-tile.out" || t_why "no execution line for 1 thread"
-run warp-threads-default "$BIN" warp checker.pfm whole.pfm --perspective "$HORIZON" --size 16x16 --backend cpu
+run warp-threads-default "$BIN" warp checker.pfm whole.pfm --perspective "$HORIZON" --size 16x16 --backend cpu \
+    --method wavelet
 d=$(pfm_max_diff split.pfm whole.pfm)
 [ "$d" = 0 ] || t_why "--threads 1 --tile 7 changed the image: max |diff| = $d"
 t_end
@@ -1016,13 +1018,14 @@ if [ "$have_opencl" = yes ]; then
         mval=${rest%%:*} args=${rest#*:}
         rm -f "$WORK/warp-ocl.pfm" "$WORK/warp-cpu.pfm"
         # shellcheck disable=SC2086
-        expect_ok "warp-opencl-$name" "$BIN" warp "$in" warp-ocl.pfm "$mopt" "$mval" $args --stats --backend opencl
+        expect_ok "warp-opencl-$name" "$BIN" warp "$in" warp-ocl.pfm "$mopt" "$mval" $args --stats --backend opencl \
+            --method wavelet
         o=$RES/warp-opencl-$name.out
         grep -q '^backend: opencl, device \[' "$o" || t_why "no device line"
         grep -Eq '^  execution: [0-9]+ threads?, merge on opencl in (double|float \(compensated\))$' "$o" ||
             t_why "the merge did not run on OpenCL: $(grep '^  execution' "$o")"
         # shellcheck disable=SC2086
-        run "warp-cpu-$name" "$BIN" warp "$in" warp-cpu.pfm "$mopt" "$mval" $args --backend cpu
+        run "warp-cpu-$name" "$BIN" warp "$in" warp-cpu.pfm "$mopt" "$mval" $args --backend cpu --method wavelet
         [ "$RC" = 0 ] || t_why "--backend cpu: exit $RC"
         d=$(pfm_max_diff warp-cpu.pfm warp-ocl.pfm rel)
         { [ "$d" != shape ] && lt "$d" 1e-5; } || t_why "OpenCL and CPU images differ: relative $d"
@@ -1083,7 +1086,7 @@ if [ "$have_opencl" = yes ]; then
 
         # The merge alone failing: a 33x17 texture has 0 levels, so its
         # decomposition does no device work and the merge's build comes first.
-        ODDWARP="--homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8"
+        ODDWARP="--homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8 --method wavelet"
         # shellcheck disable=SC2086
         expect_failure warp-merge-fails 1 odd.pfm out.pfm "^wavetex: warp: warping \(wavelet method\): $FAILED" \
             env "$BADBUILD" "$BIN" warp odd.pfm out.pfm $ODDWARP

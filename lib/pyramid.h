@@ -1,0 +1,97 @@
+/* The texture pyramid of the interp method (docs/resampling.md, section 4):
+ *
+ *     G_j[k] = 4^-j sum_i T_i Phi((c_i - 2^j k) / 2^j),
+ *
+ * Phi the autocorrelation of the D6 scaling function, c_i the texel centres
+ * (lattice point k of level j sits at texel centre 2^j k). Stored
+ * normalised by 4^-j, so every level keeps the texture's range (a constant
+ * texture has G_j = T at every level) and nothing overflows that the texels
+ * do not. Level 0 is the texture itself (texel-centre model) or the D6
+ * model's beta * T0 (Eq. 8), and
+ *
+ *     G_{j+1}[k] = sum_n (a[n] / 2) G_j[2k + n]      (rows, then columns)
+ *
+ * with the Deslauriers-Dubuc 6-point mask a. Built once per texture and
+ * model, lazily, up to the coarsest level a warp asks for (lib/texture.c
+ * keeps it). */
+#ifndef WT_PYRAMID_H
+#define WT_PYRAMID_H
+
+#include "wavetex.h"
+
+#include <stdint.h>
+
+#define WT_PYRAMID_MAX_LEVELS 30
+/* Bounded axes (clamp, border) store this many lattice points beyond each
+ * edge; further out G_j no longer changes along the axis (Phi's support is
+ * 5 lattice steps), so a lookup clamps the index (clamp) or returns the
+ * border colour (border). */
+#define WT_PYRAMID_MARGIN 6
+
+/* Deslauriers-Dubuc mask, a[n] for n = -5..5 at dd6_mask[n + 5]. */
+extern const double wt_dd6_mask[11];
+/* beta(n) = integral phi(x) Phi(x + n) dx, n = -9..4 at wt_d6_beta[n + 9]. */
+#define WT_BETA_MIN (-9)
+#define WT_BETA_TAPS 14
+const double *wt_d6_beta(void);
+
+/* One axis of one level: where lattice index k is stored.
+ *   periodic: the period W texels; level j holds the positions that are
+ *             multiples of s = gcd(W, 2^j), n = W / s entries; k sits at
+ *             entry ((t * (k mod W)) mod W) / s with t = 2^j mod W.
+ *   bounded:  entries for k = first .. first + n - 1 (first = -MARGIN). */
+typedef struct wt_pyr_axis {
+    int bounded;
+    int64_t n;
+    int64_t period, stride, t;   /* periodic */
+    int64_t first;               /* bounded */
+} wt_pyr_axis;
+
+typedef struct wt_pyr_level {
+    wt_pyr_axis x, y;
+    double *g;                   /* y.n rows of x.n entries, channels interleaved */
+} wt_pyr_level;
+
+typedef struct wt_pyramid {
+    wt_texel_model model;
+    wt_wrap wrap;                /* periodic for mirror (its extension is periodic) */
+    int channels;
+    int levels;                  /* built: 0 .. levels */
+    double border[4];            /* WT_WRAP_BORDER: the value outside */
+    wt_pyr_level lv[WT_PYRAMID_MAX_LEVELS + 1];
+    size_t bytes;
+} wt_pyramid;
+
+/* Level 0 from a pw x ph image (planes: channels planes of pw * ph floats,
+ * the texels or, for the D6 model, the V0 coefficients). Periodic and
+ * mirror wraps take the image as one period (mirror: its 2w x 2h extension);
+ * clamp and border the w x h texture (pw = w, ph = h) extended by the wrap.
+ * The D6 model needs a periodic image. */
+wt_status wt_pyramid_create(wt_texel_model model, wt_wrap wrap, const float *planes, size_t pw,
+                            size_t ph, int channels, const float border[4], wt_pyramid **out);
+void wt_pyramid_free(wt_pyramid *p);
+/* Builds levels up to `levels` (no-op when built already). */
+wt_status wt_pyramid_extend(wt_pyramid *p, int levels);
+
+/* Entry of lattice index k on an axis; -1 (bounded, border) when outside. */
+static inline int64_t wt_pyr_entry(const wt_pyr_axis *a, int64_t k, int clamp)
+{
+    if (a->bounded) {
+        int64_t e = k - a->first;
+        if (e < 0)
+            return clamp ? 0 : -1;
+        if (e >= a->n)
+            return clamp ? a->n - 1 : -1;
+        return e;
+    } else {
+        int64_t m = k % a->period;
+        if (m < 0)
+            m += a->period;
+        return (a->t * m) % a->period / a->stride;
+    }
+}
+
+/* G_j at lattice point (kx, ky) into out[0..channels). */
+void wt_pyramid_value(const wt_pyramid *p, int level, int64_t kx, int64_t ky, double *out);
+
+#endif
