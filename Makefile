@@ -166,9 +166,11 @@ sanitize:
 	$(MAKE) BUILD=$(BUILD)/asan SANITIZE=1 OPT="-O1 -g" $(BUILD)/asan/check_wavetex
 	ASAN_OPTIONS=detect_leaks=1 CK_EXCLUDE_TAGS=opencl CK_FORK=no CK_DEFAULT_TIMEOUT=300 $(BUILD)/asan/check_wavetex
 
+# BENCH_QUICK=1 makes scripts/bench_interp.sh small (a check of the script).
 bench: $(CLI) $(MERGEBENCH)
 	sh scripts/bench.sh $(CLI)
 	$(MERGEBENCH)
+	sh scripts/bench_interp.sh $(CLI)
 
 demo: $(CLI)
 	$(CLI) demo --out demo-out

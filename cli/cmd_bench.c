@@ -7,6 +7,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 void cmd_bench_help(FILE *f)
 {
     wt_warp_params d;
@@ -14,8 +18,9 @@ void cmd_bench_help(FILE *f)
     fprintf(f,
             "Usage: wavetex bench dwt --size N [--backend cpu|opencl] [--fallback-cpu]\n"
             "                         [--precision float|double] [--runs R] [--levels L]\n"
-            "       wavetex bench warp [--method wavelet|direct|direct-d6]\n"
+            "       wavetex bench warp [--method interp|wavelet|direct|direct-d6]\n"
             "                          [--scene minify|horizon] [--scale S] [--size N]\n"
+            "                          [--aniso A] [--angle DEG]\n"
             "                          [--texture N] [--tol T] [--horizon-periods K]\n"
             "                          [--backend cpu|opencl] [--fallback-cpu]\n"
             "                          [--threads N] [--tile N]\n"
@@ -41,23 +46,30 @@ void cmd_bench_help(FILE *f)
             "bench warp: times one wt_warp call (gaussian prefilter, sigma 0.5, radius 2)\n"
             "of a seeded RGB checkerboard texture (8 x 8 squares, periodic, decomposed\n"
             "with all levels; the decomposition is not timed) onto an N x N output.\n"
-            "Scene minify: uniform minification by S, homography diag(1/S, 1/S, 1), so an\n"
-            "output pixel covers S^2 texels. Scene horizon: a plane receding to a horizon\n"
-            "at a quarter of the height from the top, S texels per pixel at the bottom\n"
-            "row, sky (background 0) above. Prints the scene, pixels, the time, the time\n"
-            "per pixel, the backend and the per-pixel counts of wt_warp_stats, and last\n"
-            "a line 'us_per_pixel=<number>' (microseconds of wall clock per output\n"
-            "pixel). The backend runs the decomposition (where the device has fp64) and\n"
-            "the wavelet method's merge, as for 'wavetex warp'.\n"
+            "Scene minify: minification by S, homography diag(1/S, 1/S, 1), so an output\n"
+            "pixel covers S^2 texels; with --aniso A it is diag(1/S, 1/(S A), 1) (S\n"
+            "texels per pixel along u, S A along v: S^2 A texels), with --angle DEG\n"
+            "those footprint axes rotated by DEG in the texture. Scene horizon: a plane\n"
+            "receding to a horizon at a quarter of the height from the top, S texels per\n"
+            "pixel at the bottom row, sky (background 0) above. Prints the scene,\n"
+            "pixels, the time, the time per pixel, the backend and the per-pixel counts\n"
+            "of wt_warp_stats, and last a line 'us_per_pixel=<number>' (microseconds of\n"
+            "wall clock per output pixel). The backend runs the decomposition (where the\n"
+            "device has fp64) and the merge, as for 'wavetex warp'.\n"
             "\n"
             "Options of bench warp:\n"
-            "  --method M          wavelet (default), direct or direct-d6\n"
+            "  --method M          interp (default), wavelet, direct or direct-d6\n"
             "  --scene S           minify (default) or horizon\n"
             "  --scale S           texels per output pixel along an axis, 0.01 to 100000\n"
             "                      (default 1)\n"
+            "  --aniso A           minify only: anisotropy, the footprint stretched by A\n"
+            "                      along v, 1 to 100000 (default 1)\n"
+            "  --angle DEG         minify only: the footprint's axes rotated by DEG\n"
+            "                      degrees in the texture, -360 to 360 (default 0)\n"
             "  --size N            output side, 1 to 4096 (default 64)\n"
             "  --texture N         texture side, 8 to 8192 (default 256)\n"
-            "  --tol T             wavelet quality knob, 0 < T < 1 (default %g)\n"
+            "  --tol T             quality knob of interp and wavelet, 0 < T < 1\n"
+            "                      (default %g)\n"
             "  --horizon-periods K an output pixel covering more than K texture periods\n"
             "                      gets the texture's average (default %g); a large K\n"
             "                      makes minify integrate the whole S^2 footprint at\n"
@@ -257,7 +269,9 @@ enum {
     OPT_TOL,
     OPT_HORIZON,
     OPT_THREADS,
-    OPT_TILE
+    OPT_TILE,
+    OPT_ANISO,
+    OPT_ANGLE
 };
 
 static const char *const scene_names[] = { "minify", "horizon", NULL };
@@ -292,13 +306,17 @@ static int bench_warp(int argc, char **argv)
         { "horizon-periods", required_argument, NULL, OPT_HORIZON },
         { "threads", required_argument, NULL, OPT_THREADS },
         { "tile", required_argument, NULL, OPT_TILE },
+        { "aniso", required_argument, NULL, OPT_ANISO },
+        { "angle", required_argument, NULL, OPT_ANGLE },
         CLI_BACKEND_LONGOPTS,
         { "help", no_argument, NULL, 'h' },
         { NULL, 0, NULL, 0 },
     };
-    int method = WT_METHOD_WAVELET, scene = 0, c, rc = CLI_EXIT_FAILURE;
+    int method = WT_METHOD_INTERP, scene = 0, c, rc = CLI_EXIT_FAILURE;
     long size = 64, side = 256, threads = 0, tile = 0;
-    double scale = 1.0, tol = -1.0, horizon = -1.0, hm[9], t0, ms, pixels;
+    double scale = 1.0, tol = -1.0, horizon = -1.0, aniso = 1.0, angle = 0.0, hm[9], t0, ms,
+           pixels;
+    int aniso_given = 0, angle_given = 0;
     float *texels = NULL, *out = NULL;
     wt_context *ctx = NULL;
     wt_texture *tex = NULL;
@@ -353,6 +371,16 @@ static int bench_warp(int argc, char **argv)
             if (cli_parse_long("--tile", optarg, 0, CLI_MAX_TILE, &tile) != 0)
                 return CLI_EXIT_USAGE;
             break;
+        case OPT_ANISO:
+            if (cli_parse_double("--aniso", optarg, 1.0, 100000.0, &aniso) != 0)
+                return CLI_EXIT_USAGE;
+            aniso_given = 1;
+            break;
+        case OPT_ANGLE:
+            if (cli_parse_double("--angle", optarg, -360.0, 360.0, &angle) != 0)
+                return CLI_EXIT_USAGE;
+            angle_given = 1;
+            break;
         case CLI_OPT_BACKEND:
         case CLI_OPT_FALLBACK_CPU:
             if (cli_backend_option(&be, c, optarg) != 0)
@@ -367,6 +395,9 @@ static int bench_warp(int argc, char **argv)
     }
     if (optind < argc)
         return cli_usage_error("unexpected argument '%s'", argv[optind]);
+    if (scene != 0 && (aniso_given || angle_given))
+        return cli_usage_error("%s applies to the minify scene only",
+                               aniso_given ? "--aniso" : "--angle");
 
     texels = malloc((size_t)side * (size_t)side * 3 * sizeof *texels);
     out = malloc((size_t)size * (size_t)size * 3 * sizeof *out);
@@ -398,8 +429,15 @@ static int bench_warp(int argc, char **argv)
         goto done;
     }
     if (scene == 0) {
+        /* diag(1/S, 1/(S A)) R(-angle): the inverse takes the output's x and y
+         * axes to S (cos, sin) and S A (-sin, cos) in the texture. */
+        const double th = angle * (M_PI / 180.0);
+        const double co = angle_given ? cos(th) : 1.0, si = angle_given ? sin(th) : 0.0;
         memset(hm, 0, sizeof hm);
-        hm[0] = hm[4] = 1.0 / scale;
+        hm[0] = co / scale;
+        hm[1] = si / scale;
+        hm[3] = si != 0.0 ? -si / (scale * aniso) : 0.0;   /* not -0 */
+        hm[4] = co / (scale * aniso);
         hm[8] = 1.0;
     } else {
         horizon_homography((double)size, scale, (double)side, hm);
@@ -425,12 +463,16 @@ static int bench_warp(int argc, char **argv)
            "checkerboard (periodic, %d levels)",
            cli_method_names[method], scene_names[scene], scale, size, size, side, side,
            info.levels);
-    if (method == WT_METHOD_WAVELET)
+    if (method == WT_METHOD_WAVELET || method == WT_METHOD_INTERP)
         printf(", tol %g", params.tol);
     printf(", horizon periods %g\n", params.horizon_periods);
     printf("homography: %.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", map.h[0], map.h[1],
            map.h[2], map.h[3], map.h[4], map.h[5], map.h[6], map.h[7], map.h[8]);
-    if (scene == 0)
+    if (scene == 0 && (aniso_given || angle_given))
+        printf("footprint: %g texels per output pixel (%g along the short axis, %g along "
+               "the long one, angle %g degrees)\n",
+               scale * scale * aniso, scale, scale * aniso, angle);
+    else if (scene == 0)
         printf("footprint: %g texels per output pixel\n", scale * scale);
     cli_backend_describe(&be, backend_text, sizeof backend_text);
     printf("backend: %s", backend_text);

@@ -65,24 +65,27 @@ static int join_path(char *buf, size_t cap, const char *dir, const char *name)
 }
 
 
-/* The resampler part of the demo: the same plane, wavelet and direct. */
+/* The resampler part of the demo: the same plane by the interp method (the
+ * library's default), the paper's wavelet method and the direct ground truth. */
 static int demo_warp(wt_context *ctx, cli_backend *be, const char *dir, size_t side)
 {
     enum { TEX = 128 };
     /* texture corners to output points, in units of the output side */
     static const double dst_unit[8] = { 0.375, 0.47, 0.625, 0.47, 1.0, 1.0, 0.0, 1.0 };
     static const double src[8] = { 0, 0, TEX, 0, TEX, TEX, 0, TEX };
-    static const wt_method methods[2] = { WT_METHOD_WAVELET, WT_METHOD_DIRECT };
-    static const char *const files[2] = { "plane-wavelet.png", "plane-direct.png" };
-    double dst[8], psnr;
+    enum { NM = 3 };
+    static const wt_method methods[NM] = { WT_METHOD_INTERP, WT_METHOD_WAVELET, WT_METHOD_DIRECT };
+    static const char *const files[NM] = { "plane-interp.png", "plane-wavelet.png",
+                                           "plane-direct.png" };
+    double dst[8], psnr[2];
     float *texels = malloc((size_t)TEX * TEX * 3 * sizeof *texels);
-    float *out[2] = { NULL, NULL };
+    float *out[NM] = { NULL, NULL, NULL };
     wt_texture *tex = NULL;
     wt_texture_params tp;
     wt_mapping map;
     wt_prefilter filter;
     wt_warp_params params;
-    wt_warp_stats stats[2];
+    wt_warp_stats stats[NM];
     char path[4096];
     int i, rc = CLI_EXIT_FAILURE;
     const wt_backend backend_before = be->backend;
@@ -90,9 +93,9 @@ static int demo_warp(wt_context *ctx, cli_backend *be, const char *dir, size_t s
 
     for (i = 0; i < 8; i++)
         dst[i] = dst_unit[i] * (double)side;
-    out[0] = malloc(side * side * 3 * sizeof *out[0]);
-    out[1] = malloc(side * side * 3 * sizeof *out[1]);
-    if (!texels || !out[0] || !out[1]) {
+    for (i = 0; i < NM; i++)
+        out[i] = malloc(side * side * 3 * sizeof *out[i]);
+    if (!texels || !out[0] || !out[1] || !out[2]) {
         cli_error("out of memory for the warp");
         goto done;
     }
@@ -111,8 +114,8 @@ static int demo_warp(wt_context *ctx, cli_backend *be, const char *dir, size_t s
         goto done;
     }
     wt_prefilter_defaults(&filter, WT_FILTER_GAUSSIAN);
-    cli_progress_begin("demo warp", 2);
-    for (i = 0; i < 2; i++) {
+    cli_progress_begin("demo warp", NM);
+    for (i = 0; i < NM; i++) {
         wt_warp_params_defaults(&params);
         params.method = methods[i];
         params.backend = be->backend;
@@ -134,30 +137,38 @@ static int demo_warp(wt_context *ctx, cli_backend *be, const char *dir, size_t s
         cli_progress_step(i + 1);
     }
     cli_progress_end();
-    wt_psnr(out[1], out[0], side * side * 3, 1.0, &psnr);
+    wt_psnr(out[2], out[0], side * side * 3, 1.0, &psnr[0]);
+    wt_psnr(out[2], out[1], side * side * 3, 1.0, &psnr[1]);
     printf("\ndemo warp: %dx%d checkerboard on a plane towards the horizon, %zux%zu output, "
            "gaussian sigma 0.5\n", TEX, TEX, side, side);
+    printf("  interp (tol %g):  %9.1f ms, %.0f filter samples, %.0f coefficients per pixel  "
+           "%s\n", params.tol, 1e3 * stats[0].total_seconds, stats[0].samples_mean,
+           stats[0].filter_coefs_mean, files[0]);
     printf("  wavelet (tol %g): %9.1f ms, %.0f patches, %.0f filter coefficients, %.0f merge "
-           "pairs per pixel  %s\n", params.tol, 1e3 * stats[0].total_seconds,
-           stats[0].patches_mean, stats[0].filter_coefs_mean, stats[0].merge_pairs_mean,
-           files[0]);
+           "pairs per pixel  %s\n", params.tol, 1e3 * stats[1].total_seconds,
+           stats[1].patches_mean, stats[1].filter_coefs_mean, stats[1].merge_pairs_mean,
+           files[1]);
     printf("  direct:            %9.1f ms, %.0f texels per pixel  %s\n",
-           1e3 * stats[1].total_seconds, stats[1].texels_mean, files[1]);
+           1e3 * stats[2].total_seconds, stats[2].texels_mean, files[2]);
     if (be->backend != backend_before) {
         char backend_text[400];
         cli_backend_describe(be, backend_text, sizeof backend_text);
         printf("  backend: %s\n", backend_text);
     }
-    if (isinf(psnr))
-        printf("  PSNR wavelet against direct: inf\n");
-    else
-        printf("  PSNR wavelet against direct: %.2f dB\n", psnr);
+    for (i = 0; i < 2; i++) {
+        if (isinf(psnr[i]))
+            printf("  PSNR %s against direct: inf\n", i ? "wavelet" : "interp");
+        else
+            printf("  PSNR %s against direct: %.2f dB\n", i ? "wavelet" : "interp", psnr[i]);
+    }
+    printf("  interp is %.0fx faster than wavelet here\n",
+           stats[1].total_seconds / stats[0].total_seconds);
     rc = CLI_EXIT_OK;
 done:
     wt_texture_free(tex);
     free(texels);
-    free(out[0]);
-    free(out[1]);
+    for (i = 0; i < NM; i++)
+        free(out[i]);
     return rc;
 }
 

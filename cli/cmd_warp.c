@@ -28,7 +28,9 @@ void cmd_warp_help(FILE *f)
     fprintf(f,
             "Usage: wavetex warp IN OUT (--homography H | --perspective POINTS)\n"
             "                    [--size WxH] [--filter NAME] [--sigma S] [--radius R]\n"
-            "                    [--method wavelet|direct|direct-d6] [--tol T] [--keep F]\n"
+            "                    [--method interp|wavelet|direct|direct-d6] [--tol T]\n"
+            "                    [--model texel|d6] [--alpha A] [--detail-tol T]\n"
+            "                    [--error-map FILE] [--keep F]\n"
             "                    [--levels N] [--wrap periodic|mirror|clamp|border]\n"
             "                    [--background C] [--border C] [--horizon-periods K]\n"
             "                    [--compare direct|direct-d6] [--stats]\n"
@@ -73,12 +75,29 @@ void cmd_warp_help(FILE *f)
             radius[WT_FILTER_RAISED_COSINE], radius[WT_FILTER_MITCHELL],
             radius[WT_FILTER_LANCZOS3], radius[WT_FILTER_DISC]);
     fprintf(f,
-            "  --method M          wavelet (default): the paper's method; direct: ground\n"
-            "                      truth, the sum over texel centres of the texel times\n"
-            "                      the warped filter; direct-d6: ground truth, the integral\n"
-            "                      of the warped filter against the D6 reconstruction\n"
-            "  --tol T             quality of the wavelet method, 0 < T < 1 (default %g);\n"
-            "                      sets the next three, each of which overrides it:\n"
+            "  --method M          interp (default): the warped filter sampled on the\n"
+            "                      lattice of a texture pyramid level chosen per pixel,\n"
+            "                      with details of the interpolating transform where one\n"
+            "                      level is not enough; wavelet: the paper's method;\n"
+            "                      direct: ground truth, the sum over texel centres of the\n"
+            "                      texel times the warped filter; direct-d6: ground truth,\n"
+            "                      the integral of the warped filter against the D6\n"
+            "                      reconstruction\n"
+            "  --tol T             quality, 0 < T < 1 (default %g); sets --alpha and\n"
+            "                      --detail-tol (interp) and the next three (wavelet),\n"
+            "                      each of which overrides it:\n"
+            "  --alpha A           interp level rule: the lattice step is at most A times\n"
+            "                      the prefilter's scale along each footprint axis,\n"
+            "                      0 < A < 64 (default: min(1.5, (tol / 1e-3)^(1/6)))\n"
+            "  --detail-tol T      interp: keep a detail where its weight exceeds T times\n"
+            "                      the pixel's weight, 0 <= T <= 1 (default:\n"
+            "                      min(tol / 10, 1e-3))\n"
+            "  --model M           interp's texture model: texel (default; the texel-centre\n"
+            "                      sum, as direct) or d6 (the D6 reconstruction, as\n"
+            "                      direct-d6; periodic and mirror wraps)\n"
+            "  --error-map FILE    interp: also write the per-pixel error estimate (what\n"
+            "                      the tolerance dropped, in the texture's units) as a\n"
+            "                      1-channel image\n"
             "  --refine-tol T      refine a quadtree cell while its largest error times\n"
             "                      its area exceeds T times the filter's integral\n"
             "                      (default: tol)\n"
@@ -86,11 +105,14 @@ void cmd_warp_help(FILE *f)
             "                      1..6 (default: 2 above tol 3e-3, 3 down to 3e-4, else 4)\n"
             "  --filter-threshold T  drop filter coefficients below T times the largest\n"
             "                      (default: tol / 10)\n"
-            "  --max-depth N       bound on the quadtree depth, 1..16 (default 8)\n"
+            "  --max-depth N       wavelet: bound on the quadtree depth, 1..16; interp:\n"
+            "                      levels of details below the sampled one, 0..16\n"
+            "                      (0: the samples alone) (default 8)\n"
             "  --keep F            first keep only round(F * positions) largest coefficient\n"
             "                      positions of the texture, F in [0, 1] (default: all);\n"
-            "                      the wavelet method sees the result, the direct methods\n"
-            "                      read the texels and the uncompressed D6 model\n"
+            "                      the wavelet and interp methods see the result, the\n"
+            "                      direct methods read the texels and the uncompressed\n"
+            "                      D6 model\n"
             "  --levels N          decomposition levels (default: as many as the period\n"
             "                      allows; a level is taken along an axis while its size\n"
             "                      is even and >= 6)\n"
@@ -106,9 +128,11 @@ void cmd_warp_help(FILE *f)
             "  --compare M         also run the ground truth M (direct or direct-d6) on the\n"
             "                      same scene; print the PSNR of OUT against it (peak 1.0),\n"
             "                      the largest absolute difference and both times\n"
-            "  --stats             per output pixel, mean and max: quadtree patches, filter\n"
-            "                      coefficients and merge pairs (wavelet), texels summed\n"
-            "                      (direct); the time in filter build and in merge (on\n"
+            "  --stats             per output pixel, mean and max: sampled level, filter\n"
+            "                      samples, coefficients and the error estimate (interp),\n"
+            "                      quadtree patches, filter coefficients and merge pairs\n"
+            "                      (wavelet), texels summed (direct); the time in filter\n"
+            "                      build and in merge (on\n"
             "                      OpenCL also packing and transfers); the threads used\n"
             "                      and where the merge ran, in what precision\n");
     cli_backend_help(f);
@@ -117,6 +141,7 @@ void cmd_warp_help(FILE *f)
             "  --tile N            output pixels per tile, 0 (default: %d) to %d\n"
             "  --merge-precision P accumulation of the OpenCL merge: double (default,\n"
             "                      where the device has fp64) or float (compensated)\n"
+            "  --interp-device D   interp on OpenCL: sample (default, no details) or merge\n"
             "  -h, --help          show this help and exit\n"
             "\n"
             "OpenCL runs the texture's decomposition (in double, where the device has\n"
@@ -164,7 +189,8 @@ enum {
     OPT_ALPHA,
     OPT_DETAIL_TOL,
     OPT_MODEL,
-    OPT_ERROR_MAP
+    OPT_ERROR_MAP,
+    OPT_INTERP_DEVICE
 };
 
 static const char *const wrap_names[] = { "periodic", "mirror", "clamp", "border", NULL };
@@ -225,7 +251,8 @@ void cli_print_warp_stats(const char *indent, wt_method method, const wt_warp_st
         printf("%serror estimate: mean %.3g, max %.3g\n", indent, s->error_mean, s->error_max);
         printf("%stime: filter build %.3f ms, merge %.3f ms, total %.3f ms\n", indent,
                1e3 * s->build_seconds, 1e3 * s->merge_seconds, 1e3 * s->total_seconds);
-        printf("%sexecution: %d thread%s\n", indent, s->threads, s->threads == 1 ? "" : "s");
+        printf("%sexecution: %d thread%s, on %s\n", indent, s->threads,
+               s->threads == 1 ? "" : "s", cli_backend_name(s->backend));
     } else {
         printf("%stexels per pixel: mean %.2f, max %.0f\n", indent, s->texels_mean,
                s->texels_max);
@@ -389,6 +416,7 @@ int cmd_warp(int argc, char **argv)
         { "threads", required_argument, NULL, OPT_THREADS },
         { "tile", required_argument, NULL, OPT_TILE },
         { "merge-precision", required_argument, NULL, OPT_MERGE_PRECISION },
+        { "interp-device", required_argument, NULL, OPT_INTERP_DEVICE },
         { "alpha", required_argument, NULL, OPT_ALPHA },
         { "detail-tol", required_argument, NULL, OPT_DETAIL_TOL },
         { "model", required_argument, NULL, OPT_MODEL },
@@ -410,6 +438,7 @@ int cmd_warp(int argc, char **argv)
     long patch_levels = -1, max_depth = -1;
     long levels_opt = -1, threads = 0, tile = 0;
     int merge_precision = WT_PRECISION_DOUBLE;
+    int interp_device = WT_INTERP_DEVICE_SAMPLE;
     size_t out_w = 0, out_h = 0, w, h, count, i;
     const char *filter_name = "gaussian";
     colour_opt background = { 0, 0, { 0, 0, 0, 0 } }, border = { 0, 0, { 0, 0, 0, 0 } };
@@ -572,6 +601,13 @@ int cmd_warp(int argc, char **argv)
                 return CLI_EXIT_USAGE;
             break;
         }
+        case OPT_INTERP_DEVICE: {
+            /* in wt_interp_device's order */
+            static const char *const device_names[] = { "sample", "merge", NULL };
+            if (cli_parse_choice("--interp-device", optarg, device_names, &interp_device) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        }
         case CLI_OPT_BACKEND:
         case CLI_OPT_FALLBACK_CPU:
             if (cli_backend_option(&be, c, optarg) != 0)
@@ -655,6 +691,7 @@ int cmd_warp(int argc, char **argv)
     params.threads = (int)threads;
     params.tile_pixels = (size_t)tile;
     params.merge_precision = (wt_precision)merge_precision;
+    params.interp_device = (wt_interp_device)interp_device;
     if ((rc = check_colour("--background", &background, img.channels, params.background)) !=
             CLI_EXIT_OK ||
         (rc = check_colour("--border", &border, img.channels, params.border)) != CLI_EXIT_OK)
@@ -670,7 +707,13 @@ int cmd_warp(int argc, char **argv)
     tp.wrap = (wt_wrap)wrap;
     tp.project = 1;
     tp.levels = levels_opt >= 0 ? (int)levels_opt : WT_LEVELS_MAX;
-    tp.backend = cli_backend_double(&be);
+    /* Only the wavelet and direct-d6 methods and --keep use the texture's
+     * decomposition; interp and direct never build it, so it is not asked
+     * of the device for them. */
+    tp.backend = method == WT_METHOD_WAVELET || method == WT_METHOD_DIRECT_D6 ||
+                         compare == WT_METHOD_DIRECT_D6 || have_keep
+                     ? cli_backend_double(&be)
+                     : WT_BACKEND_CPU;
     st = wt_texture_create(ctx, img.pixels, w, h, img.channels, &tp, &tex);
     if (cli_backend_retry(&be, ctx, st)) {
         tp.backend = be.backend;

@@ -370,6 +370,19 @@ typedef enum wt_method {
                                    D6's autocorrelation (docs/resampling.md) */
 } wt_method;
 
+/* The interp method with the OpenCL backend (wt_warp_params.interp_device):
+ * SAMPLE: the device computes every pixel it can whole (level rule, samples
+ * of F, sum against the pyramid: the near part with max_depth = 0, no
+ * details) and the host threads do the rest (pixels with sky or far parts
+ * in their support, user mappings and filters) in full; MERGE: the host
+ * threads build each pixel's representation, details included, and the
+ * device merges it with the pyramid (the same image as the CPU, to
+ * rounding). */
+typedef enum wt_interp_device {
+    WT_INTERP_DEVICE_SAMPLE = 0,
+    WT_INTERP_DEVICE_MERGE = 1
+} wt_interp_device;
+
 typedef struct wt_warp_params {
     wt_method method;        /* default WT_METHOD_INTERP */
     float background[4];     /* beyond the horizon (default 0) */
@@ -390,13 +403,23 @@ typedef struct wt_warp_params {
                                 `direct-d6`: periodic and mirror wraps) */
     double interp_alpha;     /* level rule: the sampled level j is the largest with
                                 2^j <= alpha * sigma_eff * s_min (s_min: texels per
-                                pixel along the footprint's short axis); default
-                                4.74 tol^(1/6), i.e. 1.5 at tol 1e-3 */
+                                pixel along the footprint's short axis; per axis
+                                with aniso_levels, docs/resampling.md); default
+                                min(1.5, (tol / 1e-3)^(1/6)), 1 at the default tol */
+    int aniso_levels;        /* the lattice step may differ between u and v by up
+                                to 2^aniso_levels, so that a footprint stretched
+                                along an axis samples at its own scale along each
+                                (default 6; 0: one step for both, set by the short
+                                axis; 0..16) */
     double detail_tol;       /* a detail d of level j is kept (and refined) where
                                 |d| 4^j exceeds this times the pixel's weight
-                                (default tol / 10) */
+                                (default min(tol / 10, 1e-3)) */
     float *error_map;        /* optional, out_w * out_h floats: the interp method's
                                 per-pixel error estimate (0 for other methods) */
+    wt_interp_device interp_device; /* interp with WT_BACKEND_OPENCL: what the device
+                                does (default SAMPLE; see wt_interp_device); with
+                                SAMPLE the device's pixels count 0 in error_map
+                                and the error statistics (they have no details) */
     double horizon_periods;  /* horizon rule: an output pixel covering more than
                                 this many texture periods (or texture areas) is
                                 averaged (default 4) */

@@ -48,6 +48,24 @@ static int classify(const wt_scene *sc, double x, double y, double *u, double *v
     return det < sc->far_det ? FAR_ : NEAR_;
 }
 
+/* The class alone. For a homography, 1/W of the preimage is affine on the
+ * screen (H^-1 H = c I makes the third component of H^-1 (x, y, 1) equal
+ * c / W), so the class needs no preimage: sky where 1/W <= 0, far where
+ * |det H| / W^3 < far_det. The screen quadratures call this 2304 times a
+ * pixel. */
+static int classify_only(const wt_scene *sc, double x, double y)
+{
+    const double *h = sc->map.h, *hi = sc->map.hinv;
+    double u, v, c, g;
+    if (sc->map.forward)
+        return classify(sc, x, y, &u, &v);
+    c = hi[6] * h[2] + hi[7] * h[5] + hi[8] * h[8];
+    g = (hi[6] * x + hi[7] * y + hi[8]) / c;
+    if (!(g > 0))
+        return SKY;
+    return fabs(sc->map.det) * g * g * g < sc->far_det ? FAR_ : NEAR_;
+}
+
 typedef struct box {
     double u0, v0, u1, v1;
 } box;
@@ -88,22 +106,51 @@ typedef struct sample {
     int cls;
 } sample;
 
-/* The sky and far weights (and the far part's integral against the far
- * texture) by midpoint quadrature of h over the support square. */
-static void far_quadrature(const wt_scene *sc, double x0, double y0, wt_footprint *fp)
+void wt_footprint_far(const wt_scene *sc, double x0, double y0, wt_footprint *fp)
 {
     const double s = sc->filter_half_side, cell = 2 * s / WT_FP_QUAD, area = cell * cell;
-    const int clamp = sc->tex.wrap == WT_WRAP_CLAMP;
+    const int clamp = sc->tex.wrap == WT_WRAP_CLAMP, fast = !clamp && !sc->map.forward;
+    const double *h = sc->map.h, *hi = sc->map.hinv;
+    /* Homography: 1/W of the preimage (classify_only) is affine on the
+     * screen, g = g00 + gx dx + gy dy, and far means g^3 |det H| < far_det. */
+    const double c3 = hi[6] * h[2] + hi[7] * h[5] + hi[8] * h[8];
+    const double gx = hi[6] / c3, gy = hi[7] / c3, g00 = (hi[6] * x0 + hi[7] * y0 + hi[8]) / c3;
+    const double adet = fabs(sc->map.det);
     int i, j, c;
+    if (fast) {
+        /* The whole square in the sky or in the far strip (both convex): its
+         * weight is h's whole screen integral, by the same quadrature. */
+        int sky = 0, far = 0;
+        for (i = 0; i < 4; i++) {
+            const double g = g00 + gx * (i & 1 ? s : -s) + gy * (i & 2 ? s : -s);
+            sky += !(g > 0);
+            far += g > 0 && adet * g * g * g < sc->far_det;
+        }
+        if (sky == 4 || far == 4) {
+            if (sky == 4)
+                fp->sky_weight += sc->h_integral;
+            else
+                fp->far_weight += sc->h_integral;
+            for (c = 0; c < sc->tex.channels; c++)
+                fp->far_sum[c] = sc->far_value[c] * fp->far_weight;
+            return;
+        }
+    }
     for (j = 0; j < WT_FP_QUAD; j++) {
         double dy = -s + (j + 0.5) * cell;
         for (i = 0; i < WT_FP_QUAD; i++) {
-            double dx = -s + (i + 0.5) * cell, u, v;
-            double w = wt_prefilter_eval(&sc->filter, dx, dy) * area;
+            double dx = -s + (i + 0.5) * cell, u = 0, v = 0, w;
             int k;
-            if (w == 0)
+            /* The class first: near cells (most of them) need no h. */
+            if (fast) {
+                const double g = g00 + gx * dx + gy * dy;
+                k = !(g > 0) ? SKY : adet * g * g * g < sc->far_det ? FAR_ : NEAR_;
+            } else {
+                k = clamp ? classify(sc, x0 + dx, y0 + dy, &u, &v)
+                          : classify_only(sc, x0 + dx, y0 + dy);
+            }
+            if (k == NEAR_ || (w = wt_prefilter_eval(&sc->filter, dx, dy) * area) == 0)
                 continue;
-            k = classify(sc, x0 + dx, y0 + dy, &u, &v);
             if (k == SKY) {
                 fp->sky_weight += w;
             } else if (k == FAR_) {
@@ -253,7 +300,7 @@ wt_status wt_footprint_of(const wt_scene *sc, double x0, double y0, wt_footprint
         fp->v1 = b.v1 + pv;
     }
     if (any_other)
-        far_quadrature(sc, x0, y0, fp);
+        wt_footprint_far(sc, x0, y0, fp);
     return WT_OK;
 }
 

@@ -19,8 +19,10 @@
 #include <stdint.h>
 
 /* One filter row of one level: entries first .. end - 1. */
+/* One filter row of one level (level along u, level_y along v; equal
+ * unless the pixel samples anisotropically, params.aniso_levels > 0). */
 typedef struct wt_interp_seg {
-    int32_t level;
+    int32_t level, level_y;
     int64_t row;
     int32_t first, end;
 } wt_interp_seg;
@@ -30,7 +32,8 @@ typedef struct wt_interp_rep {
     int64_t *col;
     double *val;        /* coefficient * 4^level: the entry's weight of a constant */
     size_t nseg, nent, cap_seg, cap_ent;
-    int level;          /* the sampled level C */
+    int level;          /* the sampled level C (the finer of the two axes') */
+    int level_x, level_y; /* the sampled level along u and along v */
     double weight;      /* sum of val: the near weight */
     double dropped;     /* sum of |val| of details computed and dropped, plus the
                            estimate for refinement stopped by max_depth */
@@ -43,13 +46,30 @@ wt_interp_work *wt_interp_work_create(void);   /* NULL: out of memory */
 void wt_interp_work_free(wt_interp_work *w);
 const wt_interp_rep *wt_interp_work_rep(const wt_interp_work *w);
 
-/* The level rule at texture point (u, v): the largest C >= 0 with
- * 2^C <= alpha * sigma_eff * s_min, capped at max_level; 0 where the
- * Jacobian is not available. */
-int wt_interp_level_at(const wt_scene *sc, double u, double v, int max_level);
-/* The level rule at output pixel centre (x0, y0): -1 when the centre has no
- * near preimage (the pixel's level then comes from its footprint). */
-int wt_interp_level_of_pixel(const wt_scene *sc, double x0, double y0, int max_level);
+/* The level rule at texture point (u, v), levels along u and v capped at
+ * max_level: isotropic (aniso_levels = 0), the largest C >= 0 with
+ * 2^C <= alpha * sigma_eff * s_min for both; else one per axis from the
+ * Jacobian's column along it, |jx - jy| <= aniso_levels. 0 where the Jacobian
+ * is not available. */
+void wt_interp_levels_at(const wt_scene *sc, double u, double v, int max_level, int *jx,
+                         int *jy);
+/* The coarsest levels the rule asks at output pixel (x0, y0), as the
+ * pixel's build chooses them: at the centre's preimage and at four points
+ * inside the prefilter's support. Returns 0 when none of them is near. */
+int wt_interp_levels_of_pixel(const wt_scene *sc, double x0, double y0, int max_level,
+                              int level[2]);
+
+/* The footprint of pixel (x0, y0) for a homography without
+ * wt_footprint_of's search: the near part of the support square is the
+ * square cut by one line (section 4 of docs/resampling.md), whose preimage
+ * gives the box; sky and far weights by wt_footprint_far's quadrature when
+ * the line cuts the square. Returns 0 (fp untouched) for user callbacks. */
+int wt_interp_footprint(const wt_scene *sc, double x0, double y0, wt_footprint *fp);
+
+/* Whether the level rule asks, at the pixel's probe, for a lattice finer
+ * than the texels (magnification): the D6 model then integrates the pixel
+ * like direct-d6, since its pyramid starts at the texel lattice. */
+int wt_interp_subtexel(const wt_scene *sc, const wt_footprint *fp);
 
 /* Builds the representation of pixel (x0, y0) into the work (levels capped
  * at max_level, the pyramid's). */

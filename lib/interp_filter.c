@@ -29,7 +29,9 @@ typedef struct base_row {
  * to be computed. */
 typedef struct active_pt {
     int64_t kx, ky;
-    double mag;         /* |d| 4^level */
+    double mag;         /* what its children would weigh */
+    int fine[2];        /* the finest levels the rule asks at the point (its
+                           own when only the details drive refinement) */
 } active_pt;
 
 /* A kept detail before it is sorted into rows. */
@@ -75,6 +77,13 @@ static int grow(void **p, size_t *cap, size_t need, size_t size)
     return 1;
 }
 
+/* 2^n for the small integer exponents of lattice steps and cell areas
+ * (|n| < 64), without libm's ldexp on the hot paths. */
+static inline double pow2(int n)
+{
+    return n >= 0 ? (double)((uint64_t)1 << n) : 1.0 / (double)((uint64_t)1 << -n);
+}
+
 wt_interp_work *wt_interp_work_create(void)
 {
     wt_interp_work *w = calloc(1, sizeof *w);
@@ -112,15 +121,30 @@ const wt_interp_rep *wt_interp_work_rep(const wt_interp_work *w)
 
 /* ---- The level rule. */
 
-/* sigma_eff: the prefilter's scale in output pixels. */
+/* sigma_eff: the scale in output pixels over which the prefilter varies,
+ * comparable to a gaussian's sigma: lanczos3 changes sign every R/3 (its
+ * lobes need a third of that to stay above 60 dB at the default tol),
+ * Mitchell's cubic pieces span R/2, the raised cosine falls over R, the
+ * tent's kinks (at its centre lines, which no edge test sees) need R/4. The
+ * discontinuous filters (box, disc, user) get R/2 and rely on the details
+ * at their edges. */
 static double filter_scale(const wt_prefilter *f)
 {
-    return f->kind == WT_FILTER_GAUSSIAN ? f->sigma : 0.5 * f->radius;
+    switch (f->kind) {
+    case WT_FILTER_GAUSSIAN: return f->sigma;
+    case WT_FILTER_LANCZOS3: return f->radius / 9;
+    case WT_FILTER_MITCHELL: return f->radius / 4;
+    case WT_FILTER_RAISED_COSINE: return f->radius / 3;
+    case WT_FILTER_TENT: return f->radius / 4;
+    default: return f->radius / 2;
+    }
 }
 
 /* Largest singular value of D tau at (u, v) (output pixels per texel along
- * the footprint's short axis, inverted); 0 when unavailable. */
-static double jacobian_sigma_max(const wt_scene *sc, double u, double v)
+ * the footprint's short axis, inverted) and, in *nu and *nv, the norms of
+ * its columns (output pixels per texel along u and along v); 0 when
+ * unavailable. */
+static double jacobian_norms(const wt_scene *sc, double u, double v, double *nu, double *nv)
 {
     double a, b, c, d;
     if (!sc->map.forward) {
@@ -154,6 +178,8 @@ static double jacobian_sigma_max(const wt_scene *sc, double u, double v)
         double m = fmax(fmax(fabs(a), fabs(b)), fmax(fabs(c), fabs(d))), S, det, disc;
         if (!(m > 0) || !isfinite(m))
             return 0;
+        *nu = hypot(a, c);
+        *nv = hypot(b, d);
         a /= m;
         b /= m;
         c /= m;
@@ -165,26 +191,205 @@ static double jacobian_sigma_max(const wt_scene *sc, double u, double v)
     }
 }
 
-int wt_interp_level_at(const wt_scene *sc, double u, double v, int max_level)
+int wt_interp_subtexel(const wt_scene *sc, const wt_footprint *fp)
 {
-    double smax = jacobian_sigma_max(sc, u, v), r;
-    int j = 0;
-    if (!(smax > 0))
+    double nu, nv, smax;
+    if (!fp->has_probe)
         return 0;
-    /* 2^j <= alpha sigma_eff s_min, s_min = 1 / sigma_max. */
-    r = sc->params.interp_alpha * filter_scale(&sc->filter) / smax;
-    while (j < max_level && ldexp(1.0, j + 1) <= r)
+    smax = jacobian_norms(sc, fp->probe_u, fp->probe_v, &nu, &nv);
+    return smax > 0 && sc->params.interp_alpha * filter_scale(&sc->filter) < smax;
+}
+
+/* The largest j <= max_level with 2^j <= r. */
+static int level_for(double r, int max_level)
+{
+    int j = 0;
+    while (j < max_level && j < 62 && pow2(j + 1) <= r)
         j++;
     return j;
 }
 
-int wt_interp_level_of_pixel(const wt_scene *sc, double x0, double y0, int max_level)
+void wt_interp_levels_at(const wt_scene *sc, double u, double v, int max_level, int *jx,
+                         int *jy)
 {
-    double u, v, det;
-    if (!wt_map_inverse(&sc->map, x0, y0, &u, &v) || !wt_map_jacobian(&sc->map, u, v, &det) ||
-        det < sc->far_det)
+    double nu = 0, nv = 0, smax = jacobian_norms(sc, u, v, &nu, &nv);
+    const double scale = sc->params.interp_alpha * filter_scale(&sc->filter);
+    const int aniso = sc->params.aniso_levels;
+    *jx = *jy = 0;
+    if (!(smax > 0))
+        return;
+    if (aniso == 0) {
+        /* One step for both axes: 2^j <= alpha sigma_eff s_min, s_min = 1 / sigma_max. */
+        *jx = *jy = level_for(scale / smax, max_level);
+        return;
+    }
+    /* A step per axis, 2^jx <= alpha sigma_eff / |D tau e_u| and likewise
+     * for v (F varies along u at the rate |D tau e_u| / sigma_eff): the
+     * tensor interpolation error is one term per axis, each (step * rate)^6,
+     * so the sum is at most 2 alpha^6, which the isotropic rule also reaches
+     * (a rotation by 45 degrees has both columns at sigma_max). The offset
+     * |jx - jy| is capped by refining the coarser axis. */
+    *jx = level_for(scale / fmax(nu, 1e-300), max_level);
+    *jy = level_for(scale / fmax(nv, 1e-300), max_level);
+    if (*jx > *jy + aniso)
+        *jx = *jy + aniso;
+    if (*jy > *jx + aniso)
+        *jy = *jx + aniso;
+}
+
+
+/* The levels the rule asks where F is large: at the probe (the centre's
+ * preimage) and at the preimages of four screen points at 0.7 of the
+ * support's half side on the diagonals (inside the support of the radial
+ * filters too). The pixel samples at the coarsest, *hi, and refines
+ * towards the finest, *lo, where the local rule asks it (a plane towards
+ * the horizon: the near part of the footprint needs finer lattices than
+ * the far part). */
+static int levels_around(const wt_scene *sc, int has_probe, double pu, double pv, double x0,
+                         double y0, int max_level, int lo[2], int hi[2])
+{
+    static const double dx[4] = { -1, 1, 1, -1 }, dy[4] = { -1, -1, 1, 1 };
+    const double r = 0.7 * sc->filter_half_side;
+    int i, k, any = has_probe, j[2];
+    lo[0] = lo[1] = max_level;
+    hi[0] = hi[1] = 0;
+    if (has_probe) {
+        wt_interp_levels_at(sc, pu, pv, max_level, &j[0], &j[1]);
+        for (k = 0; k < 2; k++)
+            lo[k] = hi[k] = j[k];
+    }
+    for (i = 0; i < 4; i++) {
+        double u, v, det;
+        if (!wt_map_inverse(&sc->map, x0 + r * dx[i], y0 + r * dy[i], &u, &v) ||
+            !wt_map_jacobian(&sc->map, u, v, &det) || det < sc->far_det)
+            continue;
+        wt_interp_levels_at(sc, u, v, max_level, &j[0], &j[1]);
+        for (k = 0; k < 2; k++) {
+            lo[k] = j[k] < lo[k] ? j[k] : lo[k];
+            hi[k] = j[k] > hi[k] ? j[k] : hi[k];
+        }
+        any = 1;
+    }
+    if (!any)
+        lo[0] = lo[1] = hi[0] = hi[1] = 0;
+    return any;
+}
+
+int wt_interp_levels_of_pixel(const wt_scene *sc, double x0, double y0, int max_level,
+                              int level[2])
+{
+    double u = 0, v = 0, det;
+    int lo[2], near = wt_map_inverse(&sc->map, x0, y0, &u, &v) &&
+                      wt_map_jacobian(&sc->map, u, v, &det) && det >= sc->far_det;
+    return levels_around(sc, near, u, v, x0, y0, max_level, lo, level);
+}
+
+static void footprint_levels(const wt_scene *sc, const wt_footprint *fp, double x0, double y0,
+                             int max_level, int lo[2], int hi[2])
+{
+    if (!fp->has_probe) {
+        lo[0] = lo[1] = hi[0] = hi[1] = 0;
+        return;
+    }
+    levels_around(sc, 1, fp->probe_u, fp->probe_v, x0, y0, max_level, lo, hi);
+}
+
+/* The near part of h's support square for a homography: the square clipped
+ * to the half-plane where the preimage has |det D tau| >= far_det, i.e.
+ * W <= W_far = (|det H| / far_det)^(1/3); 1/W is affine on the screen
+ * (the third row of H^-1), so the boundary is a line, and the part beyond
+ * the horizon (1/W <= 0) is cut with it. Mapped to the texture, a convex
+ * polygon of up to 5 vertices (u, v pairs in poly). Returns the vertex
+ * count (0: nothing near), or -1 where it does not apply (callbacks);
+ * *whole is 1 when nothing was cut. */
+#define POLY_MAX 8
+static int near_polygon(const wt_scene *sc, double x0, double y0, double *poly, int *whole)
+{
+    static const double cx[4] = { -1, 1, 1, -1 }, cy[4] = { -1, -1, 1, 1 };
+    const double *h = sc->map.h, *hi = sc->map.hinv, s = sc->filter_half_side;
+    double c, lim, px[4], py[4], g[4];
+    int i, n = 0;
+    *whole = 0;
+    if (sc->map.forward)
         return -1;
-    return wt_interp_level_at(sc, u, v, max_level);
+    /* H^-1 H = c I, so H^-1 (x, y, 1) = c (u, v, 1) / W. */
+    c = hi[6] * h[2] + hi[7] * h[5] + hi[8] * h[8];
+    if (!(c != 0) || !isfinite(c))
+        return -1;
+    lim = 1.0 / cbrt(fabs(sc->map.det) / sc->far_det);
+    for (i = 0; i < 4; i++) {
+        px[i] = x0 + cx[i] * s;
+        py[i] = y0 + cy[i] * s;
+        g[i] = (hi[6] * px[i] + hi[7] * py[i] + hi[8]) / c - lim;
+    }
+    *whole = g[0] >= 0 && g[1] >= 0 && g[2] >= 0 && g[3] >= 0;
+    for (i = 0; i < 4; i++) {
+        const int k = (i + 1) % 4;
+        double x[2], y[2];
+        int m = 0, e;
+        if (g[i] >= 0) {
+            x[m] = px[i];
+            y[m++] = py[i];
+        }
+        if ((g[i] >= 0) != (g[k] >= 0)) {
+            double t = g[i] / (g[i] - g[k]);
+            x[m] = px[i] + t * (px[k] - px[i]);
+            y[m++] = py[i] + t * (py[k] - py[i]);
+        }
+        for (e = 0; e < m; e++) {
+            double uw = hi[0] * x[e] + hi[1] * y[e] + hi[2];
+            double vw = hi[3] * x[e] + hi[4] * y[e] + hi[5];
+            double ww = hi[6] * x[e] + hi[7] * y[e] + hi[8];
+            poly[2 * n] = uw / ww;
+            poly[2 * n + 1] = vw / ww;
+            n++;
+        }
+    }
+    for (i = 0; i < 2 * n; i++)
+        if (!isfinite(poly[i]))
+            return -1;
+    return n;
+}
+
+int wt_interp_footprint(const wt_scene *sc, double x0, double y0, wt_footprint *fp)
+{
+    double q[2 * POLY_MAX], u, v, det;
+    int i, whole, n = near_polygon(sc, x0, y0, q, &whole);
+    if (n < 0)
+        return 0;
+    memset(fp, 0, sizeof *fp);
+    if (!whole)
+        wt_footprint_far(sc, x0, y0, fp);
+    if (n == 0)
+        return 1;
+    fp->has_near = 1;
+    fp->u0 = fp->u1 = q[0];
+    fp->v0 = fp->v1 = q[1];
+    for (i = 1; i < n; i++) {
+        fp->u0 = fmin(fp->u0, q[2 * i]);
+        fp->u1 = fmax(fp->u1, q[2 * i]);
+        fp->v0 = fmin(fp->v0, q[2 * i + 1]);
+        fp->v1 = fmax(fp->v1, q[2 * i + 1]);
+    }
+    /* The same padding as wt_footprint_of: rows are cut to the polygon anyway. */
+    fp->u0 -= WT_FP_PAD_TEXELS + WT_FP_PAD_FRAC * (fp->u1 - fp->u0);
+    fp->u1 += WT_FP_PAD_TEXELS + WT_FP_PAD_FRAC * (fp->u1 - fp->u0);
+    fp->v0 -= WT_FP_PAD_TEXELS + WT_FP_PAD_FRAC * (fp->v1 - fp->v0);
+    fp->v1 += WT_FP_PAD_TEXELS + WT_FP_PAD_FRAC * (fp->v1 - fp->v0);
+    /* The probe: the centre's preimage when it is near, else the near
+     * polygon's vertex mean (inside it: it is convex). */
+    fp->has_probe = 1;
+    if (wt_map_inverse(&sc->map, x0, y0, &u, &v) && wt_map_jacobian(&sc->map, u, v, &det) &&
+        det >= sc->far_det) {
+        fp->probe_u = u;
+        fp->probe_v = v;
+    } else {
+        for (i = 0; i < n; i++) {
+            fp->probe_u += q[2 * i] / n;
+            fp->probe_v += q[2 * i + 1] / n;
+        }
+    }
+    return 1;
 }
 
 /* ---- Samples of F. */
@@ -249,7 +454,7 @@ typedef struct pixel_ctx {
     const wt_scene *sc;
     wt_interp_work *w;
     double x0, y0;
-    int C;
+    int C[2];              /* the sampled level along u and along v */
     int64_t row0, nrows;   /* base rows row0 .. row0 + nrows - 1 */
 } pixel_ctx;
 
@@ -269,10 +474,10 @@ static double base_at(const pixel_ctx *pc, int64_t kx, int64_t ky)
  * point, else the cache or a new evaluation. NaN on out of memory. */
 static double f_cached(pixel_ctx *pc, int64_t px, int64_t py)
 {
-    const int64_t m = ((int64_t)1 << pc->C) - 1;
+    const int64_t mx = ((int64_t)1 << pc->C[0]) - 1, my = ((int64_t)1 << pc->C[1]) - 1;
     sample_slot *s;
-    if ((px & m) == 0 && (py & m) == 0)
-        return base_at(pc, px >> pc->C, py >> pc->C);
+    if ((px & mx) == 0 && (py & my) == 0)
+        return base_at(pc, px >> pc->C[0], py >> pc->C[1]);
     s = slot_of(pc->w, px, py);
     if (!s)
         return NAN;
@@ -287,49 +492,78 @@ static double f_cached(pixel_ctx *pc, int64_t px, int64_t py)
 static const double PW[6] = { 3.0 / 256, -25.0 / 256, 150.0 / 256, 150.0 / 256, -25.0 / 256,
                               3.0 / 256 };
 
-/* The detail at level-j point (kx, ky) (not both even): F minus the
- * interpolant of level j + 1 there. Positions are 2^j (k + offset). */
-static double detail_at(pixel_ctx *pc, int j, int64_t kx, int64_t ky, double f)
+/* The detail at lattice point (kx, ky) of level (jx, jy), new against the
+ * coarser lattice along x (ox: kx odd, the x level was refined) and/or
+ * along y (oy): F minus the coarser lattice's interpolant there, the DD-6
+ * prediction along the new axes (the tensor product when both). Positions
+ * are (2^jx (kx + offset), 2^jy (ky + offset)).
+ * *edge is set when the point and its stencil mix zero and non-zero
+ * samples: an edge of F's support (a jump) is in reach, where details do
+ * not decay from level to level. */
+static double detail_at(pixel_ctx *pc, int jx, int jy, int64_t kx, int64_t ky, int ox, int oy,
+                        double f, int *edge)
 {
-    const int ox = (int)(kx & 1), oy = (int)(ky & 1);
     double pred = 0;
-    int a, b;
+    int a, b, zero = f == 0, nonzero = f != 0;
     if (ox && oy) {
         for (b = 0; b < 6; b++) {
             double r = 0;
-            int64_t py = (ky + 2 * b - 5) << j;
-            for (a = 0; a < 6; a++)
-                r += PW[a] * f_cached(pc, (kx + 2 * a - 5) << j, py);
+            int64_t py = (ky + 2 * b - 5) << jy;
+            for (a = 0; a < 6; a++) {
+                double g = f_cached(pc, (kx + 2 * a - 5) << jx, py);
+                zero |= g == 0;
+                nonzero |= g != 0;
+                r += PW[a] * g;
+            }
             pred += PW[b] * r;
         }
     } else if (ox) {
-        for (a = 0; a < 6; a++)
-            pred += PW[a] * f_cached(pc, (kx + 2 * a - 5) << j, ky << j);
+        for (a = 0; a < 6; a++) {
+            double g = f_cached(pc, (kx + 2 * a - 5) << jx, ky << jy);
+            zero |= g == 0;
+            nonzero |= g != 0;
+            pred += PW[a] * g;
+        }
     } else {
-        for (b = 0; b < 6; b++)
-            pred += PW[b] * f_cached(pc, kx << j, (ky + 2 * b - 5) << j);
+        for (b = 0; b < 6; b++) {
+            double g = f_cached(pc, kx << jx, (ky + 2 * b - 5) << jy);
+            zero |= g == 0;
+            nonzero |= g != 0;
+            pred += PW[b] * g;
+        }
     }
+    *edge = zero && nonzero;
     return f - pred;
+}
+
+/* What a point's children would weigh, relative to the point's own
+ * |d| 2^(jx + jy), when `axes` axes are refined: away from an edge of the
+ * support F is smooth and its details fall by 2^6 per level (DD-6
+ * reproduces quintics); at an edge they keep |d|. Either way the finer
+ * cell is 2^axes times smaller. */
+static double child_factor(int edge, int axes)
+{
+    return (edge ? 1.0 : 1.0 / 64) * pow2(-axes);
 }
 
 /* ---- The base rows: which lattice points of level C to sample. */
 
-/* The u-interval of row v inside the convex quadrilateral q (4 points). */
-static int quad_row(const double q[8], double v, double *lo, double *hi)
+/* The u-interval of row v inside the convex polygon q (n points). */
+static int poly_row(const double *q, int n, double v, double *lo, double *hi)
 {
     int i, any = 0;
     *lo = INFINITY;
     *hi = -INFINITY;
-    for (i = 0; i < 4; i++) {
-        double au = q[2 * i], av = q[2 * i + 1], bu = q[(2 * i + 2) % 8], bv = q[(2 * i + 3) % 8];
-        double u;
+    for (i = 0; i < n; i++) {
+        const int k = (i + 1) % n;
+        double au = q[2 * i], av = q[2 * i + 1], bu = q[2 * k], bv = q[2 * k + 1];
         if ((v < av && v < bv) || (v > av && v > bv))
             continue;
-        u = av == bv ? fmin(au, bu) : au + (bu - au) * (v - av) / (bv - av);
         if (av == bv) {
             *lo = fmin(*lo, fmin(au, bu));
             *hi = fmax(*hi, fmax(au, bu));
         } else {
+            double u = au + (bu - au) * (v - av) / (bv - av);
             *lo = fmin(*lo, u);
             *hi = fmax(*hi, u);
         }
@@ -338,36 +572,34 @@ static int quad_row(const double q[8], double v, double *lo, double *hi)
     return any;
 }
 
-/* The preimage of h's support square when it is a bounded convex
- * quadrilateral (a homography, the whole square in front of the camera). */
-static int support_quad(const wt_scene *sc, double x0, double y0, double q[8])
-{
-    static const double cx[4] = { -1, 1, 1, -1 }, cy[4] = { -1, -1, 1, 1 };
-    const double s = sc->filter_half_side;
-    int i;
-    if (sc->map.forward)
-        return 0;
-    for (i = 0; i < 4; i++)
-        if (!wt_map_inverse(&sc->map, x0 + cx[i] * s, y0 + cy[i] * s, &q[2 * i], &q[2 * i + 1]))
-            return 0;
-    return 1;
-}
-
 /* Samples F on the level-C lattice inside the footprint: rows of the box,
- * each cut to the support quadrilateral when there is one. The homography
+ * each cut to the near polygon when there is one. The homography
  * is applied incrementally along a row. */
 static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
 {
     const wt_scene *sc = pc->sc;
     wt_interp_work *w = pc->w;
-    const double step = ldexp(1.0, pc->C);
-    double q[8], bu0 = fp->u0, bu1 = fp->u1;
-    int have_quad = support_quad(sc, pc->x0, pc->y0, q);
+    const double step = pow2(pc->C[0]), vstep = pow2(pc->C[1]);
+    double q[2 * POLY_MAX], bu0 = fp->u0, bu1 = fp->u1, bv0 = fp->v0, bv1 = fp->v1;
+    int whole, nq = near_polygon(sc, pc->x0, pc->y0, q, &whole), i;
     int64_t r, k0, k1;
     size_t total = 0;
-    /* Lattice point k of level C is at texel centre 2^C k, u = 2^C k + 1/2. */
-    k0 = (int64_t)ceil((fp->v0 - 0.5) / step);
-    k1 = (int64_t)floor((fp->v1 - 0.5) / step);
+    if (nq > 0) {
+        /* Rows only where the near polygon is. */
+        double pv0 = q[1], pv1 = q[1];
+        for (i = 1; i < nq; i++) {
+            pv0 = fmin(pv0, q[2 * i + 1]);
+            pv1 = fmax(pv1, q[2 * i + 1]);
+        }
+        bv0 = fmax(bv0, pv0 - 1e-9 * (1 + fabs(pv0)));
+        bv1 = fmin(bv1, pv1 + 1e-9 * (1 + fabs(pv1)));
+    }
+    /* Lattice point k of level C is at texel centre 2^C k, u = 2^C k + 1/2
+     * (per axis). */
+    k0 = (int64_t)ceil((bv0 - 0.5) / vstep);
+    k1 = (int64_t)floor((bv1 - 0.5) / vstep);
+    if (nq == 0)
+        k1 = k0 - 1;
     if (k1 < k0) {
         pc->row0 = 0;
         pc->nrows = 0;
@@ -378,12 +610,12 @@ static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
     if (!grow((void **)&w->rows, &w->cap_rows, (size_t)pc->nrows, sizeof *w->rows))
         return WT_ERR_OUT_OF_MEMORY;
     for (r = 0; r < pc->nrows; r++) {
-        double v = step * (double)(k0 + r) + 0.5, lo = bu0, hi = bu1;
+        double v = vstep * (double)(k0 + r) + 0.5, lo = bu0, hi = bu1;
         base_row *row = &w->rows[r];
         int64_t c, c0, c1;
-        if (have_quad) {
+        if (nq > 0) {
             double qlo, qhi;
-            if (!quad_row(q, v, &qlo, &qhi)) {
+            if (!poly_row(q, nq, v, &qlo, &qhi)) {
                 row->c0 = row->c1 = 0;
                 row->off = total;
                 continue;
@@ -423,7 +655,7 @@ static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
         } else {
             for (c = c0; c < c1; c++)
                 w->base_val[total + (size_t)(c - c0)] =
-                    f_at(sc, pc->x0, pc->y0, c << pc->C, (k0 + r) << pc->C);
+                    f_at(sc, pc->x0, pc->y0, c << pc->C[0], (k0 + r) << pc->C[1]);
         }
         total += (size_t)(c1 - c0);
     }
@@ -433,15 +665,17 @@ static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
 
 /* ---- The representation. */
 
-static wt_status rep_add(wt_interp_rep *rep, int level, int64_t row, int64_t col, double val)
+static wt_status rep_add(wt_interp_rep *rep, const int level[2], int64_t row, int64_t col,
+                         double val)
 {
-    if (rep->nseg == 0 || rep->seg[rep->nseg - 1].level != level ||
-        rep->seg[rep->nseg - 1].row != row) {
+    if (rep->nseg == 0 || rep->seg[rep->nseg - 1].level != level[0] ||
+        rep->seg[rep->nseg - 1].level_y != level[1] || rep->seg[rep->nseg - 1].row != row) {
         wt_interp_seg *s;
         if (!grow((void **)&rep->seg, &rep->cap_seg, rep->nseg + 1, sizeof *rep->seg))
             return WT_ERR_OUT_OF_MEMORY;
         s = &rep->seg[rep->nseg++];
-        s->level = level;
+        s->level = level[0];
+        s->level_y = level[1];
         s->row = row;
         s->first = s->end = (int32_t)rep->nent;
     }
@@ -472,14 +706,98 @@ static int cmp_kept(const void *a, const void *b)
     return (p->kx > q->kx) - (p->kx < q->kx);
 }
 
-static wt_status push_active(wt_interp_work *w, int slot, int64_t kx, int64_t ky, double mag)
+static wt_status push_active(wt_interp_work *w, int slot, int64_t kx, int64_t ky, double mag,
+                             int fine_x, int fine_y)
 {
     if (!grow((void **)&w->act[slot], &w->cap_act[slot], w->nact[slot] + 1, sizeof(active_pt)))
         return WT_ERR_OUT_OF_MEMORY;
     w->act[slot][w->nact[slot]].kx = kx;
     w->act[slot][w->nact[slot]].ky = ky;
     w->act[slot][w->nact[slot]].mag = mag;
+    w->act[slot][w->nact[slot]].fine[0] = fine_x;
+    w->act[slot][w->nact[slot]].fine[1] = fine_y;
     w->nact[slot]++;
+    return WT_OK;
+}
+
+/* The jump of the prefilter at the edge of its support, relative to its
+ * peak: 1 for box and disc, exp(-R^2 / 2 sigma^2) for the truncated
+ * gaussian, h just inside R over h(0) for a user function, 0 for the
+ * filters that reach 0 continuously. */
+static double edge_ratio(const wt_prefilter *f)
+{
+    double peak;
+    switch (f->kind) {
+    case WT_FILTER_BOX:
+    case WT_FILTER_DISC:
+        return 1;
+    case WT_FILTER_GAUSSIAN:
+        return exp(-f->radius * f->radius / (2 * f->sigma * f->sigma));
+    case WT_FILTER_USER:
+        peak = fabs(wt_prefilter_eval(f, 0, 0));
+        return peak > 0 ? fmin(1.0, fabs(wt_prefilter_eval(f, 0.999 * f->radius, 0)) / peak)
+                        : 1;
+    default:
+        return 0;
+    }
+}
+
+/* The refinement's seeds: the level-C points along the edges of F's
+ * support whose detail against level C + 1 says their children matter.
+ * The prediction reaches 5 lattice steps, so a point up to 5 steps past the
+ * last non-zero sample (the interpolant's ringing beyond an edge) can carry
+ * a detail: each row scans the band within 5 steps of the ends of the rows
+ * around it, the interior (every stencil inside the support) is skipped. */
+static wt_status seed_edges(pixel_ctx *pc, double thr)
+{
+    wt_interp_work *w = pc->w;
+    const double scale = pow2(pc->C[0] + pc->C[1]);
+    int64_t r, c, rr;
+    wt_status st;
+    for (r = -5; r < pc->nrows + 5; r++) {
+        const int64_t ky = pc->row0 + r;
+        int64_t lo = INT64_MAX, hi = INT64_MIN, in_lo = INT64_MIN, in_hi = INT64_MAX;
+        int all_rows = 1;
+        for (rr = r - 5; rr <= r + 5; rr++) {
+            const base_row *row;
+            if (rr < 0 || rr >= pc->nrows || w->rows[rr].c1 <= w->rows[rr].c0) {
+                all_rows = 0;
+                continue;
+            }
+            row = &w->rows[rr];
+            lo = row->c0 < lo ? row->c0 : lo;
+            hi = row->c1 > hi ? row->c1 : hi;
+            in_lo = row->c0 > in_lo ? row->c0 : in_lo;
+            in_hi = row->c1 < in_hi ? row->c1 : in_hi;
+        }
+        if (lo > hi)
+            continue;
+        /* Columns [in_lo + 6, in_hi - 6) have every stencil inside every row. */
+        if (!all_rows) {
+            in_lo = INT64_MAX;
+            in_hi = INT64_MIN;
+        } else {
+            in_lo += 6;
+            in_hi -= 6;
+        }
+        for (c = lo - 5; c < hi + 5; c++) {
+            double f, d, mag;
+            int edge;
+            if (c == in_lo && in_lo < in_hi)
+                c = in_hi;
+            if (((c | ky) & 1) == 0)
+                continue;
+            f = base_at(pc, c, ky);
+            /* Level C + 1 samples are every other base point: positions
+             * 2^C (k + offset) with j = C. */
+            d = detail_at(pc, pc->C[0], pc->C[1], c, ky, (int)(c & 1), (int)(ky & 1), f, &edge);
+            if (isnan(d))
+                return WT_ERR_OUT_OF_MEMORY;
+            mag = fabs(d) * scale * child_factor(edge, (pc->C[0] > 0) + (pc->C[1] > 0));
+            if (mag > thr && (st = push_active(w, 0, c, ky, mag, pc->C[0], pc->C[1])) != WT_OK)
+                return st;
+        }
+    }
     return WT_OK;
 }
 
@@ -491,7 +809,7 @@ wt_status wt_interp_build(const wt_scene *sc, wt_interp_work *w, const wt_footpr
     pixel_ctx pc;
     double thr, base_weight = 0;
     int64_t r, c;
-    int j, cur, C, lowest;
+    int t, cur, C[2], C_lo[2], lv[2];
     size_t details = 0, i;
     wt_status st;
 
@@ -506,13 +824,28 @@ wt_status wt_interp_build(const wt_scene *sc, wt_interp_work *w, const wt_footpr
     w->nact[0] = w->nact[1] = 0;
     w->nkept = 0;
 
-    C = fp->has_probe ? wt_interp_level_at(sc, fp->probe_u, fp->probe_v, max_level) : 0;
-    rep->level = C;
+    footprint_levels(sc, fp, x0, y0, max_level, C_lo, C);
+    /* A footprint whose scale spans one level samples at the finer one:
+     * refining most of it would cost as much, and more to predict. */
+    for (t = 0; t < 2; t++)
+        if (C[t] - C_lo[t] == 1)
+            C[t] = C_lo[t];
+    /* Levels the pyramid lacks (the warp built those its pixels' centres
+     * ask for) give way to finer ones, which it has. */
+    while (!sc->band[C[0]][C[1]]) {   /* (0, 0) always is */
+        const int x = C[0] >= C[1], y = C[1] >= C[0];
+        C[0] -= x;
+        C[1] -= y;
+    }
+    rep->level = C[0] < C[1] ? C[0] : C[1];
+    rep->level_x = C[0];
+    rep->level_y = C[1];
     pc.sc = sc;
     pc.w = w;
     pc.x0 = x0;
     pc.y0 = y0;
-    pc.C = C;
+    pc.C[0] = C[0];
+    pc.C[1] = C[1];
     if ((st = sample_base(&pc, fp)) != WT_OK)
         return st;
     for (r = 0; r < pc.nrows; r++) {
@@ -520,81 +853,122 @@ wt_status wt_interp_build(const wt_scene *sc, wt_interp_work *w, const wt_footpr
         for (c = row->c0; c < row->c1; c++)
             base_weight += w->base_val[row->off + (size_t)(c - row->c0)];
     }
-    base_weight *= ldexp(1.0, 2 * C);
-    /* Thresholds are relative to the pixel's weight; |d| 4^j is a detail's
-     * weight, so the kept/dropped rule is invariant to the mapping's scale. */
-    thr = sc->params.detail_tol * fabs(base_weight);
-    lowest = C - sc->params.max_depth < 0 ? 0 : C - sc->params.max_depth;
+    base_weight *= pow2(C[0] + C[1]);
+    /* Thresholds are relative to the pixel's whole weight (near, far and
+     * sky: a sliver of near part next to the horizon rule's cut matters in
+     * proportion); |d| 2^(jx + jy) is a detail's weight, so the kept/dropped
+     * rule is invariant to the mapping's scale. */
+    thr = sc->params.detail_tol * (fabs(base_weight) + fp->far_weight + fp->sky_weight);
 
     /* The samples of level C are its coefficients. */
     for (r = 0; r < pc.nrows; r++) {
         const base_row *row = &w->rows[r];
         for (c = row->c0; c < row->c1; c++) {
             double f = w->base_val[row->off + (size_t)(c - row->c0)];
-            if (f != 0 && (st = rep_add(rep, C, pc.row0 + r, c, f * ldexp(1.0, 2 * C))) != WT_OK)
+            if (f != 0 &&
+                (st = rep_add(rep, C, pc.row0 + r, c, f * pow2(C[0] + C[1]))) != WT_OK)
                 return st;
         }
     }
-    if (C == 0 || !(thr > 0))
+    if ((C[0] == 0 && C[1] == 0) || !(thr > 0) || sc->params.max_depth == 0)
         return WT_OK;
 
-    /* Where level C does not resolve F: the points whose detail against level
-     * C + 1 would still matter at level C - 1 seed the refinement. */
-    for (r = 0; r < pc.nrows; r++) {
-        const base_row *row = &w->rows[r];
-        int64_t ky = pc.row0 + r;
-        for (c = row->c0 - 1; c <= row->c1; c++) {
-            double f, d, mag;
-            if (((c | ky) & 1) == 0)
-                continue;
-            f = base_at(&pc, c, ky);
-            /* Level C + 1 samples are every other base point: positions
-             * 2^C (k + offset) with the base level's j = C. */
-            d = detail_at(&pc, C, c, ky, f);
-            mag = fabs(d) * ldexp(1.0, 2 * C - 2);
-            if (isnan(d))
-                return WT_ERR_OUT_OF_MEMORY;
-            if (mag > thr && (st = push_active(w, 0, c, ky, mag)) != WT_OK)
-                return st;
+    /* Level C resolves F where it is smooth (footprint_levels); what it
+     * misses is at the edges of F's support, where F jumps: by the
+     * prefilter's own value at its radius (box and disc: all of it; a
+     * truncated gaussian: a little; the continuous filters: nothing), or, on
+     * a pixel that the horizon rule cuts, by up to the largest sample next to
+     * the cut. When even that jump's details would not matter one level
+     * down, nothing is refined. */
+    {
+        double jump = 0, fmax = 0;
+        const int cut = fp->far_weight != 0 || fp->sky_weight != 0;
+        for (r = 0; r < pc.nrows; r++) {
+            const base_row *row = &w->rows[r];
+            int64_t ky = pc.row0 + r;
+            for (c = row->c0; c < row->c1; c++) {
+                double f = fabs(w->base_val[row->off + (size_t)(c - row->c0)]);
+                fmax = f > fmax ? f : fmax;
+                if (cut && f > jump &&
+                    (base_at(&pc, c - 1, ky) == 0 || base_at(&pc, c + 1, ky) == 0 ||
+                     base_at(&pc, c, ky - 1) == 0 || base_at(&pc, c, ky + 1) == 0))
+                    jump = f;
+            }
+        }
+        jump = fmax * edge_ratio(&sc->filter) > jump ? fmax * edge_ratio(&sc->filter) : jump;
+        if (jump * pow2(C[0] + C[1]) * child_factor(1, (C[0] > 0) + (C[1] > 0)) > thr &&
+            (st = seed_edges(&pc, thr)) != WT_OK)
+            return st;
+    }
+    /* Where the footprint's scale varies, the points whose local rule asks
+     * for a finer level than C seed the refinement too. */
+    if (C_lo[0] < C[0] || C_lo[1] < C[1]) {
+        for (r = 0; r < pc.nrows; r++) {
+            const base_row *row = &w->rows[r];
+            for (c = row->c0; c < row->c1; c++) {
+                int L[2];
+                if (w->base_val[row->off + (size_t)(c - row->c0)] == 0)
+                    continue;
+                wt_interp_levels_at(sc, (double)c * pow2(C[0]) + 0.5,
+                                    (double)(pc.row0 + r) * pow2(C[1]) + 0.5, max_level, &L[0],
+                                    &L[1]);
+                if ((L[0] < C[0] || L[1] < C[1]) &&
+                    (st = push_active(w, 0, c, pc.row0 + r, 0, L[0], L[1])) != WT_OK)
+                    return st;
+            }
         }
     }
 
-    /* Level by level: the new points around each active point, their
-     * details, kept above the threshold, active if they still matter one
-     * level down. */
+    /* Step by step towards level (0, 0), both axes at once while both can
+     * go finer: the new points around each active point, their details,
+     * kept above the threshold, active if they still matter one step down. */
     cur = 0;
-    for (j = C - 1; j >= lowest && w->nact[cur] > 0; j--) {
-        const int nxt = 1 - cur;
-        const double scale = ldexp(1.0, 2 * j);
+    lv[0] = C[0];
+    lv[1] = C[1];
+    for (t = 1; t <= sc->params.max_depth && (lv[0] > 0 || lv[1] > 0) && w->nact[cur] > 0;
+         t++) {
+        const int nxt = 1 - cur, rx = lv[0] > 0, ry = lv[1] > 0;
+        int last;
+        double scale;
         size_t a;
+        lv[0] -= rx;
+        lv[1] -= ry;
+        if (!sc->band[lv[0]][lv[1]])
+            break;   /* not built: the pixel stops one step short */
+        last = t == sc->params.max_depth || (lv[0] == 0 && lv[1] == 0);
+        scale = pow2(lv[0] + lv[1]);
         w->nact[nxt] = 0;
         for (a = 0; a < w->nact[cur]; a++) {
             const int64_t ax = w->act[cur][a].kx, ay = w->act[cur][a].ky;
+            const int refine_geo = w->act[cur][a].fine[0] < lv[0] + rx ||
+                                   w->act[cur][a].fine[1] < lv[1] + ry;
             int dx, dy;
-            for (dy = -1; dy <= 1; dy++)
-                for (dx = -1; dx <= 1; dx++) {
-                    int64_t kx = 2 * ax + dx, ky = 2 * ay + dy;
+            for (dy = -ry; dy <= ry; dy++)
+                for (dx = -rx; dx <= rx; dx++) {
+                    const int64_t kx = rx ? 2 * ax + dx : ax, ky = ry ? 2 * ay + dy : ay;
+                    const int ox = rx && (kx & 1), oy = ry && (ky & 1);
                     sample_slot *s;
-                    double f, d, mag;
-                    if (((kx | ky) & 1) == 0)
+                    double f, d, mag, child;
+                    int edge, fine[2] = { lv[0], lv[1] };
+                    if (!ox && !oy)
                         continue;
                     if (details >= MAX_DETAILS_PER_PIXEL) {
                         rep->dropped += w->act[cur][a].mag;
                         dx = dy = 2;   /* leave this parent */
                         break;
                     }
-                    s = slot_of(w, kx << j, ky << j);
+                    s = slot_of(w, kx << lv[0], ky << lv[1]);
                     if (!s)
                         return WT_ERR_OUT_OF_MEMORY;
                     if (s->detail_done)
                         continue;
                     s->detail_done = 1;
                     if (isnan(s->f)) {
-                        s->f = f_at(sc, x0, y0, kx << j, ky << j);
+                        s->f = f_at(sc, x0, y0, kx << lv[0], ky << lv[1]);
                         rep->samples++;
                     }
                     f = s->f;
-                    d = detail_at(&pc, j, kx, ky, f);
+                    d = detail_at(&pc, lv[0], lv[1], kx, ky, ox, oy, f, &edge);
                     if (isnan(d))
                         return WT_ERR_OUT_OF_MEMORY;
                     details++;
@@ -609,22 +983,30 @@ wt_status wt_interp_build(const wt_scene *sc, wt_interp_work *w, const wt_footpr
                     w->kept[w->nkept].ky = ky;
                     w->kept[w->nkept].val = d * scale;
                     w->nkept++;
-                    if (mag * 0.25 > thr) {
-                        if (j > lowest) {
-                            if ((st = push_active(w, nxt, kx, ky, mag)) != WT_OK)
+                    /* The rule's levels here, where the parent's asked finer
+                     * than the parent's own. */
+                    if (refine_geo)
+                        wt_interp_levels_at(sc, (double)kx * pow2(lv[0]) + 0.5,
+                                            (double)ky * pow2(lv[1]) + 0.5, max_level, &fine[0],
+                                            &fine[1]);
+                    child = mag * child_factor(edge, (lv[0] > 0) + (lv[1] > 0));
+                    if (child > thr || fine[0] < lv[0] || fine[1] < lv[1]) {
+                        if (!last) {
+                            if ((st = push_active(w, nxt, kx, ky, child, fine[0], fine[1])) !=
+                                WT_OK)
                                 return st;
-                        } else if (j > 0) {
-                            /* Depth bound: what the children would have added,
-                             * at no decay, counts in the estimate. */
-                            rep->dropped += mag;
+                        } else if (lv[0] > 0 || lv[1] > 0) {
+                            /* Depth bound: what the children would have added
+                             * counts in the estimate. */
+                            rep->dropped += child;
                         }
                     }
                 }
         }
-        /* This level's kept details into its rows. */
+        /* This step's kept details into its rows. */
         qsort(w->kept, w->nkept, sizeof *w->kept, cmp_kept);
         for (i = 0; i < w->nkept; i++)
-            if ((st = rep_add(rep, j, w->kept[i].ky, w->kept[i].kx, w->kept[i].val)) != WT_OK)
+            if ((st = rep_add(rep, lv, w->kept[i].ky, w->kept[i].kx, w->kept[i].val)) != WT_OK)
                 return st;
         w->nkept = 0;
         cur = nxt;
@@ -638,7 +1020,7 @@ void wt_interp_merge(const wt_interp_rep *rep, const wt_pyramid *pyr, double sum
     size_t s;
     for (s = 0; s < rep->nseg; s++) {
         const wt_interp_seg *sg = &rep->seg[s];
-        const wt_pyr_level *l = &pyr->lv[sg->level];
+        const wt_pyr_level *l = wt_pyramid_band_built(pyr, sg->level, sg->level_y);
         const int64_t ey = wt_pyr_entry(&l->y, sg->row, clamp);
         const double *grow_ = ey >= 0 ? l->g + (size_t)ey * (size_t)l->x.n * (size_t)nc : NULL;
         int32_t e;

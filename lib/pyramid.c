@@ -195,6 +195,65 @@ static wt_status build_level(wt_pyramid *p, int j)
     return WT_OK;
 }
 
+/* The side in texels (bounded wraps) or the period, along x or y. */
+static int64_t side_of(const wt_pyramid *p, int y)
+{
+    const wt_pyr_axis *a = y ? &p->lv[0].y : &p->lv[0].x;
+    return a->bounded ? a->n - 2 * WT_PYRAMID_MARGIN : a->period;
+}
+
+/* Level (jx, jy) from its neighbour one step finer along the longer axis. */
+static wt_status build_off(wt_pyramid *p, int jx, int jy)
+{
+    const int nc = p->channels, bounded = p->wrap == WT_WRAP_CLAMP || p->wrap == WT_WRAP_BORDER;
+    const double *outside = p->wrap == WT_WRAP_BORDER ? p->border : NULL;
+    const int along_x = jx > jy;
+    const wt_pyr_level *a = wt_pyramid_band(p, jx - along_x, jy - !along_x);
+    wt_pyr_level *b = calloc(1, sizeof *b);
+    size_t n;
+    if (!b)
+        return WT_ERR_OUT_OF_MEMORY;
+    if (along_x) {
+        axis_init(&b->x, bounded, side_of(p, 0), jx);
+        b->y = a->y;
+    } else {
+        b->x = a->x;
+        axis_init(&b->y, bounded, side_of(p, 1), jy);
+    }
+    n = (size_t)b->y.n * (size_t)b->x.n * (size_t)nc;
+    b->g = malloc(n * sizeof *b->g);
+    if (!b->g) {
+        free(b);
+        return WT_ERR_OUT_OF_MEMORY;
+    }
+    if (along_x)
+        pass(&a->x, &b->x, jx - 1, a->g, (size_t)a->x.n, 1, b->g, (size_t)b->x.n, 1,
+             (size_t)a->y.n, nc, outside);
+    else
+        pass(&a->y, &b->y, jy - 1, a->g, 1, (size_t)a->x.n, b->g, 1, (size_t)b->x.n,
+             (size_t)b->x.n, nc, outside);
+    p->off[jx][jy] = b;
+    p->bytes += n * sizeof *b->g;
+    return WT_OK;
+}
+
+wt_status wt_pyramid_require(wt_pyramid *p, int jx, int jy)
+{
+    const int m = jx < jy ? jx : jy;
+    wt_status st;
+    int k;
+    if (jx < 0 || jy < 0 || jx > WT_PYRAMID_MAX_LEVELS || jy > WT_PYRAMID_MAX_LEVELS)
+        return WT_ERR_INVALID_ARGUMENT;
+    if ((st = wt_pyramid_extend(p, m)) != WT_OK)
+        return st;
+    for (k = m + 1; k <= (jx > jy ? jx : jy); k++) {
+        const int kx = jx > jy ? k : m, ky = jx > jy ? m : k;
+        if (!p->off[kx][ky] && (st = build_off(p, kx, ky)) != WT_OK)
+            return st;
+    }
+    return WT_OK;
+}
+
 wt_status wt_pyramid_extend(wt_pyramid *p, int levels)
 {
     wt_status st = WT_OK;
@@ -283,17 +342,29 @@ wt_status wt_pyramid_create(wt_texel_model model, wt_wrap wrap, const float *pla
 
 void wt_pyramid_free(wt_pyramid *p)
 {
-    int j;
+    int j, k;
     if (!p)
         return;
-    for (j = 0; j <= WT_PYRAMID_MAX_LEVELS; j++)
+    for (j = 0; j <= WT_PYRAMID_MAX_LEVELS; j++) {
         free(p->lv[j].g);
+        for (k = 0; k <= WT_PYRAMID_MAX_LEVELS; k++)
+            if (p->off[j][k]) {
+                free(p->off[j][k]->g);
+                free(p->off[j][k]);
+            }
+    }
     free(p);
 }
 
 void wt_pyramid_value(const wt_pyramid *p, int level, int64_t kx, int64_t ky, double *out)
 {
-    const wt_pyr_level *l = &p->lv[level];
+    wt_pyramid_value_aniso(p, level, level, kx, ky, out);
+}
+
+void wt_pyramid_value_aniso(const wt_pyramid *p, int jx, int jy, int64_t kx, int64_t ky,
+                            double *out)
+{
+    const wt_pyr_level *l = wt_pyramid_band(p, jx, jy);
     const int clamp = p->wrap == WT_WRAP_CLAMP;
     int64_t ex = wt_pyr_entry(&l->x, kx, clamp), ey = wt_pyr_entry(&l->y, ky, clamp);
     int c;

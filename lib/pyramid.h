@@ -58,8 +58,12 @@ typedef struct wt_pyramid {
     int channels;
     int levels;                  /* built: 0 .. levels */
     double border[4];            /* WT_WRAP_BORDER: the value outside */
-    wt_pyr_level lv[WT_PYRAMID_MAX_LEVELS + 1];
+    wt_pyr_level lv[WT_PYRAMID_MAX_LEVELS + 1];   /* level (j, j) */
+    /* Anisotropic levels (jx, jy), jx != jy: lattice steps 2^jx along u and
+     * 2^jy along v, built on demand (NULL until then). */
+    wt_pyr_level *off[WT_PYRAMID_MAX_LEVELS + 1][WT_PYRAMID_MAX_LEVELS + 1];
     size_t bytes;
+    struct wt_pyramid *next;     /* the texture's list of pyramids (lib/texture.c) */
 } wt_pyramid;
 
 /* Level 0 from a pw x ph image (planes: channels planes of pw * ph floats,
@@ -72,6 +76,19 @@ wt_status wt_pyramid_create(wt_texel_model model, wt_wrap wrap, const float *pla
 void wt_pyramid_free(wt_pyramid *p);
 /* Builds levels up to `levels` (no-op when built already). */
 wt_status wt_pyramid_extend(wt_pyramid *p, int levels);
+/* Builds level (jx, jy) and what it is made from: the isotropic level
+ * min(jx, jy), then passes along the other axis. */
+wt_status wt_pyramid_require(wt_pyramid *p, int jx, int jy);
+
+/* Level (jx, jy), NULL when not built. */
+static inline const wt_pyr_level *wt_pyramid_band(const wt_pyramid *p, int jx, int jy)
+{
+    if (jx < 0 || jy < 0 || jx > WT_PYRAMID_MAX_LEVELS || jy > WT_PYRAMID_MAX_LEVELS)
+        return NULL;
+    if (jx == jy)
+        return jx <= p->levels ? &p->lv[jx] : NULL;
+    return p->off[jx][jy];
+}
 
 /* Entry of lattice index k on an axis; -1 (bounded, border) when outside. */
 static inline int64_t wt_pyr_entry(const wt_pyr_axis *a, int64_t k, int clamp)
@@ -91,7 +108,17 @@ static inline int64_t wt_pyr_entry(const wt_pyr_axis *a, int64_t k, int clamp)
     }
 }
 
+/* Level (jx, jy) known to be built (a warp's own levels, built before it
+ * started): no look at `levels`, which a concurrent warp may be raising. */
+static inline const wt_pyr_level *wt_pyramid_band_built(const wt_pyramid *p, int jx, int jy)
+{
+    return jx == jy ? &p->lv[jx] : p->off[jx][jy];
+}
+
 /* G_j at lattice point (kx, ky) into out[0..channels). */
 void wt_pyramid_value(const wt_pyramid *p, int level, int64_t kx, int64_t ky, double *out);
+/* The same for level (jx, jy), which must be built. */
+void wt_pyramid_value_aniso(const wt_pyramid *p, int jx, int jy, int64_t kx, int64_t ky,
+                            double *out);
 
 #endif

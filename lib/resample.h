@@ -27,6 +27,9 @@ typedef struct wt_scene {
      * the texture's range, max - min per channel, for the error estimate. */
     const struct wt_pyramid *pyramid;
     double half_range;
+    /* The pyramid's levels (jx, jy) built when the warp started (NULL: not
+     * built); indices 0..30 (WT_PYRAMID_MAX_LEVELS). */
+    const struct wt_pyr_level *band[31][31];
 } wt_scene;
 
 /* ---- Mapping helpers (lib/mapping.c). Return 1 when the point is visible. */
@@ -57,6 +60,10 @@ typedef struct wt_footprint {
 } wt_footprint;
 
 wt_status wt_footprint_of(const wt_scene *sc, double x0, double y0, wt_footprint *fp);
+/* The sky and far weights (and the far part's integral against the far
+ * texture) of pixel (x0, y0) added into fp, by midpoint quadrature of h over
+ * the support square (part of wt_footprint_of). */
+void wt_footprint_far(const wt_scene *sc, double x0, double y0, wt_footprint *fp);
 
 /* The integral of h over its support square by the same screen quadrature
  * as the sky and far weights (for wt_scene.h_integral). */

@@ -33,7 +33,7 @@ struct wt_texture {
     int decomposed;
     int compressed;            /* the CRS matrices hold fewer than every position */
     wt_backend backend;        /* where the decomposition runs */
-    wt_pyramid *pyramid[2];
+    wt_pyramid *pyramids;      /* every one built: warps in flight may use any of them */
 };
 
 void wt_texture_params_defaults(wt_texture_params *params)
@@ -232,6 +232,15 @@ int wt_texture_levels_max(size_t width, size_t height, wt_wrap wrap, size_t *per
     return wt_dwt_levels_2d(pw, ph);
 }
 
+static void free_pyramids(wt_texture *t)
+{
+    while (t->pyramids) {
+        wt_pyramid *n = t->pyramids->next;
+        wt_pyramid_free(t->pyramids);
+        t->pyramids = n;
+    }
+}
+
 wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, size_t height,
                             int channels, const wt_texture_params *params, wt_texture **out)
 {
@@ -317,8 +326,7 @@ void wt_texture_free(wt_texture *tex)
 {
     if (!tex)
         return;
-    wt_pyramid_free(tex->pyramid[0]);
-    wt_pyramid_free(tex->pyramid[1]);
+    free_pyramids(tex);
     pthread_mutex_destroy(&tex->lock);
     free_bands(tex);
     free(tex->coef);
@@ -484,9 +492,7 @@ wt_status wt_texture_compress(wt_context *ctx, wt_texture *tex, const wt_compres
         st = build_bands(tex, keep);
         /* The pyramids were of the uncompressed texture. */
         tex->compressed = params->mode != WT_KEEP_ALL;
-        wt_pyramid_free(tex->pyramid[0]);
-        wt_pyramid_free(tex->pyramid[1]);
-        tex->pyramid[0] = tex->pyramid[1] = NULL;
+        free_pyramids(tex);
         pthread_mutex_unlock(&tex->lock);
     }
     free(mag2);
@@ -623,10 +629,26 @@ static wt_status pyramid_base(wt_context *ctx, wt_texture *t, wt_texel_model mod
 wt_status wt_texture_pyramid(wt_context *ctx, const wt_texture *tex, wt_texel_model model,
                              const float border[4], int levels, const wt_pyramid **out)
 {
+    unsigned char need[WT_PYRAMID_MAX_LEVELS + 1][WT_PYRAMID_MAX_LEVELS + 1];
+    int j;
+    memset(need, 0, sizeof need);
+    for (j = 0; j <= levels && j <= WT_PYRAMID_MAX_LEVELS; j++)
+        need[j][j] = 1;
+    return wt_texture_pyramid_bands(ctx, tex, model, border, need, out, NULL);
+}
+
+wt_status wt_texture_pyramid_bands(wt_context *ctx, const wt_texture *tex, wt_texel_model model,
+                                   const float border[4],
+                                   const unsigned char need[WT_PYRAMID_MAX_LEVELS + 1]
+                                                          [WT_PYRAMID_MAX_LEVELS + 1],
+                                   const wt_pyramid **out,
+                                   const wt_pyr_level *bands[WT_PYRAMID_MAX_LEVELS + 1]
+                                                            [WT_PYRAMID_MAX_LEVELS + 1])
+{
     wt_texture *t = (wt_texture *)(uintptr_t)tex;   /* the lazily built part is mutable */
     wt_pyramid *p;
     wt_status st = WT_OK;
-    int c, same = 1;
+    int c;
     *out = NULL;
     if (model == WT_MODEL_D6 && (t->wrap == WT_WRAP_CLAMP || t->wrap == WT_WRAP_BORDER))
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
@@ -634,13 +656,14 @@ wt_status wt_texture_pyramid(wt_context *ctx, const wt_texture *tex, wt_texel_mo
                        "wraps, not %s (use the texel-centre model, or direct-d6)",
                        t->wrap == WT_WRAP_CLAMP ? "clamp" : "border");
     pthread_mutex_lock(&t->lock);
-    p = t->pyramid[model];
-    if (p && t->wrap == WT_WRAP_BORDER)
-        for (c = 0; c < t->channels; c++)
-            same &= p->border[c] == (double)border[c];
-    if (p && !same) {
-        wt_pyramid_free(p);
-        p = t->pyramid[model] = NULL;
+    /* One per model (and border colour for the border wrap); none is freed
+     * before the texture, since warps in flight may read it. */
+    for (p = t->pyramids; p; p = p->next) {
+        int same = p->model == model;
+        for (c = 0; c < t->channels && same && t->wrap == WT_WRAP_BORDER; c++)
+            same = p->border[c] == (double)border[c];
+        if (same)
+            break;
     }
     if (!p) {
         float *planes = NULL;
@@ -650,12 +673,24 @@ wt_status wt_texture_pyramid(wt_context *ctx, const wt_texture *tex, wt_texel_mo
              * period, which for those wraps is the texture. */
             st = wt_pyramid_create(model, t->wrap, planes, t->pw, t->ph, t->channels, border,
                                    &p);
-            t->pyramid[model] = p;
+            if (st == WT_OK) {
+                p->next = t->pyramids;
+                t->pyramids = p;
+            }
         }
         free(planes);
     }
-    if (st == WT_OK)
-        st = wt_pyramid_extend(p, levels);
+    {
+        int jx, jy;
+        for (jx = 0; jx <= WT_PYRAMID_MAX_LEVELS && st == WT_OK; jx++)
+            for (jy = 0; jy <= WT_PYRAMID_MAX_LEVELS && st == WT_OK; jy++)
+                if (need[jx][jy])
+                    st = wt_pyramid_require(p, jx, jy);
+        /* The caller's view of what is built, taken under the lock. */
+        for (jx = 0; jx <= WT_PYRAMID_MAX_LEVELS && st == WT_OK && bands; jx++)
+            for (jy = 0; jy <= WT_PYRAMID_MAX_LEVELS; jy++)
+                bands[jx][jy] = wt_pyramid_band(p, jx, jy);
+    }
     pthread_mutex_unlock(&t->lock);
     if (st != WT_OK)
         return wt_fail(ctx, st, "warp: the interp method's texture pyramid could not be built: %s",

@@ -24,8 +24,19 @@ wt_status wt_texture_require(wt_context *ctx, const wt_texture *tex);
 /* The interp method's pyramid of `model` with at least `levels` levels
  * built (border wrap: of that border colour), built or extended under the
  * texture's lock. Stays valid until the texture is compressed or freed. */
-struct wt_pyramid;
+#include "pyramid.h"
 wt_status wt_texture_pyramid(wt_context *ctx, const wt_texture *tex, wt_texel_model model,
-                             const float border[4], int levels, const struct wt_pyramid **out);
+                             const float border[4], int levels, const wt_pyramid **out);
+/* The same with the levels (jx, jy) marked in need (anisotropic ones
+ * too); bands (may be NULL) receives every level built at that moment
+ * (NULL for the others), read under the lock: a warp checks availability
+ * there, not in the pyramid, which concurrent warps may be extending. */
+wt_status wt_texture_pyramid_bands(wt_context *ctx, const wt_texture *tex, wt_texel_model model,
+                                   const float border[4],
+                                   const unsigned char need[WT_PYRAMID_MAX_LEVELS + 1]
+                                                          [WT_PYRAMID_MAX_LEVELS + 1],
+                                   const wt_pyramid **out,
+                                   const wt_pyr_level *bands[WT_PYRAMID_MAX_LEVELS + 1]
+                                                            [WT_PYRAMID_MAX_LEVELS + 1]);
 
 #endif

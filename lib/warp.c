@@ -16,6 +16,7 @@ void wt_warp_params_defaults(wt_warp_params *params)
     memset(params, 0, sizeof *params);
     params->method = WT_METHOD_INTERP;
     params->model = WT_MODEL_TEXEL;
+    params->aniso_levels = 6;
     params->max_depth = 8;
     params->horizon_periods = 4;
     params->backend = WT_BACKEND_CPU;
@@ -38,10 +39,15 @@ void wt_warp_params_set_tol(wt_warp_params *params, double tol)
     params->patch_levels = tol > 3e-3 ? 2 : tol > 3e-4 ? 3 : 4;
     /* interp: the interpolation error of a smooth filter falls like h^6 in
      * the lattice step h, so the step for a tolerance goes like tol^(1/6);
-     * 1.5 filter scales at 1e-3 (docs/performance.md has the measured
-     * accuracy). Details are kept an order below the tolerance. */
-    params->interp_alpha = 4.74 * pow(tol, 1.0 / 6.0);
-    params->detail_tol = tol / 10;
+     * one filter scale at 1e-3, where the worst scene measured reaches 63 dB
+     * against `direct` (docs/performance.md); at most 1.5 (tol 0.0114 and
+     * above), beyond which a lattice no longer follows a filter's lobes and
+     * the interpolant can leave the data's range. Details are kept an order
+     * below the tolerance, and at 1e-3 at most: coarser, the details dropped
+     * along a horizon cut make a signed filter's sliver of near weight swing
+     * the pixel beyond the data's range. */
+    params->interp_alpha = fmin(1.5, pow(tol * 1e3, 1.0 / 6.0));
+    params->detail_tol = fmin(tol / 10, 1e-3);
 }
 
 double wt_seconds_now(void)
@@ -85,15 +91,18 @@ static wt_status check_params(wt_context *ctx, const wt_warp_params *p)
     if (p->patch_levels < 1 || p->patch_levels > 6)
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: patch_levels %d is outside 1..6",
                        p->patch_levels);
-    /* interp: 0 keeps the sampled level alone; the quadtree needs a level. */
-    if (p->max_depth < (p->method == WT_METHOD_INTERP ? 0 : 1) || p->max_depth > 16)
+    /* 0 keeps interp's sampled level alone; the quadtree needs a level. */
+    if (p->max_depth < (p->method == WT_METHOD_WAVELET ? 1 : 0) || p->max_depth > 16)
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: max_depth %d is outside %d..16",
-                       p->max_depth, p->method == WT_METHOD_INTERP ? 0 : 1);
+                       p->max_depth, p->method == WT_METHOD_WAVELET ? 1 : 0);
     if (p->model != WT_MODEL_TEXEL && p->model != WT_MODEL_D6)
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: unknown texel model %d", (int)p->model);
     if (!isfinite(p->interp_alpha) || !(p->interp_alpha > 0))
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: interp_alpha %g must be finite and > 0",
                        p->interp_alpha);
+    if (p->aniso_levels < 0 || p->aniso_levels > 16)
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: aniso_levels %d is outside 0..16",
+                       p->aniso_levels);
     if (!isfinite(p->detail_tol) || p->detail_tol < 0)
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
                        "warp: detail_tol %g must be finite and >= 0", p->detail_tol);
@@ -162,7 +171,15 @@ static wt_status interp_near(const wt_scene *sc, wt_interp_work *iw, int merge_h
 {
     const wt_interp_rep *rep;
     double t0 = wt_seconds_now(), t1;
-    wt_status st = wt_interp_build(sc, iw, fp, x0, y0, sc->pyramid->levels);
+    wt_status st;
+    if (sc->params.model == WT_MODEL_D6 && wt_interp_subtexel(sc, fp)) {
+        /* Magnified, the D6 model needs F below the texel lattice, where the
+         * pyramid has no level: the integral of direct-d6 (docs/resampling.md). */
+        st = wt_pixel_direct(sc, fp, x0, y0, 1, sum, wn, ps);
+        ps->build_seconds += wt_seconds_now() - t0;
+        return st;
+    }
+    st = wt_interp_build(sc, iw, fp, x0, y0, WT_PYRAMID_MAX_LEVELS);
     if (st != WT_OK)
         return st;
     rep = wt_interp_work_rep(iw);
@@ -194,9 +211,11 @@ wt_status wt_warp_pixel(const wt_scene *sc, wt_wavelet_work *work, wt_interp_wor
     wt_status st;
     int c;
     memset(ps, 0, sizeof *ps);
-    st = wt_footprint_of(sc, x0, y0, fp);
-    if (st != WT_OK)
-        return st;
+    if (sc->params.method != WT_METHOD_INTERP || !wt_interp_footprint(sc, x0, y0, fp)) {
+        st = wt_footprint_of(sc, x0, y0, fp);
+        if (st != WT_OK)
+            return st;
+    }
     if (fp->has_near) {
         if (sc->params.method == WT_METHOD_WAVELET) {
             st = wt_pixel_wavelet_build(sc, work, fp, x0, y0, sum, &wn, ps);
@@ -235,24 +254,37 @@ void wt_warp_pixel_value(const wt_scene *sc, size_t x, size_t y, const wt_pixel_
         o[c] = (float)val[c];
 }
 
-/* The interp method's part of the scene: the coarsest level any pixel
- * centre asks for, the pyramid up to it, and the texture's range. */
+/* The interp method's part of the scene: the levels the pixels ask for
+ * (each pixel's coarsest pair and the steps of its refinement towards
+ * (0, 0)), the pyramid with just those, and the texture's range. */
 static wt_status scene_interp(wt_context *ctx, wt_scene *sc)
 {
     const wt_texture_view *tv = &sc->tex;
     const size_t n = tv->width * tv->height;
-    int top = 0, c;
+    unsigned char seen[WT_PYRAMID_MAX_LEVELS + 1][WT_PYRAMID_MAX_LEVELS + 1];
+    int c, jx, jy, t;
     size_t x, y, i;
     wt_status st;
+    memset(seen, 0, sizeof seen);
     for (y = 0; y < sc->out_h; y++)
         for (x = 0; x < sc->out_w; x++) {
-            int j = wt_interp_level_of_pixel(sc, (double)x + 0.5, (double)y + 0.5,
-                                             WT_PYRAMID_MAX_LEVELS);
-            if (j > top)
-                top = j;
+            int lv[2];
+            if (wt_interp_levels_of_pixel(sc, (double)x + 0.5, (double)y + 0.5,
+                                          WT_PYRAMID_MAX_LEVELS, lv))
+                seen[lv[0]][lv[1]] = 1;
         }
-    st = wt_texture_pyramid(ctx, sc->texture, sc->params.model, sc->params.border, top,
-                            &sc->pyramid);
+    {
+        unsigned char want[WT_PYRAMID_MAX_LEVELS + 1][WT_PYRAMID_MAX_LEVELS + 1];
+        memset(want, 0, sizeof want);
+        want[0][0] = 1;
+        for (jx = 0; jx <= WT_PYRAMID_MAX_LEVELS; jx++)
+            for (jy = 0; jy <= WT_PYRAMID_MAX_LEVELS; jy++)
+                for (t = 0; seen[jx][jy] && t <= sc->params.max_depth; t++)
+                    want[jx - t > 0 ? jx - t : 0][jy - t > 0 ? jy - t : 0] = 1;
+        st = wt_texture_pyramid_bands(ctx, sc->texture, sc->params.model, sc->params.border,
+                                      (const unsigned char(*)[WT_PYRAMID_MAX_LEVELS + 1])want,
+                                      &sc->pyramid, sc->band);
+    }
     if (st != WT_OK)
         return st;
     sc->half_range = 0;
@@ -302,7 +334,8 @@ wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping
     /* Model only what the method needs: the decomposition for the wavelet
      * and direct-d6 methods, the pyramid (in wt_scene_prepare_interp) for
      * interp, nothing for direct. */
-    if ((sc->params.method == WT_METHOD_WAVELET || sc->params.method == WT_METHOD_DIRECT_D6) &&
+    if ((sc->params.method == WT_METHOD_WAVELET || sc->params.method == WT_METHOD_DIRECT_D6 ||
+         (sc->params.method == WT_METHOD_INTERP && sc->params.model == WT_MODEL_D6)) &&
         (st = wt_texture_require(ctx, tex)) != WT_OK)
         return st;
     sc->texture = tex;

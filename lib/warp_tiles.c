@@ -1,13 +1,17 @@
 /* The loop over output pixels: tiles of pixels, worker threads that take
  * small chunks of a tile, and for the OpenCL merge a two-slot pipeline in
  * which the workers build (and pack) the filters of tile t while the device
- * merges tile t - 1.
+ * merges tile t - 1 (the wavelet method, and interp with
+ * WT_INTERP_DEVICE_MERGE). With WT_INTERP_DEVICE_SAMPLE the device computes
+ * the pixels of tile t + 1 whole (kernels/interp.cl) while the workers do
+ * the pixels of tile t that it left to the host.
  *
  * Each pixel is computed by the same code whatever the thread count or the
  * tile size, and nothing is summed across pixels, so the output is the same
  * bit for bit; only the statistics' sums may differ in their last digits. */
 #include "context.h"
 #include "interp.h"
+#include "interp_opencl.h"
 #include "merge_tile.h"
 #include "resample.h"
 #include "wavelet.h"
@@ -21,6 +25,9 @@
 /* Pixels a worker takes at a time: small enough to balance cheap sky rows
  * against costly near ones, large enough that the lock is rare. */
 #define CHUNK 8
+/* Pixels per tile of the sampling kernel when tile_pixels is 0: one launch
+ * costs tens of microseconds on PoCL, a pixel a few. */
+#define SAMPLE_TILE 4096
 
 typedef struct accum {
     double sum, max;
@@ -64,6 +71,11 @@ typedef struct tile_job {
     const wt_scene *sc;
     size_t first, count;        /* pixel indices first .. first + count - 1 */
     int device;                 /* 1: pack the filters, 0: merge here */
+    /* Sampled on the device (interp, WT_INTERP_DEVICE_SAMPLE): per pixel its
+     * sums (4), weight and info (4: flags, level, samples, non-zero
+     * samples); a flagged pixel is computed here in full. NULL otherwise. */
+    const double *dev_sums, *dev_weight;
+    const int32_t *dev_info;
     wt_pixel_part *parts;       /* count entries */
     int32_t *pix;               /* device: 2 per pixel, ranges in the worker's pack */
     unsigned short *worker_of;  /* device: which worker's pack holds the pixel */
@@ -79,6 +91,7 @@ typedef struct worker {
     wt_wavelet_work *work;      /* wavelet method only */
     wt_interp_work *iwork;      /* interp method only */
     wt_merge_pack pack;
+    wt_interp_pack ipack;       /* interp, device merge */
     worker_stats stats;
     wt_status st;
     size_t fail_pixel;          /* absolute index of the first failure */
@@ -104,16 +117,38 @@ static void *worker_run(void *arg)
             size_t p = job->first + i, x = p % sc->out_w, y = p / sc->out_w;
             wt_pixel_stats ps;
             wt_footprint fp;
-            wt_status st = wt_warp_pixel(sc, w->work, w->iwork, !job->device, x, y,
-                                         &job->parts[i], &ps, &fp);
+            wt_status st = WT_OK;
+            if (job->dev_info && job->dev_info[4 * i] == 0) {
+                /* The device's pixel: its near part is the whole pixel. */
+                const int32_t *info = job->dev_info + 4 * i;
+                int c;
+                memset(&ps, 0, sizeof ps);
+                memset(&fp, 0, sizeof fp);
+                for (c = 0; c < 4; c++)
+                    job->parts[i].num[c] = job->dev_sums[4 * i + (size_t)c];
+                job->parts[i].den = job->dev_weight[i];
+                /* the finer of the two axes' levels, as the C path counts it */
+                ps.level = (info[1] & 0xffff) < (info[1] >> 16) ? info[1] & 0xffff : info[1] >> 16;
+                ps.samples = (size_t)info[2];
+                ps.filter_coefs = ps.merge_pairs = (size_t)info[3];
+            } else {
+                st = wt_warp_pixel(sc, w->work, w->iwork, !job->device, x, y, &job->parts[i],
+                                   &ps, &fp);
+            }
             if (st == WT_OK && job->device) {
                 double t0 = wt_seconds_now();
                 job->worker_of[i] = (unsigned short)w->id;
-                if (fp.has_near && sc->params.method == WT_METHOD_WAVELET)
+                if (fp.has_near && sc->params.method == WT_METHOD_WAVELET) {
                     st = wt_merge_pack_add(&w->pack, wt_wavelet_work_rep(w->work),
                                            &job->pix[2 * i], &job->pix[2 * i + 1]);
-                else
+                } else if (fp.has_near && sc->params.method == WT_METHOD_INTERP &&
+                           wt_interp_work_rep(w->iwork)->weight != 0) {
+                    /* (no weight: the nearest texel, already in the part) */
+                    st = wt_interp_pack_add(&w->ipack, wt_interp_work_rep(w->iwork), sc,
+                                            &job->pix[2 * i], &job->pix[2 * i + 1]);
+                } else {
                     job->pix[2 * i] = job->pix[2 * i + 1] = 0;
+                }
                 w->stats.pack_s += wt_seconds_now() - t0;
             }
             if (st != WT_OK) {
@@ -159,6 +194,7 @@ static wt_status build_tile(wt_context *ctx, const wt_scene *sc, tile_job *job, 
         workers[i].job = job;
         workers[i].st = WT_OK;
         wt_merge_pack_reset(&workers[i].pack);
+        wt_interp_pack_reset(&workers[i].ipack);
     }
     for (i = 1; i < nworkers; i++)
         started[i] = pthread_create(&threads[i], NULL, worker_run, &workers[i]) == 0;
@@ -203,18 +239,34 @@ static int thread_count(int requested)
     return n > WT_WARP_MAX_THREADS ? WT_WARP_MAX_THREADS : (int)n;
 }
 
+/* The device of a warp: the wavelet method's merge, or the interp method's
+ * (merge or sampling), with the packs of a tile and the device times. */
+typedef struct device_run {
+    wt_cl_merge *wm;
+    wt_cl_interp *im;
+    wt_merge_pack all;
+    wt_interp_pack iall;
+    wt_cl_merge_times wtimes;
+    wt_cl_interp_times itimes;
+    double pack_s;
+} device_run;
+
 /* Device side of a tile: packs of every worker into one, then the start. */
-static wt_status start_tile(wt_cl_merge *m, int slot, tile_job *job, worker *workers,
-                            int nworkers, wt_merge_pack *all, double *pack_s)
+static wt_status start_tile(device_run *d, int slot, tile_job *job, worker *workers,
+                            int nworkers)
 {
     int32_t shift[WT_WARP_MAX_THREADS];
     double t0 = wt_seconds_now();
     size_t i;
     int k;
     wt_status st;
-    wt_merge_pack_reset(all);
+    if (d->im)
+        wt_interp_pack_reset(&d->iall);
+    else
+        wt_merge_pack_reset(&d->all);
     for (k = 0; k < nworkers; k++) {
-        st = wt_merge_pack_append(all, &workers[k].pack, &shift[k]);
+        st = d->im ? wt_interp_pack_append(&d->iall, &workers[k].ipack, &shift[k])
+                   : wt_merge_pack_append(&d->all, &workers[k].pack, &shift[k]);
         if (st != WT_OK)
             return st;
     }
@@ -222,19 +274,20 @@ static wt_status start_tile(wt_cl_merge *m, int slot, tile_job *job, worker *wor
         job->pix[2 * i] += shift[job->worker_of[i]];
         job->pix[2 * i + 1] += shift[job->worker_of[i]];
     }
-    *pack_s += wt_seconds_now() - t0;
-    return wt_cl_merge_start(m, slot, all, job->pix, (int32_t)job->count);
+    d->pack_s += wt_seconds_now() - t0;
+    return d->im ? wt_cl_interp_merge_start(d->im, slot, &d->iall, job->pix, (int32_t)job->count)
+                 : wt_cl_merge_start(d->wm, slot, &d->all, job->pix, (int32_t)job->count);
 }
 
 /* Adds the device sums to the tile's parts and writes its pixels. */
-static wt_status finish_tile(wt_cl_merge *m, int slot, const wt_scene *sc, const tile_job *job,
-                             double *sums, int32_t *pairs, float *out, wt_cl_merge_times *times,
-                             worker_stats *stats)
+static wt_status finish_tile(device_run *d, int slot, const wt_scene *sc, const tile_job *job,
+                             double *sums, int32_t *pairs, float *out, worker_stats *stats)
 {
     const int nc = sc->tex.channels;
     size_t i;
     int c;
-    wt_status st = wt_cl_merge_finish(m, slot, sums, pairs, times);
+    wt_status st = d->im ? wt_cl_interp_merge_finish(d->im, slot, sums, pairs, &d->itimes)
+                         : wt_cl_merge_finish(d->wm, slot, sums, pairs, &d->wtimes);
     if (st != WT_OK)
         return st;
     for (i = 0; i < job->count; i++) {
@@ -248,27 +301,91 @@ static wt_status finish_tile(wt_cl_merge *m, int slot, const wt_scene *sc, const
     return WT_OK;
 }
 
+/* Keeps the device's detail and says where it came from. */
+static wt_status setup_failed(wt_context *ctx, wt_status st, const char *what)
+{
+    char detail[WT_ERRMSG_CAP / 2];
+    snprintf(detail, sizeof detail, "%s", wt_context_errmsg(ctx));
+    return wt_fail(ctx, st, "warp: the OpenCL %s could not be set up: %s", what,
+                   detail[0] ? detail : wt_status_string(st));
+}
+
+/* interp, WT_INTERP_DEVICE_SAMPLE: the device computes tile t + 1 while the
+ * workers write tile t, computing in full the pixels the device flagged. */
+static wt_status run_sampled(wt_context *ctx, const wt_scene *sc, device_run *d, tile_job *jb,
+                             worker *workers, int nworkers, size_t tile, size_t total)
+{
+    const size_t ntiles = (total + tile - 1) / tile;
+    double *sums = malloc(4 * tile * sizeof *sums), *weight = malloc(tile * sizeof *weight);
+    int32_t *info = malloc(4 * tile * sizeof *info);
+    wt_status st = WT_OK;
+    size_t t;
+    if (!sums || !weight || !info)
+        st = wt_fail(ctx, WT_ERR_OUT_OF_MEMORY, "warp: out of memory for tiles of %zu pixels",
+                     tile);
+    if (st == WT_OK)
+        st = wt_cl_interp_sample_start(d->im, 0, 0, (int32_t)(total < tile ? total : tile));
+    for (t = 0; t < ntiles && st == WT_OK; t++) {
+        jb->first = t * tile;
+        jb->count = total - jb->first < tile ? total - jb->first : tile;
+        st = wt_cl_interp_sample_finish(d->im, (int)(t & 1), sums, weight, info, &d->itimes);
+        if (st == WT_OK && t + 1 < ntiles) {
+            size_t next = (t + 1) * tile;
+            st = wt_cl_interp_sample_start(d->im, (int)((t + 1) & 1), next,
+                                           (int32_t)(total - next < tile ? total - next : tile));
+        }
+        if (st != WT_OK)
+            break;
+        jb->dev_sums = sums;
+        jb->dev_weight = weight;
+        jb->dev_info = info;
+        st = build_tile(ctx, sc, jb, workers, nworkers);
+        if (st == WT_OK && sc->params.progress)
+            sc->params.progress(sc->params.progress_user,
+                                (double)(jb->first + jb->count) / (double)total);
+    }
+    jb->dev_sums = jb->dev_weight = NULL;
+    jb->dev_info = NULL;
+    free(sums);
+    free(weight);
+    free(info);
+    return st;
+}
+
 wt_status wt_warp_run(wt_context *ctx, const wt_scene *sc, float *out, wt_warp_stats *stats)
 {
     const size_t total = sc->out_w * sc->out_h;
-    const size_t tile = sc->params.tile_pixels ? sc->params.tile_pixels : WT_WARP_DEFAULT_TILE;
     const int wavelet = sc->params.method == WT_METHOD_WAVELET;
-    const int device = wavelet && sc->params.backend == WT_BACKEND_OPENCL;
+    const int interp = sc->params.method == WT_METHOD_INTERP;
+    const int opencl = sc->params.backend == WT_BACKEND_OPENCL;
+    /* interp SAMPLE needs a homography and a built-in filter; otherwise the
+     * device merges what the host builds, as with MERGE. */
+    const int sampling = interp && opencl &&
+                         sc->params.interp_device == WT_INTERP_DEVICE_SAMPLE &&
+                         wt_cl_interp_can_sample(sc);
+    const int device = opencl && (wavelet || (interp && !sampling));
+    const size_t tile = sc->params.tile_pixels ? sc->params.tile_pixels
+                        : sampling               ? SAMPLE_TILE
+                                                 : WT_WARP_DEFAULT_TILE;
     const int nworkers = thread_count(sc->params.threads);
-    worker *workers = calloc((size_t)nworkers, sizeof *workers);
+    worker *workers;
     tile_job job[2];
-    wt_merge_pack all;
-    wt_cl_merge *m = NULL;
-    wt_cl_merge_times times = { 0, 0 };
+    device_run dev;
     wt_precision used = WT_PRECISION_DOUBLE;
     worker_stats total_stats, device_stats;
-    double *sums = NULL, pack_s = 0;
+    double *sums = NULL;
     int32_t *pairs = NULL, *pix = NULL;
     wt_status st = WT_OK;
     size_t t, ntiles = (total + tile - 1) / tile;
     int k, in_flight = 0, lock_ok[2] = { 0, 0 };
 
-    memset(&all, 0, sizeof all);
+    if (sc->params.interp_device != WT_INTERP_DEVICE_SAMPLE &&
+        sc->params.interp_device != WT_INTERP_DEVICE_MERGE)
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                       "warp: unknown interp_device %d (SAMPLE 0 or MERGE 1)",
+                       (int)sc->params.interp_device);
+    workers = calloc((size_t)nworkers, sizeof *workers);
+    memset(&dev, 0, sizeof dev);
     memset(&total_stats, 0, sizeof total_stats);
     memset(&device_stats, 0, sizeof device_stats);
     memset(job, 0, sizeof job);
@@ -299,37 +416,39 @@ wt_status wt_warp_run(wt_context *ctx, const wt_scene *sc, float *out, wt_warp_s
         if (wavelet && !(workers[k].work = wt_wavelet_work_create(sc)))
             st = wt_fail(ctx, WT_ERR_OUT_OF_MEMORY,
                          "warp: out of memory for the wavelet method's work buffers");
-        if (sc->params.method == WT_METHOD_INTERP && !(workers[k].iwork = wt_interp_work_create()))
+        if (interp && !(workers[k].iwork = wt_interp_work_create()))
             st = wt_fail(ctx, WT_ERR_OUT_OF_MEMORY,
                          "warp: out of memory for the interp method's work buffers");
     }
-    if (st == WT_OK && device) {
-        st = wt_cl_merge_create(ctx, sc->texture, sc->params.merge_precision, &m, &used);
-        if (st != WT_OK) {
-            /* keep the device's detail, say where it came from */
-            char detail[WT_ERRMSG_CAP / 2];
-            snprintf(detail, sizeof detail, "%s", wt_context_errmsg(ctx));
-            st = wt_fail(ctx, st, "warp: the OpenCL merge could not be set up: %s",
-                         detail[0] ? detail : wt_status_string(st));
-        }
+    if (st == WT_OK && device && wavelet) {
+        st = wt_cl_merge_create(ctx, sc->texture, sc->params.merge_precision, &dev.wm, &used);
+        if (st != WT_OK)
+            st = setup_failed(ctx, st, "merge");
+    }
+    if (st == WT_OK && (sampling || (device && interp))) {
+        st = wt_cl_interp_create(ctx, sc, sc->params.merge_precision, &dev.im, &used);
+        if (st != WT_OK)
+            st = setup_failed(ctx, st, "interp method");
     }
 
-    for (t = 0; t < ntiles && st == WT_OK; t++) {
+    if (st == WT_OK && sampling)
+        st = run_sampled(ctx, sc, &dev, &job[0], workers, nworkers, tile, total);
+    for (t = 0; t < ntiles && st == WT_OK && !sampling; t++) {
         tile_job *jb = &job[t & 1];
         jb->first = t * tile;
         jb->count = total - jb->first < tile ? total - jb->first : tile;
         /* With the device, this overlaps the merge of tile t - 1. */
         st = build_tile(ctx, sc, jb, workers, nworkers);
         if (st == WT_OK && device && in_flight) {
-            st = finish_tile(m, (int)((t - 1) & 1), sc, &job[(t - 1) & 1], sums, pairs, out,
-                             &times, &device_stats);
+            st = finish_tile(&dev, (int)((t - 1) & 1), sc, &job[(t - 1) & 1], sums, pairs, out,
+                             &device_stats);
             in_flight = 0;
             if (st == WT_OK && sc->params.progress)
                 sc->params.progress(sc->params.progress_user, (double)job[(t - 1) & 1].first /
                                                                   (double)total);
         }
         if (st == WT_OK && device) {
-            st = start_tile(m, (int)(t & 1), jb, workers, nworkers, &all, &pack_s);
+            st = start_tile(&dev, (int)(t & 1), jb, workers, nworkers);
             in_flight = st == WT_OK;
         }
         if (st == WT_OK && !device && sc->params.progress)
@@ -337,22 +456,27 @@ wt_status wt_warp_run(wt_context *ctx, const wt_scene *sc, float *out, wt_warp_s
                                 (double)(jb->first + jb->count) / (double)total);
     }
     if (st == WT_OK && device && in_flight) {
-        st = finish_tile(m, (int)((ntiles - 1) & 1), sc, &job[(ntiles - 1) & 1], sums, pairs,
-                         out, &times, &device_stats);
+        st = finish_tile(&dev, (int)((ntiles - 1) & 1), sc, &job[(ntiles - 1) & 1], sums, pairs,
+                         out, &device_stats);
         if (st == WT_OK && sc->params.progress)
             sc->params.progress(sc->params.progress_user, 1.0);
     }
-    if (st != WT_OK && m && wt_context_errmsg(ctx)[0] == '\0')
-        wt_fail(ctx, st, "warp: the OpenCL merge failed: %s", wt_status_string(st));
+    if (st != WT_OK && (dev.wm || dev.im) && wt_context_errmsg(ctx)[0] == '\0')
+        wt_fail(ctx, st, "warp: the OpenCL %s failed: %s",
+                dev.wm ? "merge" : sampling ? "interp sampling" : "interp merge",
+                wt_status_string(st));
 
     for (k = 0; k < nworkers; k++) {
         stats_merge(&total_stats, &workers[k].stats);
         wt_wavelet_work_free(workers[k].work);
         wt_interp_work_free(workers[k].iwork);
         wt_merge_pack_free(&workers[k].pack);
+        wt_interp_pack_free(&workers[k].ipack);
     }
-    wt_cl_merge_free(m);
-    wt_merge_pack_free(&all);
+    wt_cl_merge_free(dev.wm);
+    wt_cl_interp_free(dev.im);
+    wt_merge_pack_free(&dev.all);
+    wt_interp_pack_free(&dev.iall);
     for (k = 0; k < 2; k++) {
         free(job[k].parts);
         free(job[k].worker_of);
@@ -388,12 +512,17 @@ wt_status wt_warp_run(wt_context *ctx, const wt_scene *sc, float *out, wt_warp_s
         stats->pyramid_levels = sc->pyramid->levels;
         stats->pyramid_bytes = sc->pyramid->bytes;
     }
+    /* Sampling: build is the host's part (the pixels it computed in full),
+     * merge the kernel's time (sampling and sum together). */
     stats->build_seconds = total_stats.build_s;
-    stats->merge_seconds = device ? times.kernel_seconds : total_stats.merge_s;
-    stats->transfer_seconds = times.transfer_seconds;
-    stats->pack_seconds = total_stats.pack_s + pack_s;
+    stats->merge_seconds = device || sampling
+                               ? dev.wtimes.kernel_seconds + dev.itimes.kernel_seconds +
+                                     (sampling ? total_stats.merge_s : 0)
+                               : total_stats.merge_s;
+    stats->transfer_seconds = dev.wtimes.transfer_seconds + dev.itimes.transfer_seconds;
+    stats->pack_seconds = total_stats.pack_s + dev.pack_s;
     stats->threads = nworkers;
-    stats->backend = device ? WT_BACKEND_OPENCL : WT_BACKEND_CPU;
-    stats->merge_precision = device ? used : WT_PRECISION_DOUBLE;
+    stats->backend = device || sampling ? WT_BACKEND_OPENCL : WT_BACKEND_CPU;
+    stats->merge_precision = device || sampling ? used : WT_PRECISION_DOUBLE;
     return WT_OK;
 }

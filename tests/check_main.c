@@ -18,8 +18,10 @@ int main(void)
     srunner_add_suite(sr, suite_prefilter());
     srunner_add_suite(sr, suite_phi());
     srunner_add_suite(sr, suite_direct());
+    srunner_add_suite(sr, suite_interp());
     srunner_add_suite(sr, suite_pipeline());
     srunner_add_suite(sr, suite_opencl());
+    srunner_add_suite(sr, suite_interp_opencl());
     srunner_run_all(sr, CK_NORMAL);
     failed = srunner_ntests_failed(sr);
     srunner_free(sr);

@@ -14,7 +14,9 @@ Suite *suite_mapping(void);
 Suite *suite_prefilter(void);
 Suite *suite_phi(void);
 Suite *suite_direct(void);
+Suite *suite_interp(void);
 Suite *suite_pipeline(void); /* its "device" TCase is tagged "opencl" */
 Suite *suite_opencl(void);   /* TCases tagged "opencl" */
+Suite *suite_interp_opencl(void); /* its TCase is tagged "opencl" */
 
 #endif

@@ -282,6 +282,7 @@ START_TEST(footprint_box_holds_the_near_part)
     wt_warp_params_defaults(&sc.params);
     sc.params.method = WT_METHOD_DIRECT;
     sc.far_det = 1.0 / (sc.params.horizon_periods * TW * TH);
+    sc.h_integral = wt_prefilter_screen_integral(&sc);   /* as wt_scene_init sets it */
     sc.out_w = 16;
     sc.out_h = 12;
     for (y = 0; y < 12; y++)

@@ -576,6 +576,10 @@ expect_failure bench-warp-size-zero 2 - - "" "$BIN" bench warp --size 0
 expect_failure bench-warp-texture-small 2 - - "" "$BIN" bench warp --texture 4
 expect_failure bench-warp-tol-zero 2 - - "" "$BIN" bench warp --tol 0
 expect_failure bench-warp-extra-argument 2 - - "" "$BIN" bench warp extra
+expect_failure bench-warp-aniso-horizon 2 - - "" "$BIN" bench warp --scene horizon --aniso 4
+expect_failure bench-warp-angle-horizon 2 - - "" "$BIN" bench warp --scene horizon --angle 30
+expect_failure bench-warp-aniso-below-one 2 - - "" "$BIN" bench warp --aniso 0.5
+expect_failure bench-warp-angle-range 2 - - "" "$BIN" bench warp --angle 400
 
 # warp_identity NAME IN TOL ARGS...: identity homography into id.pfm; max |IN - OUT| < TOL.
 warp_identity() {
@@ -770,9 +774,45 @@ grep -Eq '; kept 102 of 1024 positions$' "$RES/warp-wavelet-keep.out" || t_why "
 [ -f "$WORK/keep.png" ] || t_why "OUT not written"
 t_end
 
-expect_ok bench-warp-wavelet "$BIN" bench warp --scene horizon --size 16 --texture 64 --backend cpu
+expect_ok bench-warp-wavelet "$BIN" bench warp --method wavelet --scene horizon --size 16 --texture 64 --backend cpu
 tail -n 1 "$RES/bench-warp-wavelet.out" | grep -Eq '^us_per_pixel=[0-9]+(\.[0-9]+)?$' || t_why "last line is not us_per_pixel=<number>"
 grep -Eq '^merge pairs per pixel: mean [0-9.]+, max [0-9]+$' "$RES/bench-warp-wavelet.out" || t_why "no merge pairs line"
+t_end
+
+# The default method of bench warp is interp.
+for scene in minify horizon; do
+    expect_ok "bench-warp-interp-$scene" "$BIN" bench warp --scene $scene --scale 3 --size 8 --texture 32 --backend cpu --threads 1
+    o=$RES/bench-warp-interp-$scene.out
+    head -n 1 "$o" | grep -Eq "^bench warp: method interp, scene $scene, .*, tol 0\.001, " || t_why "first line: $(head -n 1 "$o")"
+    tail -n 1 "$o" | grep -Eq '^us_per_pixel=[0-9]+(\.[0-9]+)?$' || t_why "last line is not us_per_pixel=<number>"
+    grep -q '^pixels: 64$' "$o" || t_why "no pixels line"
+    grep -Eq '^sampled level: mean [0-9.]+, max [0-9]+; ' "$o" || t_why "no sampled level line"
+    grep -Eq '^filter samples per pixel: mean [0-9.]+, max [0-9]+$' "$o" || t_why "no filter samples line"
+    grep -Eq '^filter coefficients per pixel: mean [0-9.]+, max [0-9]+$' "$o" || t_why "no filter coefficients line"
+    grep -Eq '^execution: 1 thread' "$o" || t_why "no execution line for 1 thread"
+    t_end
+done
+
+# --aniso A --angle DEG: homography diag(1/S, 1/(S A)) R(-DEG), S^2 A texels per pixel.
+expect_ok bench-warp-aniso "$BIN" bench warp --scale 2 --aniso 4 --angle 30 --size 8 --texture 32 --backend cpu \
+    --horizon-periods 1e9
+o=$RES/bench-warp-aniso.out
+sed -n 's/^homography: //p' "$o" | awk -F, '{
+    split("0.433012702 0.25 0 -0.0625 0.108253175 0 0 0 1", want, " ")
+    bad = (NF != 9)
+    for (i = 1; i <= 9 && !bad; i++) {
+        d = $i - want[i]
+        if (d < -1e-8 || d > 1e-8) bad = 1
+    }
+    seen = 1
+} END { exit bad || !seen }' || t_why "homography line: $(grep '^homography' "$o")"
+grep -q '^footprint: 16 texels per output pixel (2 along the short axis, 8 along the long one, angle 30 degrees)$' "$o" ||
+    t_why "footprint line: $(grep '^footprint' "$o")"
+tail -n 1 "$o" | grep -Eq '^us_per_pixel=[0-9]+(\.[0-9]+)?$' || t_why "last line is not us_per_pixel=<number>"
+t_end
+expect_ok bench-warp-aniso-axes "$BIN" bench warp --method direct --scale 2 --aniso 4 --size 4 --texture 32 --backend cpu
+grep -q '^homography: 0.5,0,0,0,0.125,0,0,0,1$' "$RES/bench-warp-aniso-axes.out" ||
+    t_why "homography line: $(grep '^homography' "$RES/bench-warp-aniso-axes.out")"
 t_end
 
 # ---------------------------------------------------------------- bench, demo
@@ -819,11 +859,10 @@ expect_failure bench-warp-threads-abc 2 - - "" "$BIN" bench warp --threads abc
 # --threads and --tile change how the work is split, not the image.
 rm -f "$WORK/split.pfm" "$WORK/whole.pfm"
 expect_ok warp-threads-tile "$BIN" warp checker.pfm split.pfm --perspective "$HORIZON" --size 16x16 \
-    --method wavelet --threads 1 --tile 7 --stats --backend cpu
+    --threads 1 --tile 7 --stats --backend cpu
 grep -Eq '^backend: cpu; threads 1$' "$RES/warp-threads-tile.out" || t_why "backend line: $(grep '^backend' "$RES/warp-threads-tile.out")"
-grep -Eq '^  execution: 1 thread, merge on cpu in double$' "$RES/warp-threads-tile.out" || t_why "no execution line for 1 thread"
-run warp-threads-default "$BIN" warp checker.pfm whole.pfm --perspective "$HORIZON" --size 16x16 --backend cpu \
-    --method wavelet
+grep -Eq '^  execution: 1 thread, on cpu$' "$RES/warp-threads-tile.out" || t_why "no execution line for 1 thread"
+run warp-threads-default "$BIN" warp checker.pfm whole.pfm --perspective "$HORIZON" --size 16x16 --backend cpu
 d=$(pfm_max_diff split.pfm whole.pfm)
 [ "$d" = 0 ] || t_why "--threads 1 --tile 7 changed the image: max |diff| = $d"
 t_end
@@ -1032,14 +1071,63 @@ if [ "$have_opencl" = yes ]; then
         t_end
     done
 
+    # The interp method (the default) on the device, on the same scenes, in
+    # both --interp-device modes: sample (the default: the device computes
+    # the pixels whose support is wholly near, without details; the host the
+    # others) against --backend cpu --max-depth 0, and merge (the host builds,
+    # the device merges) against --backend cpu. The images are float: in
+    # double the kernels differ from the C code by ~1e-15 relative, so the
+    # pixels by at most a float rounding (6e-8); 1e-6 relative. Without fp64
+    # the device works in float, good to ~1e-6 of the range (sampling;
+    # tests/portability/port_interp.c): 2e-5.
+    itol=1e-6
+    [ "$have_fp64" = yes ] || itol=2e-5
+    for t in "horizon:checker.pfm:--perspective:$HORIZON:--size 16x16" \
+        "mirror:rgb.pfm:--homography:0.5,0.1,0,-0.1,0.5,0,0,0,1:--size 16x16 --wrap mirror" \
+        "clamp:checker.pfm:--homography:0.375,0,0,0,0.375,0,0,0,1:--size 24x24 --wrap clamp"; do
+        name=${t%%:*} rest=${t#*:}
+        in=${rest%%:*} rest=${rest#*:}
+        mopt=${rest%%:*} rest=${rest#*:}
+        mval=${rest%%:*} args=${rest#*:}
+        for mode in sample merge; do
+            depth=
+            [ "$mode" = sample ] && depth="--max-depth 0"
+            rm -f "$WORK/warp-ocl.pfm" "$WORK/warp-cpu.pfm"
+            # shellcheck disable=SC2086
+            expect_ok "warp-opencl-interp-$mode-$name" "$BIN" warp "$in" warp-ocl.pfm "$mopt" "$mval" $args $depth \
+                --stats --backend opencl --interp-device "$mode"
+            o=$RES/warp-opencl-interp-$mode-$name.out
+            grep -q '^backend: opencl, device \[' "$o" || t_why "no device line"
+            grep -Eq '^output: .*, method interp,' "$o" || t_why "not the interp method"
+            grep -Eq '^  execution: [0-9]+ threads?, on opencl$' "$o" ||
+                t_why "the interp method did not run on OpenCL: $(grep '^  execution' "$o")"
+            # shellcheck disable=SC2086
+            run "warp-cpu-interp-$mode-$name" "$BIN" warp "$in" warp-cpu.pfm "$mopt" "$mval" $args $depth --backend cpu
+            [ "$RC" = 0 ] || t_why "--backend cpu: exit $RC"
+            d=$(pfm_max_diff warp-cpu.pfm warp-ocl.pfm rel)
+            { [ "$d" != shape ] && lt "$d" "$itol"; } || t_why "OpenCL ($mode) and CPU images differ: relative $d"
+            t_end
+        done
+    done
+    expect_failure warp-interp-device-bad 2 checker.pfm out.pfm \
+        "^wavetex: warp: --interp-device: invalid value 'gpu' \\(expected one of: sample, merge\\)" \
+        "$BIN" warp checker.pfm out.pfm --homography $ID --interp-device gpu
+
     expect_ok bench-opencl "$BIN" bench dwt --size 64 --runs 2 --backend opencl
     tail -n 1 "$RES/bench-opencl.out" | grep -Eq '^median_ms=[0-9]+(\.[0-9]+)?$' || t_why "last line is not median_ms=<number>"
     grep -q '^backend: opencl, device \[' "$RES/bench-opencl.out" || t_why "no device line"
     t_end
-    expect_ok bench-warp-opencl "$BIN" bench warp --scene horizon --size 8 --texture 32 --backend opencl
+    expect_ok bench-warp-opencl "$BIN" bench warp --method wavelet --scene horizon --size 8 --texture 32 --backend opencl
     grep -q '^backend: opencl, device \[' "$RES/bench-warp-opencl.out" || t_why "no device line"
     grep -Eq '^execution: [0-9]+ threads?, merge on opencl in ' "$RES/bench-warp-opencl.out" ||
         t_why "the merge did not run on OpenCL"
+    t_end
+    # The default method (interp) with --backend opencl.
+    expect_ok bench-warp-interp-opencl "$BIN" bench warp --scene horizon --size 8 --texture 32 --backend opencl
+    head -n 1 "$RES/bench-warp-interp-opencl.out" | grep -q '^bench warp: method interp, ' || t_why "not the interp method"
+    grep -q '^backend: opencl, device \[' "$RES/bench-warp-interp-opencl.out" || t_why "no device line"
+    tail -n 1 "$RES/bench-warp-interp-opencl.out" | grep -Eq '^us_per_pixel=[0-9]+(\.[0-9]+)?$' ||
+        t_why "last line is not us_per_pixel=<number>"
     t_end
     expect_ok demo-opencl "$BIN" demo --size 16 --warp-size 4 --out demo-ocl
     grep -q '^backend: opencl, device \[' "$RES/demo-opencl.out" || t_why "no device line"
@@ -1070,17 +1158,19 @@ if [ "$have_opencl" = yes ]; then
         expect_failure compress-device-fails 1 rgb.pfm out.pfm "^wavetex: compress: decomposing 'rgb.pfm': $FAILED" \
             env "$BADBUILD" "$BIN" compress rgb.pfm out.pfm --keep 0.2
         expect_failure warp-device-fails 1 checker.pfm out.pfm "^wavetex: warp: decomposing 'checker.pfm': $FAILED" \
-            env "$BADBUILD" "$BIN" warp checker.pfm out.pfm --perspective "$HORIZON" --size 16x16
+            env "$BADBUILD" "$BIN" warp checker.pfm out.pfm --perspective "$HORIZON" --size 16x16 --method wavelet
         rm -f "$WORK/redo.pfm"
         t_begin warp-device-fails-fallback
         run warp-device-fails-fallback env "$BADBUILD" "$BIN" warp checker.pfm redo.pfm \
-            --perspective "$HORIZON" --size 16x16 --fallback-cpu
+            --perspective "$HORIZON" --size 16x16 --fallback-cpu --method wavelet
         [ "$RC" = 0 ] || t_why "exit $RC, expected 0"
         grep -Eq "^wavetex: warp: $REDO$FAILED" "$RES/warp-device-fails-fallback.err" ||
             t_why "stderr: $(head -n 1 "$RES/warp-device-fails-fallback.err")"
         grep -Eq '^backend: cpu \(the OpenCL device failed; --fallback-cpu\); threads [0-9]+$' \
             "$RES/warp-device-fails-fallback.out" || t_why "backend line: $(grep '^backend' "$RES/warp-device-fails-fallback.out")"
-        d=$(pfm_max_diff whole.pfm redo.pfm)
+        run warp-device-fails-cpu "$BIN" warp checker.pfm whole-wavelet.pfm --perspective "$HORIZON" \
+            --size 16x16 --backend cpu --method wavelet
+        d=$(pfm_max_diff whole-wavelet.pfm redo.pfm)
         [ "$d" = 0 ] || t_why "differs from --backend cpu: $d"
         t_end
 

@@ -154,6 +154,14 @@ static const build_variant build_variants[] = {
     { "merge.cl", "-DWT_CHANNELS=2 -DWT_ACC_DOUBLE", 1 },
     { "merge.cl", "-DWT_CHANNELS=3 -DWT_ACC_DOUBLE", 1 },
     { "merge.cl", "-DWT_CHANNELS=4 -DWT_ACC_DOUBLE", 1 },
+    { "interp.cl", "-DWT_CHANNELS=1", 0 },         /* lib/interp_opencl.c */
+    { "interp.cl", "-DWT_CHANNELS=2", 0 },
+    { "interp.cl", "-DWT_CHANNELS=3", 0 },
+    { "interp.cl", "-DWT_CHANNELS=4", 0 },
+    { "interp.cl", "-DWT_CHANNELS=1 -DWT_ACC_DOUBLE", 1 },
+    { "interp.cl", "-DWT_CHANNELS=2 -DWT_ACC_DOUBLE", 1 },
+    { "interp.cl", "-DWT_CHANNELS=3 -DWT_ACC_DOUBLE", 1 },
+    { "interp.cl", "-DWT_CHANNELS=4 -DWT_ACC_DOUBLE", 1 },
 };
 
 static void build_one(wt_context *ctx, port_tally *t, const char *file, const char *options)
@@ -205,9 +213,10 @@ int main(void)
     static const port_wg wgs_small[] = { { 0, 0 }, { 1, 1 }, { 4, 4 }, { 16, 16 } };
     int small = env_flag("WAVETEX_TEST_SMALL");
     int fresh = env_flag("WAVETEX_TEST_OCLGRIND");
-    int ndev = 0, ran = 0, nfx = 0, i;
+    int ndev = 0, ran = 0, nfx = 0, nifx = 0, i;
     wt_device_info *devs;
     port_merge_fixture *fx;
+    port_interp_fixture *ifx;
     double t_start = now_seconds();
     wt_status st;
 
@@ -238,6 +247,9 @@ int main(void)
     fx = port_merge_fixtures(small, &nfx);
     if (!fx)
         total_failures++;
+    ifx = port_interp_fixtures(small, &nifx);
+    if (!ifx)
+        total_failures++;
     for (i = 0; i < ndev; i++) {
         port_device d;
         double t0 = now_seconds();
@@ -253,11 +265,14 @@ int main(void)
         port_lifting(&d);
         if (fx)
             port_merge(&d, fx, nfx);
+        if (ifx)
+            port_interp(&d, ifx, nifx);
         printf("device [%d] done in %.1f s, %s\n", i, now_seconds() - t0,
                total_failures == failures_before ? "PASS" : "FAIL");
         ran++;
     }
     port_merge_fixtures_free(fx, nfx);
+    port_interp_fixtures_free(ifx, nifx);
     free(devs);
     printf("portability: %.1f s in all\n", now_seconds() - t_start);
     printf("portability: %d devices, %d cases, %d failures\n", ran, total_cases, total_failures);

@@ -51,7 +51,7 @@ wt_context *port_open(const port_device *d, const port_wg *wg, port_tally *t);
 
 const char *port_precision_name(wt_precision p);
 
-/* The kernels (port_lifting.c, port_merge.c). */
+/* The kernels (port_lifting.c, port_merge.c, port_interp.c). */
 void port_lifting(const port_device *d);
 
 typedef struct port_merge_fixture port_merge_fixture;
@@ -60,5 +60,12 @@ typedef struct port_merge_fixture port_merge_fixture;
 port_merge_fixture *port_merge_fixtures(int small, int *count);
 void port_merge_fixtures_free(port_merge_fixture *fx, int count);
 void port_merge(const port_device *d, const port_merge_fixture *fx, int count);
+
+/* The interp method's kernels (port_interp.c): random scenes with their C
+ * references (one host summary line); NULL on failure (reported). */
+typedef struct port_interp_fixture port_interp_fixture;
+port_interp_fixture *port_interp_fixtures(int small, int *count);
+void port_interp_fixtures_free(port_interp_fixture *fx, int count);
+void port_interp(const port_device *d, const port_interp_fixture *fx, int count);
 
 #endif

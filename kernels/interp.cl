@@ -1,0 +1,912 @@
+/* The interp method on the device (lib/interp_opencl.h states the layouts).
+ *
+ *   wt_interp_merge   one work-item per pixel: the pixel's packed filter
+ *                     rows (level, lattice row, entries) against the texture
+ *                     pyramid resident on the device; the C reference is
+ *                     wt_interp_merge (lib/interp_filter.c).
+ *   wt_interp_sample  one work-item per pixel, no host build: the level
+ *                     rule, the preimage of the support square, F sampled on
+ *                     the level-C lattice rows inside it and summed against
+ *                     the pyramid, i.e. the C path with max_depth = 0 for a
+ *                     homography and a built-in filter. A pixel it cannot do
+ *                     like the C path is flagged (out_info[4p] != 0) and
+ *                     the host computes it.
+ *
+ * WT_ACC_DOUBLE (needs cl_khr_fp64): the pyramid, the filter values and the
+ * accumulators in double, and the sampling's geometry in double with the
+ * C code's operations in the C code's order (contraction to fma is off), so
+ * the only differences from the C path are the last bits of exp, sin and
+ * cos. Otherwise float: pyramid and accumulators in float with Kahan
+ * compensation, the sampling's geometry (preimages, row cuts, offsets from
+ * the pixel centre) in double-float pairs (two floats, about 44 bits), so
+ * that the samples taken and the side of a filter edge they fall on are
+ * the C path's, and F itself in float. */
+#pragma OPENCL FP_CONTRACT OFF
+
+#ifndef WT_CHANNELS
+#error "build with -DWT_CHANNELS=1..4"
+#endif
+
+#ifdef WT_ACC_DOUBLE
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+typedef double real_t;
+/* fmax(norm, this) as the C code's, so that a zero norm gives the coarsest level */
+#define TINY_NORM 1e-300
+#else
+typedef float real_t;
+#define TINY_NORM FLT_MIN
+#endif
+
+/* Flags of a pixel the sampling leaves to the host (out_info[4p]). */
+#define FLAG_SKY 1        /* a corner of the support square has no visible preimage */
+#define FLAG_FAR 2        /* |det D tau| < far_det (with a margin) at a corner */
+#define FLAG_LEVEL 4      /* the level rule is within rounding of a power of two */
+#define FLAG_WEIGHT 8     /* no weight (float, or the D6 model): the C path takes the
+                             nearest texel */
+#define FLAG_EDGE 16      /* float: a sample within rounding of a filter's jump */
+#define FLAG_RANGE 32     /* coordinates too large for the lattice arithmetic */
+
+/* Filter kinds, as wt_filter_kind. */
+#define K_GAUSSIAN 0
+#define K_BOX 1
+#define K_TENT 2
+#define K_RAISED_COSINE 3
+#define K_MITCHELL 4
+#define K_LANCZOS3 5
+#define K_DISC 6
+
+/* ---- The pyramid's bands: 16 longs per level (jx, jy), at jy * stride + jx
+ * (lib/interp_opencl.h). */
+typedef struct axis_t {
+    long bounded, n, period, shift, t, first;
+} axis_t;
+
+/* (Filled through a pointer: a struct returned by value inlines with
+ * LLVM's noalias scope declarations, which Oclgrind 21.10 cannot run.) */
+static void load_axis(__global const long *a, axis_t *r)
+{
+    r->bounded = a[0];
+    r->n = a[1];
+    r->period = a[2];
+    r->shift = a[3];
+    r->t = a[4];
+    r->first = a[5];
+}
+
+/* wt_pyr_entry: the stored entry of lattice index k, -1 outside (border). */
+static long entry_of(const axis_t *a, long k, int clamp)
+{
+    if (a->bounded) {
+        long e = k - a->first;
+        if (e < 0)
+            return clamp ? 0 : -1;
+        if (e >= a->n)
+            return clamp ? a->n - 1 : -1;
+        return e;
+    } else {
+        long m = k % a->period;
+        if (m < 0)
+            m += a->period;
+        return ((a->t * m) % a->period) >> a->shift;
+    }
+}
+
+/* ---- wt_interp_merge. */
+__kernel void wt_interp_merge(__global const int *pix,        /* 2 per pixel: segment range */
+                              __global const int *segs,       /* 4 per segment */
+                              __global const int *ent_col,
+                              __global const real_t *ent_val,
+                              __global const long *lv,        /* 16 per band */
+                              const int nbands,
+                              const int clamp,
+                              __global const real_t *pyr,     /* every level's values */
+                              __global const real_t *border,  /* 4 */
+                              const int npix,
+                              __global real_t *out_sum,       /* 4 per pixel */
+                              __global int *out_pairs)
+{
+    const int p = (int)get_global_id(0);
+    real_t sum[4] = { 0, 0, 0, 0 };
+#ifndef WT_ACC_DOUBLE
+    real_t comp[4] = { 0, 0, 0, 0 };
+#endif
+    real_t bd[WT_CHANNELS];
+    int pairs = 0, s, c;
+    if (p >= npix)
+        return;
+    for (c = 0; c < WT_CHANNELS; c++)
+        bd[c] = border[c];
+    for (s = pix[2 * p]; s < pix[2 * p + 1]; s++) {
+        const int band = segs[4 * s], row = segs[4 * s + 1];
+        const int f_end = segs[4 * s + 3];
+        int f = segs[4 * s + 2];
+        axis_t ax, ay;
+        long ey, base = 0;
+        if (band < 0 || band >= nbands || !lv[16 * band + 13])
+            continue;
+        load_axis(lv + 16 * band, &ax);
+        load_axis(lv + 16 * band + 6, &ay);
+        ey = entry_of(&ay, row, clamp);
+        if (ey >= 0)
+            base = lv[16 * band + 12] + ey * ax.n * WT_CHANNELS;
+        for (; f < f_end; f++) {
+            const real_t w = ent_val[f];
+            const long ex = ey >= 0 ? entry_of(&ax, ent_col[f], clamp) : -1;
+            for (c = 0; c < WT_CHANNELS; c++) {
+                const real_t g = ex < 0 ? bd[c] : pyr[base + ex * WT_CHANNELS + c];
+#ifdef WT_ACC_DOUBLE
+                sum[c] += w * g;
+#else
+                /* Kahan: comp holds what the last addition lost. */
+                const real_t y = w * g - comp[c];
+                const real_t z = sum[c] + y;
+                comp[c] = (z - sum[c]) - y;
+                sum[c] = z;
+#endif
+            }
+            pairs++;
+        }
+    }
+    for (c = 0; c < 4; c++)
+        out_sum[4 * p + c] = sum[c];
+    out_pairs[p] = pairs;
+}
+
+/* ---- wt_interp_sample. */
+
+#define WT_PI_ 3.14159265358979323846
+
+/* The scene parameters (lib/interp_opencl.c fills them). Double: P_H is
+ * H (9), P_HINV H^-1 (9), then |det H|, far_det, the support's half side s,
+ * the radius R, sigma, alpha * sigma_eff, the background (4), the far
+ * value (4). Float: every number as a (hi, lo) pair of floats at twice the
+ * index. */
+#define P_H 0
+#define P_HINV 9
+#define P_ADET 18
+#define P_FAR 19
+#define P_S 20
+#define P_R 21
+#define P_SIGMA 22
+#define P_ALPHA 23
+#define P_BG 24      /* the background colour (4) */
+#define P_FARV 28    /* the far part's value (4) */
+#define P_COUNT 32
+/* A scene number in the kernel's precision. */
+#ifdef WT_ACC_DOUBLE
+#define P_AT(i) P[(i)]
+#else
+#define P_AT(i) P[2 * (i)]
+#endif
+
+/* wt_prefilter_eval for the built-in kinds, the same formulas. */
+static real_t sinc_(real_t x)
+{
+    real_t px;
+    if (fabs(x) < (real_t)1e-8)
+        return 1;
+    px = (real_t)WT_PI_ * x;
+    return sin(px) / px;
+}
+
+static real_t mitchell_(real_t t)
+{
+    const real_t B = (real_t)1.0 / (real_t)3.0, C = (real_t)1.0 / (real_t)3.0;
+    if (t < 1)
+        return ((12 - 9 * B - 6 * C) * t * t * t + (-18 + 12 * B + 6 * C) * t * t + (6 - 2 * B)) /
+               6;
+    if (t < 2)
+        return ((-B - 6 * C) * t * t * t + (6 * B + 30 * C) * t * t + (-12 * B - 48 * C) * t +
+                (8 * B + 24 * C)) /
+               6;
+    return 0;
+}
+
+static real_t filter_eval(int kind, real_t R, real_t sigma, real_t dx, real_t dy)
+{
+    const real_t r2 = dx * dx + dy * dy, ax = fabs(dx), ay = fabs(dy);
+    real_t r, rp;
+    switch (kind) {
+    case K_GAUSSIAN:
+        return r2 < R * R ? exp(-r2 / (2 * sigma * sigma)) : (real_t)0;
+    case K_BOX:
+        return ax < R && ay < R ? (real_t)1 : (real_t)0;
+    case K_TENT:
+        return ax < R && ay < R ? (1 - ax / R) * (1 - ay / R) : (real_t)0;
+    case K_DISC:
+        return r2 < R * R ? (real_t)1 : (real_t)0;
+    default:
+        break;
+    }
+    if (!(r2 < R * R))
+        return 0;
+    r = sqrt(r2);
+    switch (kind) {
+    case K_RAISED_COSINE:
+        return (real_t)0.5 * (1 + cos((real_t)WT_PI_ * r / R));
+    case K_MITCHELL:
+        return mitchell_(2 * r / R);
+    case K_LANCZOS3:
+        rp = 3 * r / R;
+        return sinc_(rp) * sinc_(rp / 3);
+    default:
+        return 0;
+    }
+}
+
+/* level_for (lib/interp_filter.c): the largest j <= max_level with
+ * 2^j <= r; *ambiguous when r lies within eps (relative) of the power of
+ * two that decides it. */
+static int level_for(real_t r, int max_level, real_t eps, int *ambiguous)
+{
+    int j = 0;
+    while (j < max_level && ldexp((real_t)1, j + 1) <= r)
+        j++;
+    if ((j < max_level && r >= ldexp((real_t)1, j + 1) * (1 - eps)) ||
+        (j > 0 && r < ldexp((real_t)1, j) * (1 + eps)))
+        *ambiguous = 1;
+    return j;
+}
+
+/* wt_interp_levels_at from the Jacobian's largest singular value and its
+ * columns' norms at the point. */
+static void levels_of(real_t smax, real_t nu, real_t nv, real_t scale, int max_level, int aniso,
+                      real_t eps, int *jx, int *jy, int *ambiguous)
+{
+    *jx = *jy = 0;
+    if (!(smax > 0))
+        return;
+    if (aniso == 0) {
+        *jx = *jy = level_for(scale / smax, max_level, eps, ambiguous);
+        return;
+    }
+    *jx = level_for(scale / fmax(nu, (real_t)TINY_NORM), max_level, eps, ambiguous);
+    *jy = level_for(scale / fmax(nv, (real_t)TINY_NORM), max_level, eps, ambiguous);
+    if (*jx > *jy + aniso)
+        *jx = *jy + aniso;
+    if (*jy > *jx + aniso)
+        *jy = *jx + aniso;
+}
+
+#ifdef WT_ACC_DOUBLE
+/* ------------------------------------------------ double: the C code. */
+
+#define EPS_LEVEL 1e-12
+/* A corner is beyond the horizon (or visible) when the third row of H^-1
+ * is below (above) this times the sum of its terms' magnitudes. */
+#define VIS_MARGIN 1e-9
+/* A corner is "far" below (1 + this) far_det: the footprint's interior
+ * samples see |det| computed from their own preimages, a few ulps off. */
+#define FAR_MARGIN 1e-9
+/* The C path cuts rows to the quad with a slack of 1e-9 (1 + |u|) inside
+ * its footprint box, which is at least a texel wider than the quad: the box
+ * never binds while |u|, |v| < 1e7. */
+#define COORD_MAX 1e7
+
+/* apply_projective (lib/mapping.c): 0 when W <= 0 or not finite. */
+static int projective(const real_t *g, real_t a, real_t b, real_t *x, real_t *y)
+{
+    real_t w = g[6] * a + g[7] * b + g[8];
+    if (!(w > 0))
+        return 0;
+    *x = (g[0] * a + g[1] * b + g[2]) / w;
+    *y = (g[3] * a + g[4] * b + g[5]) / w;
+    return isfinite(*x) && isfinite(*y);
+}
+
+/* |det D tau| at (u, v) (wt_map_jacobian), -1 when W <= 0. */
+static real_t jac_det(const real_t *h, real_t adet, real_t u, real_t v)
+{
+    real_t w = h[6] * u + h[7] * v + h[8];
+    if (!(w > 0))
+        return -1;
+    return adet / (w * w * w);
+}
+
+/* quad_row (lib/interp_filter.c). */
+static int quad_row(const real_t *q, real_t v, real_t *lo, real_t *hi)
+{
+    int i, any = 0;
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    for (i = 0; i < 4; i++) {
+        real_t au = q[2 * i], av = q[2 * i + 1], bu = q[(2 * i + 2) % 8],
+               bv = q[(2 * i + 3) % 8];
+        real_t u;
+        if ((v < av && v < bv) || (v > av && v > bv))
+            continue;
+        u = av == bv ? fmin(au, bu) : au + (bu - au) * (v - av) / (bv - av);
+        if (av == bv) {
+            *lo = fmin(*lo, fmin(au, bu));
+            *hi = fmax(*hi, fmax(au, bu));
+        } else {
+            *lo = fmin(*lo, u);
+            *hi = fmax(*hi, u);
+        }
+        any = 1;
+    }
+    return any;
+}
+
+/* jacobian_norms (lib/interp_filter.c), the same operations: the largest
+ * singular value of D tau at (u, v), 0 when unavailable, and the norms of
+ * its columns. */
+static real_t jac_norms(const real_t *h, real_t u, real_t v, real_t *nu, real_t *nv)
+{
+    real_t w = h[6] * u + h[7] * v + h[8], x, y, a, b, c, d, m, S, det, disc;
+    if (!(w > 0))
+        return 0;
+    x = (h[0] * u + h[1] * v + h[2]) / w;
+    y = (h[3] * u + h[4] * v + h[5]) / w;
+    a = (h[0] - x * h[6]) / w;
+    b = (h[1] - x * h[7]) / w;
+    c = (h[3] - y * h[6]) / w;
+    d = (h[4] - y * h[7]) / w;
+    m = fmax(fmax(fabs(a), fabs(b)), fmax(fabs(c), fabs(d)));
+    if (!(m > 0) || !isfinite(m))
+        return 0;
+    *nu = hypot(a, c);
+    *nv = hypot(b, d);
+    a /= m;
+    b /= m;
+    c /= m;
+    d /= m;
+    S = a * a + b * b + c * c + d * d;
+    det = a * d - b * c;
+    disc = S * S - 4 * det * det;
+    return m * sqrt(0.5 * (S + sqrt(disc > 0 ? disc : 0)));
+}
+#else
+/* ------------------------------------------------ float: double-float geometry. */
+
+#define EPS_LEVEL 1e-5f
+#define VIS_MARGIN 1e-5f
+#define FAR_MARGIN 1e-4f
+/* Lattice points 2^C k + 1/2 are exact floats below 2^23. */
+#define COORD_MAX 4194304.0f
+/* A sample whose |dx| (box) or r^2 (disc, gaussian) is this close
+ * (relative) to the jump: the float comparison may disagree with the C
+ * path's double one (dx is good to ~1e-12, then rounded to float). */
+#define EDGE_EPS 1e-6f
+/* The float quad is widened by this (relative to 1 + max |coordinate|) so
+ * that it holds every lattice point of the C path's quad and slack. */
+#define QUAD_WIDEN 1e-6f
+
+typedef float2 df_t;   /* (hi, lo), value hi + lo */
+
+static df_t two_sum(float a, float b)
+{
+    float s = a + b, bb = s - a;
+    return (df_t)(s, (a - (s - bb)) + (b - bb));
+}
+
+static df_t quick_two_sum(float a, float b)
+{
+    float s = a + b;
+    return (df_t)(s, b - (s - a));
+}
+
+static df_t df_add(df_t x, df_t y)
+{
+    df_t s = two_sum(x.x, y.x);
+    return quick_two_sum(s.x, s.y + x.y + y.y);
+}
+
+static df_t df_neg(df_t x)
+{
+    return (df_t)(-x.x, -x.y);
+}
+
+/* x * y for a float y (exact product of the high parts by fma). */
+static df_t df_mulf(df_t x, float y)
+{
+    float p = x.x * y;
+    float e = fma(x.x, y, -p) + x.y * y;
+    return quick_two_sum(p, e);
+}
+
+static df_t df_mul(df_t x, df_t y)
+{
+    float p = x.x * y.x;
+    float e = fma(x.x, y.x, -p) + (x.x * y.y + x.y * y.x);
+    return quick_two_sum(p, e);
+}
+
+static df_t df_div(df_t x, df_t y)
+{
+    float q1 = x.x / y.x, q2;
+    df_t r = df_add(x, df_neg(df_mulf(y, q1)));
+    q2 = r.x / y.x;
+    r = df_add(r, df_neg(df_mulf(y, q2)));
+    return df_add(quick_two_sum(q1, q2), (df_t)(r.x / y.x, 0));
+}
+
+static df_t df_of(float x)
+{
+    return (df_t)(x, 0);
+}
+
+/* g (9 pairs) at (a, b): (X, Y, W) in double-float. */
+static void df_affine3(__global const float *g, df_t a, df_t b, df_t *X, df_t *Y, df_t *W)
+{
+    df_t gg[9];
+    int i;
+    for (i = 0; i < 9; i++)
+        gg[i] = (df_t)(g[2 * i], g[2 * i + 1]);
+    *X = df_add(df_add(df_mul(gg[0], a), df_mul(gg[1], b)), gg[2]);
+    *Y = df_add(df_add(df_mul(gg[3], a), df_mul(gg[4], b)), gg[5]);
+    *W = df_add(df_add(df_mul(gg[6], a), df_mul(gg[7], b)), gg[8]);
+}
+
+/* The preimage of screen point (a, b) through H^-1; 0 when not visible. */
+static int df_projective(__global const float *g, df_t a, df_t b, df_t *x, df_t *y)
+{
+    df_t X, Y, W;
+    df_affine3(g, a, b, &X, &Y, &W);
+    if (!(W.x > 0))
+        return 0;
+    *x = df_div(X, W);
+    *y = df_div(Y, W);
+    return isfinite(x->x) && isfinite(y->x);
+}
+
+/* The u-interval of row v in the float quad q widened by `widen`: a
+ * superset of quad_row's (the vertices are good to ~1e-7 relative). */
+static int quad_row_wide(const float *q, float v, float widen, float *lo, float *hi)
+{
+    int i, any = 0;
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    for (i = 0; i < 4; i++) {
+        float au = q[2 * i], av = q[2 * i + 1], bu = q[(2 * i + 2) % 8],
+              bv = q[(2 * i + 3) % 8];
+        float vmin = fmin(av, bv), vmax = fmax(av, bv), t, u;
+        if (v < vmin - widen || v > vmax + widen)
+            continue;
+        any = 1;
+        if (vmax - vmin <= widen) {
+            /* Nearly along the row: all of it. */
+            *lo = fmin(*lo, fmin(au, bu));
+            *hi = fmax(*hi, fmax(au, bu));
+            continue;
+        }
+        t = (v - av) / (bv - av);
+        t = clamp(t, 0.0f, 1.0f);
+        u = au + (bu - au) * t;
+        /* The slope turns the vertices' error in v into one in u. */
+        {
+            float slack = widen * (1 + fabs(bu - au) / (vmax - vmin));
+            *lo = fmin(*lo, u - slack);
+            *hi = fmax(*hi, u + slack);
+        }
+    }
+    return any;
+}
+
+/* jac_norms at the preimage (u, v): the Jacobian's entries in
+ * double-float, then the largest singular value in the cancellation-free
+ * form (|(a + d, c - b)| + |(a - d, b + c)|) / 2 (the C code's
+ * sqrt(S^2 - 4 det^2) would lose half the float digits where the two
+ * singular values are close) and the columns' norms. */
+static float jac_norms_df(__global const float *P, df_t u, df_t v, float *nu, float *nv)
+{
+    df_t X, Y, W, x, y, hh[9];
+    float a, b, c, d, m, s1, s2;
+    int i;
+    for (i = 0; i < 9; i++)
+        hh[i] = (df_t)(P[2 * (P_H + i)], P[2 * (P_H + i) + 1]);
+    df_affine3(P + 2 * P_H, u, v, &X, &Y, &W);
+    if (!(W.x > 0))
+        return 0;
+    x = df_div(X, W);
+    y = df_div(Y, W);
+    a = df_div(df_add(hh[0], df_neg(df_mul(x, hh[6]))), W).x;
+    b = df_div(df_add(hh[1], df_neg(df_mul(x, hh[7]))), W).x;
+    c = df_div(df_add(hh[3], df_neg(df_mul(y, hh[6]))), W).x;
+    d = df_div(df_add(hh[4], df_neg(df_mul(y, hh[7]))), W).x;
+    m = fmax(fmax(fabs(a), fabs(b)), fmax(fabs(c), fabs(d)));
+    if (!(m > 0) || !isfinite(m))
+        return 0;
+    *nu = hypot(a, c);
+    *nv = hypot(b, d);
+    a /= m;
+    b /= m;
+    c /= m;
+    d /= m;
+    s1 = sqrt((a + d) * (a + d) + (c - b) * (c - b));
+    s2 = sqrt((a - d) * (a - d) + (b + c) * (b + c));
+    return m * 0.5f * (s1 + s2);
+}
+#endif
+
+__kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_COUNT (float: pairs) */
+                               const int kind,
+                               __global const long *lv,        /* 16 per band */
+                               const int stride,               /* of the band ids */
+                               const int max_level,            /* the level rule's cap */
+                               const int aniso,                /* params.aniso_levels */
+                               const int clamp,
+                               const int texel0,               /* level 0 holds the texels */
+                               __global const real_t *pyr,
+                               __global const real_t *border,  /* 4 */
+                               const long first,               /* first pixel of the tile */
+                               const int npix,
+                               const long out_w,
+                               __global real_t *out_sum,       /* 4 per pixel */
+                               __global real_t *out_weight,
+                               __global int *out_info)         /* 4 per pixel: flags, levels
+                                                                  jx | jy << 16, samples,
+                                                                  non-zero samples */
+{
+    const int gid = (int)get_global_id(0);
+    const long p = first + gid;
+    real_t h[9], hinv[9], q[8], sum[4] = { 0, 0, 0, 0 }, weight = 0, x0, y0, s, R, sigma;
+    real_t adet, far_det, alpha_scale, step, vstep, scale4, bd[WT_CHANNELS], qvmin, qvmax, M = 0;
+#ifndef WT_ACC_DOUBLE
+    real_t comp[4] = { 0, 0, 0, 0 }, wcomp = 0;
+    df_t ds;
+#endif
+    int flags = 0, Cx = 0, Cy = 0, Lx = 0, Ly = 0, band, i, c, ambiguous = 0;
+    int nsky = 0, nfar = 0, nnear = 0;
+    long samples = 0, coefs = 0, k, kq0, kq1;
+    axis_t ax, ay;
+    long off;
+
+    if (gid >= npix)
+        return;
+    for (i = 0; i < 9; i++) {
+#ifdef WT_ACC_DOUBLE
+        h[i] = P[P_H + i];
+        hinv[i] = P[P_HINV + i];
+#else
+        h[i] = P[2 * (P_H + i)] + P[2 * (P_H + i) + 1];
+        hinv[i] = P[2 * (P_HINV + i)] + P[2 * (P_HINV + i) + 1];
+#endif
+    }
+#ifdef WT_ACC_DOUBLE
+    adet = P[P_ADET];
+    far_det = P[P_FAR];
+    s = P[P_S];
+    R = P[P_R];
+    sigma = P[P_SIGMA];
+    alpha_scale = P[P_ALPHA];
+#else
+    adet = P[2 * P_ADET];
+    far_det = P[2 * P_FAR];
+    s = P[2 * P_S];
+    ds = (df_t)(P[2 * P_S], P[2 * P_S + 1]);
+    R = P[2 * P_R];
+    sigma = P[2 * P_SIGMA];
+    alpha_scale = P[2 * P_ALPHA];
+#endif
+    for (c = 0; c < WT_CHANNELS; c++)
+        bd[c] = border[c];
+    /* p - (p / w) w rather than p % w: clang pairs the two into a form with
+     * LLVM's freeze, which Oclgrind 21.10 cannot run */
+    y0 = (real_t)(p / out_w);
+    x0 = (real_t)(p - (long)y0 * out_w) + (real_t)0.5;
+    y0 += (real_t)0.5;
+
+    /* The support square's corners (support_quad's order): their preimages
+     * (the quad) and whether they are near (|det D tau| >= far_det), far or
+     * beyond the horizon, each decided with a margin. Visibility (the third
+     * row of H^-1) and 1/W are affine on the screen, so all four near means
+     * the whole square is near: the C path's footprint has no sky or far
+     * part (wt_interp_footprint); all four beyond the horizon, all sky; all
+     * four far, all far. */
+    for (i = 0; i < 4; i++) {
+        const real_t cx = i == 1 || i == 2 ? 1 : -1, cy = i >= 2 ? 1 : -1;
+        real_t u, v, det, wq, wscale;
+#ifdef WT_ACC_DOUBLE
+        const real_t a = x0 + cx * s, b = y0 + cy * s;
+        wq = hinv[6] * a + hinv[7] * b + hinv[8];
+        wscale = fabs(hinv[6] * a) + fabs(hinv[7] * b) + fabs(hinv[8]);
+        if (wq < -VIS_MARGIN * wscale) {
+            nsky++;
+            continue;
+        }
+        if (!(wq > VIS_MARGIN * wscale) || !projective(hinv, a, b, &u, &v)) {
+            flags |= FLAG_SKY;
+            continue;
+        }
+        det = jac_det(h, adet, u, v);
+#else
+        df_t du, dv, X, Y, W;
+        const df_t a = df_add(df_of(x0), cx > 0 ? ds : df_neg(ds));
+        const df_t b = df_add(df_of(y0), cy > 0 ? ds : df_neg(ds));
+        df_affine3(P + 2 * P_HINV, a, b, &X, &Y, &W);
+        wq = W.x;
+        wscale = fabs(hinv[6] * a.x) + fabs(hinv[7] * b.x) + fabs(hinv[8]);
+        if (wq < -VIS_MARGIN * wscale) {
+            nsky++;
+            continue;
+        }
+        if (!(wq > VIS_MARGIN * wscale)) {
+            flags |= FLAG_SKY;
+            continue;
+        }
+        du = df_div(X, W);
+        dv = df_div(Y, W);
+        u = du.x;
+        v = dv.x;
+        if (!isfinite(u) || !isfinite(v)) {
+            flags |= FLAG_SKY;
+            continue;
+        }
+        df_affine3(P + 2 * P_H, du, dv, &X, &Y, &W);
+        det = W.x > 0 ? adet / (W.x * W.x * W.x) : -1;
+#endif
+        if (det >= far_det * (1 + FAR_MARGIN)) {
+            nnear++;
+            q[2 * i] = u;
+            q[2 * i + 1] = v;
+            M = fmax(M, fmax(fabs(u), fabs(v)));
+        } else if (det < far_det * (1 - FAR_MARGIN)) {
+            nfar++;
+        } else {
+            flags |= FLAG_FAR;
+        }
+    }
+    if (nsky == 4 || (nfar == 4 && !clamp)) {
+        /* No near part: the C path's value is the background (or the far
+         * value: the texture's mean, the border colour for border) times
+         * the quadrature's weight over that weight; returned as the value
+         * over a weight of 1. (Clamp's far part takes point samples.) */
+        for (c = 0; c < 4; c++)
+            out_sum[4 * gid + c] = nsky == 4 ? P_AT(P_BG + c) : P_AT(P_FARV + c);
+        out_weight[gid] = 1;
+        out_info[4 * gid] = 0;
+        out_info[4 * gid + 1] = 0;
+        out_info[4 * gid + 2] = 0;
+        out_info[4 * gid + 3] = 0;
+        return;
+    }
+    if (nnear != 4)
+        flags |= (nsky ? FLAG_SKY : 0) | (nfar ? FLAG_FAR : 0);
+    if (!flags && !(M < COORD_MAX))
+        flags |= FLAG_RANGE;
+    if (flags) {
+        out_info[4 * gid] = flags;
+        out_info[4 * gid + 1] = 0;
+        out_info[4 * gid + 2] = 0;
+        out_info[4 * gid + 3] = 0;
+        for (c = 0; c < 4; c++)
+            out_sum[4 * gid + c] = 0;
+        out_weight[gid] = 0;
+        return;
+    }
+
+    /* The levels (levels_around and wt_interp_build in lib/interp_filter.c):
+     * per axis the coarsest (and the finest) the rule asks at the centre's
+     * preimage and at the preimages of the four points at 0.7 s on the
+     * diagonals (those that are near); the finer where they differ by one;
+     * then, where the pyramid lacks that band, finer ones as
+     * wt_interp_build steps down. */
+    for (i = -1; i < 4; i++) {
+        const real_t dx = i == 1 || i == 2 ? 1 : -1, dy = i >= 2 ? 1 : -1;
+        real_t smax, w, u, v, nu = 0, nv = 0;
+        int jx, jy, vis;
+#ifdef WT_ACC_DOUBLE
+        if (i < 0)
+            vis = projective(hinv, x0, y0, &u, &v);
+        else
+            vis = projective(hinv, x0 + (real_t)0.7 * s * dx, y0 + (real_t)0.7 * s * dy, &u, &v);
+        smax = vis ? jac_norms(h, u, v, &nu, &nv) : 0;
+#else
+        df_t du, dv;
+        if (i < 0)
+            vis = df_projective(P + 2 * P_HINV, df_of(x0), df_of(y0), &du, &dv);
+        else
+            vis = df_projective(P + 2 * P_HINV, df_add(df_of(x0), df_mulf(ds, 0.7f * dx)),
+                                df_add(df_of(y0), df_mulf(ds, 0.7f * dy)), &du, &dv);
+        u = du.x;
+        v = dv.x;
+        smax = vis ? jac_norms_df(P, du, dv, &nu, &nv) : 0;
+#endif
+        if (!vis) {
+            /* Inside the near square: not expected; the host decides. */
+            ambiguous = 1;
+            continue;
+        }
+        if (i >= 0) {
+            /* a point that is not near is skipped */
+            w = h[6] * u + h[7] * v + h[8];
+            if (!(w > 0) || adet / (w * w * w) < far_det)
+                continue;
+        }
+        levels_of(smax, nu, nv, alpha_scale, max_level, aniso, EPS_LEVEL, &jx, &jy, &ambiguous);
+        Cx = i < 0 || jx > Cx ? jx : Cx;
+        Cy = i < 0 || jy > Cy ? jy : Cy;
+        Lx = i < 0 || jx < Lx ? jx : Lx;
+        Ly = i < 0 || jy < Ly ? jy : Ly;
+    }
+    /* a footprint whose scale spans one level samples at the finer one */
+    if (Cx - Lx == 1)
+        Cx = Lx;
+    if (Cy - Ly == 1)
+        Cy = Ly;
+    while (Cx >= stride || Cy >= stride || !lv[16 * (Cy * stride + Cx) + 13]) {
+        const int mx = Cx >= Cy, my = Cy >= Cx;
+        Cx -= mx;
+        Cy -= my;
+    }
+    if (ambiguous)
+        flags |= FLAG_LEVEL;
+
+    step = ldexp((real_t)1, Cx);
+    vstep = ldexp((real_t)1, Cy);
+    scale4 = ldexp((real_t)1, Cx + Cy);
+    band = Cy * stride + Cx;
+    load_axis(lv + 16 * band, &ax);
+    load_axis(lv + 16 * band + 6, &ay);
+    off = lv[16 * band + 12];
+    qvmin = fmin(fmin(q[1], q[3]), fmin(q[5], q[7]));
+    qvmax = fmax(fmax(q[1], q[3]), fmax(q[5], q[7]));
+#ifdef WT_ACC_DOUBLE
+    /* Rows: every lattice row the quad reaches, and one more each side
+     * (quad_row says those are empty, as for the C path's box rows). */
+    kq0 = (long)ceil((qvmin - 0.5) / vstep) - 1;
+    kq1 = (long)floor((qvmax - 0.5) / vstep) + 1;
+#else
+    const float widen = QUAD_WIDEN * (1 + M);
+    /* N = (X - x0 W, Y - y0 W) and W, affine in (u, v): the offsets from
+     * the pixel centre N / W come without the cancellation of X / W - x0.
+     * Coefficients rx, ry, rw of u, v, 1 in double-float. */
+    df_t rx[3], ry[3], rw[3];
+    for (i = 0; i < 3; i++) {
+        rw[i] = (df_t)(P[2 * (P_H + 6 + i)], P[2 * (P_H + 6 + i) + 1]);
+        rx[i] = df_add((df_t)(P[2 * (P_H + i)], P[2 * (P_H + i) + 1]), df_neg(df_mulf(rw[i], x0)));
+        ry[i] = df_add((df_t)(P[2 * (P_H + 3 + i)], P[2 * (P_H + 3 + i) + 1]),
+                       df_neg(df_mulf(rw[i], y0)));
+    }
+    kq0 = (long)ceil((qvmin - widen - 0.5f) / vstep) - 1;
+    kq1 = (long)floor((qvmax + widen - 0.5f) / vstep) + 1;
+#endif
+    for (k = kq0; k <= kq1 && !flags; k++) {
+        const real_t v = vstep * (real_t)k + (real_t)0.5;
+        real_t lo, hi;
+        long c0, c1, col, ey, rowbase = 0, ex;
+        long tm = 0;
+#ifdef WT_ACC_DOUBLE
+        if (!quad_row(q, v, &lo, &hi))
+            continue;
+        lo = lo - 1e-9 * (1 + fabs(lo));
+        hi = hi + 1e-9 * (1 + fabs(hi));
+#else
+        if (!quad_row_wide(q, v, widen, &lo, &hi))
+            continue;
+        lo -= widen;
+        hi += widen;
+#endif
+        c0 = (long)ceil((lo - (real_t)0.5) / step);
+        c1 = (long)floor((hi - (real_t)0.5) / step) + 1;
+        if (c1 < c0)
+            c1 = c0;
+        samples += c1 - c0;
+        ey = entry_of(&ay, k, clamp);
+        if (ey >= 0)
+            rowbase = off + ey * ax.n * WT_CHANNELS;
+        /* The row's entries step one column at a time: periodic axes keep
+         * (t m) mod period, bounded ones the offset from `first`. */
+        if (ax.bounded) {
+            ex = c0 - ax.first;
+        } else {
+            long m = c0 % ax.period;
+            if (m < 0)
+                m += ax.period;
+            tm = (ax.t * m) % ax.period;
+            ex = 0;
+        }
+        {
+#ifdef WT_ACC_DOUBLE
+            const real_t u0 = step * (real_t)c0 + 0.5;
+            real_t X = h[0] * u0 + h[1] * v + h[2], Y = h[3] * u0 + h[4] * v + h[5];
+            real_t Wc = h[6] * u0 + h[7] * v + h[8];
+            const real_t dX = h[0] * step, dY = h[3] * step, dW = h[6] * step;
+#else
+            /* the v and constant parts, once per row */
+            const df_t vv = df_of(v);
+            const df_t gx = df_add(df_mul(rx[1], vv), rx[2]);
+            const df_t gy = df_add(df_mul(ry[1], vv), ry[2]);
+            const df_t gw = df_add(df_mul(rw[1], vv), rw[2]);
+#endif
+            for (col = c0; col < c1; col++) {
+                real_t f = 0;
+#ifdef WT_ACC_DOUBLE
+                if (Wc > 0) {
+                    const real_t det = adet / (Wc * Wc * Wc);
+                    if (det >= far_det)
+                        f = det * filter_eval(kind, R, sigma, X / Wc - x0, Y / Wc - y0);
+                }
+                X += dX;
+                Y += dY;
+                Wc += dW;
+#else
+                const float u = step * (float)col + 0.5f;
+                const df_t Wd = df_add(df_mulf(rw[0], u), gw);
+                if (Wd.x > 0) {
+                    const float Wc = Wd.x, det = adet / (Wc * Wc * Wc);
+                    if (det >= far_det) {
+                        const df_t Nx = df_add(df_mulf(rx[0], u), gx);
+                        const df_t Ny = df_add(df_mulf(ry[0], u), gy);
+                        const float dx = df_div(Nx, Wd).x, dy = df_div(Ny, Wd).x;
+                        const float r2 = dx * dx + dy * dy;
+                        if ((kind == K_BOX && (fabs(fabs(dx) - R) <= EDGE_EPS * R ||
+                                               fabs(fabs(dy) - R) <= EDGE_EPS * R)) ||
+                            ((kind == K_DISC || kind == K_GAUSSIAN) &&
+                             fabs(r2 - R * R) <= 4 * EDGE_EPS * R * R))
+                            flags |= FLAG_EDGE;
+                        f = det * filter_eval(kind, R, sigma, dx, dy);
+                    }
+                }
+#endif
+                if (f != 0) {
+                    const real_t val = f * scale4;
+                    long e;
+                    if (ey < 0) {
+                        e = -1;
+                    } else if (ax.bounded) {
+                        e = ex < 0 ? (clamp ? 0 : -1) : ex >= ax.n ? (clamp ? ax.n - 1 : -1) : ex;
+                    } else {
+                        e = tm >> ax.shift;
+                    }
+#ifdef WT_ACC_DOUBLE
+                    weight += val;
+                    for (c = 0; c < WT_CHANNELS; c++)
+                        sum[c] += val * (e < 0 ? bd[c] : pyr[rowbase + e * WT_CHANNELS + c]);
+#else
+                    {
+                        const float y = val - wcomp, z = weight + y;
+                        wcomp = (z - weight) - y;
+                        weight = z;
+                    }
+                    for (c = 0; c < WT_CHANNELS; c++) {
+                        const float g = e < 0 ? bd[c] : pyr[rowbase + e * WT_CHANNELS + c];
+                        const float y = val * g - comp[c], z = sum[c] + y;
+                        comp[c] = (z - sum[c]) - y;
+                        sum[c] = z;
+                    }
+#endif
+                    coefs++;
+                }
+                if (ax.bounded) {
+                    ex++;
+                } else {
+                    tm += ax.t;
+                    if (tm >= ax.period)
+                        tm -= ax.period;
+                }
+            }
+        }
+    }
+#ifdef WT_ACC_DOUBLE
+    if (!flags && weight == 0 && texel0) {
+        /* No lattice point carries weight (magnification onto a sliver):
+         * the C path takes the texel holding the centre's preimage
+         * (wt_pixel_nearest_texel) with weight 1, and level 0 of the
+         * texel model's pyramid is the texels under the wrap. */
+        axis_t x0a, y0a;
+        real_t u, v;
+        long ex0, ey0;
+        load_axis(lv, &x0a);
+        load_axis(lv + 6, &y0a);
+        if (projective(hinv, x0, y0, &u, &v) && fabs(u) < COORD_MAX && fabs(v) < COORD_MAX) {
+            ey0 = entry_of(&y0a, (long)floor(v), clamp);
+            ex0 = ey0 >= 0 ? entry_of(&x0a, (long)floor(u), clamp) : -1;
+            for (c = 0; c < WT_CHANNELS; c++)
+                sum[c] = ex0 < 0 ? bd[c] : pyr[lv[12] + (ey0 * x0a.n + ex0) * WT_CHANNELS + c];
+            weight = 1;
+            coefs = 0;
+        }
+    }
+#endif
+    if (!flags && weight == 0)
+        flags |= FLAG_WEIGHT;
+    out_info[4 * gid] = flags;
+    out_info[4 * gid + 1] = Cx | Cy << 16;
+    out_info[4 * gid + 2] = samples > 0x7fffffff ? 0x7fffffff : (int)samples;
+    out_info[4 * gid + 3] = coefs > 0x7fffffff ? 0x7fffffff : (int)coefs;
+    for (c = 0; c < 4; c++)
+        out_sum[4 * gid + c] = sum[c];
+    out_weight[gid] = weight;
+}
