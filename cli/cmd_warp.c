@@ -30,6 +30,7 @@ void cmd_warp_help(FILE *f)
             "                    [--size WxH] [--filter NAME] [--sigma S] [--radius R]\n"
             "                    [--method interp|wavelet|direct|direct-d6] [--tol T]\n"
             "                    [--model texel|d6] [--alpha A] [--detail-tol T]\n"
+            "                    [--aniso-levels N] [--interp-device sample|merge]\n"
             "                    [--error-map FILE] [--keep F]\n"
             "                    [--levels N] [--wrap periodic|mirror|clamp|border]\n"
             "                    [--background C] [--border C] [--horizon-periods K]\n"
@@ -92,6 +93,10 @@ void cmd_warp_help(FILE *f)
             "  --detail-tol T      interp: keep a detail where its weight exceeds T times\n"
             "                      the pixel's weight, 0 <= T <= 1 (default:\n"
             "                      min(tol / 10, 1e-3))\n"
+            "  --aniso-levels N    interp: the lattice steps along u and v may differ by\n"
+            "                      up to 2^N, so that a footprint stretched along an\n"
+            "                      axis samples at its own scale along each, 0..16\n"
+            "                      (default 6; 0: one step, the short axis's)\n"
             "  --model M           interp's texture model: texel (default; the texel-centre\n"
             "                      sum, as direct) or d6 (the D6 reconstruction, as\n"
             "                      direct-d6; periodic and mirror wraps)\n"
@@ -141,13 +146,17 @@ void cmd_warp_help(FILE *f)
             "  --tile N            output pixels per tile, 0 (default: %d) to %d\n"
             "  --merge-precision P accumulation of the OpenCL merge: double (default,\n"
             "                      where the device has fp64) or float (compensated)\n"
-            "  --interp-device D   interp on OpenCL: sample (default, no details) or merge\n"
+            "  --interp-device D   interp on OpenCL: sample (default: the device samples\n"
+            "                      the filter of every pixel that needs no details, the\n"
+            "                      host does the others) or merge (the host builds every\n"
+            "                      filter, the device merges); the same image either way\n"
             "  -h, --help          show this help and exit\n"
             "\n"
-            "OpenCL runs the texture's decomposition (in double, where the device has\n"
+            "OpenCL runs the interp method (see --interp-device), the texture's\n"
+            "decomposition where a method needs it (in double, where the device has\n"
             "fp64; else the CPU does) and the wavelet method's merge (in double where\n"
             "the device has fp64, else in float with compensated summation); the\n"
-            "filters are built, and the direct methods run, on the host threads.\n"
+            "wavelet filters are built, and the direct methods run, on the host threads.\n"
             "\n",
             CLI_MAX_THREADS, CLI_DEFAULT_TILE, CLI_MAX_TILE);
     fprintf(f,
@@ -190,7 +199,8 @@ enum {
     OPT_DETAIL_TOL,
     OPT_MODEL,
     OPT_ERROR_MAP,
-    OPT_INTERP_DEVICE
+    OPT_INTERP_DEVICE,
+    OPT_ANISO_LEVELS
 };
 
 static const char *const wrap_names[] = { "periodic", "mirror", "clamp", "border", NULL };
@@ -417,6 +427,7 @@ int cmd_warp(int argc, char **argv)
         { "tile", required_argument, NULL, OPT_TILE },
         { "merge-precision", required_argument, NULL, OPT_MERGE_PRECISION },
         { "interp-device", required_argument, NULL, OPT_INTERP_DEVICE },
+        { "aniso-levels", required_argument, NULL, OPT_ANISO_LEVELS },
         { "alpha", required_argument, NULL, OPT_ALPHA },
         { "detail-tol", required_argument, NULL, OPT_DETAIL_TOL },
         { "model", required_argument, NULL, OPT_MODEL },
@@ -435,7 +446,7 @@ int cmd_warp(int argc, char **argv)
     double refine_tol = -1.0, filter_threshold = -1.0, alpha = -1.0, detail_tol = -1.0;
     const char *error_map = NULL;
     float *error_values = NULL;
-    long patch_levels = -1, max_depth = -1;
+    long patch_levels = -1, max_depth = -1, aniso_levels = -1;
     long levels_opt = -1, threads = 0, tile = 0;
     int merge_precision = WT_PRECISION_DOUBLE;
     int interp_device = WT_INTERP_DEVICE_SAMPLE;
@@ -601,6 +612,10 @@ int cmd_warp(int argc, char **argv)
                 return CLI_EXIT_USAGE;
             break;
         }
+        case OPT_ANISO_LEVELS:
+            if (cli_parse_long("--aniso-levels", optarg, 0, 16, &aniso_levels) != 0)
+                return CLI_EXIT_USAGE;
+            break;
         case OPT_INTERP_DEVICE: {
             /* in wt_interp_device's order */
             static const char *const device_names[] = { "sample", "merge", NULL };
@@ -683,6 +698,8 @@ int cmd_warp(int argc, char **argv)
         params.max_depth = (int)max_depth;
     if (alpha >= 0)
         params.interp_alpha = alpha;
+    if (aniso_levels >= 0)
+        params.aniso_levels = (int)aniso_levels;
     if (detail_tol >= 0)
         params.detail_tol = detail_tol;
     params.model = (wt_texel_model)model;
@@ -813,7 +830,11 @@ int cmd_warp(int argc, char **argv)
     printf(", horizon periods %g\n", params.horizon_periods);
     cli_backend_describe(&be, backend_text, sizeof backend_text);
     printf("backend: %s; threads %d", backend_text, stats.threads);
-    if (be.backend == WT_BACKEND_OPENCL && tp.backend == WT_BACKEND_CPU)
+    /* Only where a decomposition was asked of a device without fp64 (interp
+     * and direct build none). */
+    if (be.backend == WT_BACKEND_OPENCL && cli_backend_double(&be) == WT_BACKEND_CPU &&
+        (method == WT_METHOD_WAVELET || method == WT_METHOD_DIRECT_D6 ||
+         compare == WT_METHOD_DIRECT_D6 || have_keep))
         printf("; decomposition on %s (the device has no fp64)", cli_backend_name(tp.backend));
     printf("\n");
     printf("time %s: %.3f ms\n", cli_method_names[method], ms);

@@ -372,12 +372,12 @@ typedef enum wt_method {
 
 /* The interp method with the OpenCL backend (wt_warp_params.interp_device):
  * SAMPLE: the device computes every pixel it can whole (level rule, samples
- * of F, sum against the pyramid: the near part with max_depth = 0, no
- * details) and the host threads do the rest (pixels with sky or far parts
- * in their support, user mappings and filters) in full; MERGE: the host
- * threads build each pixel's representation, details included, and the
- * device merges it with the pyramid (the same image as the CPU, to
- * rounding). */
+ * of F, sum against the pyramid) and the host threads do the rest in full:
+ * pixels with sky or far parts in their support, the pixels the C path
+ * refines with details, user mappings and filters; MERGE: the host threads
+ * build each pixel's representation, details included, and the device
+ * merges it with the pyramid. Either way the CPU path's image, to rounding
+ * (docs/resampling.md). */
 typedef enum wt_interp_device {
     WT_INTERP_DEVICE_SAMPLE = 0,
     WT_INTERP_DEVICE_MERGE = 1
@@ -428,10 +428,11 @@ typedef struct wt_warp_params {
     void *progress_user;
     /* Execution; none of these changes the output (bit for bit, except the
      * backend: see merge_precision). */
-    wt_backend backend;      /* wavelet method: where the merge runs.
-                                WT_BACKEND_CPU (default) or WT_BACKEND_OPENCL
-                                (needs a ctx; the filters are built on the host
-                                while the device merges the previous tile) */
+    wt_backend backend;      /* interp and wavelet methods: WT_BACKEND_CPU
+                                (default) or WT_BACKEND_OPENCL (needs a ctx;
+                                interp: see interp_device; wavelet: the filters
+                                are built on the host while the device merges
+                                the previous tile) */
     int threads;             /* host worker threads: 0 (default) = every online
                                 core, else 1..256 */
     size_t tile_pixels;      /* output pixels per tile: 0 (default) = 1024 */

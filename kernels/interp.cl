@@ -45,6 +45,9 @@ typedef float real_t;
                              nearest texel */
 #define FLAG_EDGE 16      /* float: a sample within rounding of a filter's jump */
 #define FLAG_RANGE 32     /* coordinates too large for the lattice arithmetic */
+#define FLAG_MODEL 64     /* the D6 model, magnified: direct-d6 (wt_interp_subtexel) */
+#define FLAG_DETAILS 128  /* the C path would refine (max_depth > 0): an edge whose jump
+                             matters or a footprint whose level varies (interp_filter.c) */
 
 /* Filter kinds, as wt_filter_kind. */
 #define K_GAUSSIAN 0
@@ -171,7 +174,9 @@ __kernel void wt_interp_merge(__global const int *pix,        /* 2 per pixel: se
 #define P_ALPHA 23
 #define P_BG 24      /* the background colour (4) */
 #define P_FARV 28    /* the far part's value (4) */
-#define P_COUNT 32
+#define P_DTOL 32    /* detail_tol, 0 when max_depth is 0 (no details) */
+#define P_EDGE 33    /* the prefilter's jump at its radius over its peak */
+#define P_COUNT 34
 /* A scene number in the kernel's precision. */
 #ifdef WT_ACC_DOUBLE
 #define P_AT(i) P[(i)]
@@ -303,23 +308,23 @@ static real_t jac_det(const real_t *h, real_t adet, real_t u, real_t v)
     return adet / (w * w * w);
 }
 
-/* quad_row (lib/interp_filter.c). */
+/* poly_row (lib/interp_filter.c) for the quad (the near polygon of a
+ * wholly near pixel: the corners' preimages, near_polygon's order). */
 static int quad_row(const real_t *q, real_t v, real_t *lo, real_t *hi)
 {
     int i, any = 0;
     *lo = INFINITY;
     *hi = -INFINITY;
     for (i = 0; i < 4; i++) {
-        real_t au = q[2 * i], av = q[2 * i + 1], bu = q[(2 * i + 2) % 8],
-               bv = q[(2 * i + 3) % 8];
-        real_t u;
+        const int k = (i + 1) % 4;
+        real_t au = q[2 * i], av = q[2 * i + 1], bu = q[2 * k], bv = q[2 * k + 1];
         if ((v < av && v < bv) || (v > av && v > bv))
             continue;
-        u = av == bv ? fmin(au, bu) : au + (bu - au) * (v - av) / (bv - av);
         if (av == bv) {
             *lo = fmin(*lo, fmin(au, bu));
             *hi = fmax(*hi, fmax(au, bu));
         } else {
+            real_t u = au + (bu - au) * (v - av) / (bv - av);
             *lo = fmin(*lo, u);
             *hi = fmax(*hi, u);
         }
@@ -451,7 +456,7 @@ static int df_projective(__global const float *g, df_t a, df_t b, df_t *x, df_t 
 }
 
 /* The u-interval of row v in the float quad q widened by `widen`: a
- * superset of quad_row's (the vertices are good to ~1e-7 relative). */
+ * superset of poly_row's (the vertices are good to ~1e-7 relative). */
 static int quad_row_wide(const float *q, float v, float widen, float *lo, float *hi)
 {
     int i, any = 0;
@@ -526,7 +531,8 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
                                const int max_level,            /* the level rule's cap */
                                const int aniso,                /* params.aniso_levels */
                                const int clamp,
-                               const int texel0,               /* level 0 holds the texels */
+                               const int texel0,               /* the texel model (else D6):
+                                                                  level 0 holds the texels */
                                __global const real_t *pyr,
                                __global const real_t *border,  /* 4 */
                                const long first,               /* first pixel of the tile */
@@ -542,6 +548,7 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
     const long p = first + gid;
     real_t h[9], hinv[9], q[8], sum[4] = { 0, 0, 0, 0 }, weight = 0, x0, y0, s, R, sigma;
     real_t adet, far_det, alpha_scale, step, vstep, scale4, bd[WT_CHANNELS], qvmin, qvmax, M = 0;
+    real_t fpeak = 0;   /* the largest |F| sampled */
 #ifndef WT_ACC_DOUBLE
     real_t comp[4] = { 0, 0, 0, 0 }, wcomp = 0;
     df_t ds;
@@ -587,7 +594,7 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
     x0 = (real_t)(p - (long)y0 * out_w) + (real_t)0.5;
     y0 += (real_t)0.5;
 
-    /* The support square's corners (support_quad's order): their preimages
+    /* The support square's corners (near_polygon's order): their preimages
      * (the quad) and whether they are near (|det D tau| >= far_det), far or
      * beyond the horizon, each decided with a margin. Visibility (the third
      * row of H^-1) and 1/W are affine on the screen, so all four near means
@@ -714,6 +721,10 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
             if (!(w > 0) || adet / (w * w * w) < far_det)
                 continue;
         }
+        /* The D6 model below the texel lattice (wt_interp_subtexel: at any
+         * of these points, alpha sigma_eff < sigma_max) is direct-d6's. */
+        if (!texel0 && smax > 0 && alpha_scale < smax * (1 + EPS_LEVEL))
+            flags |= FLAG_MODEL;
         levels_of(smax, nu, nv, alpha_scale, max_level, aniso, EPS_LEVEL, &jx, &jy, &ambiguous);
         Cx = i < 0 || jx > Cx ? jx : Cx;
         Cy = i < 0 || jy > Cy ? jy : Cy;
@@ -744,7 +755,7 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
     qvmax = fmax(fmax(q[1], q[3]), fmax(q[5], q[7]));
 #ifdef WT_ACC_DOUBLE
     /* Rows: every lattice row the quad reaches, and one more each side
-     * (quad_row says those are empty, as for the C path's box rows). */
+     * (poly_row says those are empty, as the C path's rows in its slack). */
     kq0 = (long)ceil((qvmin - 0.5) / vstep) - 1;
     kq1 = (long)floor((qvmax - 0.5) / vstep) + 1;
 #else
@@ -840,6 +851,7 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
                     }
                 }
 #endif
+                fpeak = fpeak > fabs(f) ? fpeak : fabs(f);
                 if (f != 0) {
                     const real_t val = f * scale4;
                     long e;
@@ -902,6 +914,23 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
 #endif
     if (!flags && weight == 0)
         flags |= FLAG_WEIGHT;
+    {
+        /* Where the C path (max_depth > 0) adds details, the host does the
+         * pixel: its refinement starts when the footprint's levels differ
+         * (Lx, Ly finer than Cx, Cy) or when the filter's jump at its edge,
+         * fpeak * P_EDGE, would weigh more than detail_tol times the weight
+         * one level down (lib/interp_filter.c, child_factor at an edge). */
+#ifdef WT_ACC_DOUBLE
+        const real_t dtol = P[P_DTOL], edge = P[P_EDGE];
+#else
+        const real_t dtol = P[2 * P_DTOL], edge = P[2 * P_EDGE];
+#endif
+        const real_t thr = dtol * fabs(weight);
+        if (!flags && (Cx > 0 || Cy > 0) && thr > 0 &&
+            (Lx < Cx || Ly < Cy ||
+             fpeak * edge * scale4 * ldexp((real_t)1, -((Cx > 0) + (Cy > 0))) > thr))
+            flags |= FLAG_DETAILS;
+    }
     out_info[4 * gid] = flags;
     out_info[4 * gid + 1] = Cx | Cy << 16;
     out_info[4 * gid + 2] = samples > 0x7fffffff ? 0x7fffffff : (int)samples;

@@ -176,10 +176,11 @@ static wt_status d6_integral(const wt_scene *sc, const wt_footprint *fp, double 
     sv = bv1 - bv0;
     if (!(su > 0 && sv > 0))
         return WT_OK;   /* a box of no area holds no integral */
-    /* Steps of at most 1/8 texel resolve T_rec (phi varies on that scale)
-     * and at most 1/64 of the box resolve F under magnification. */
-    hu = fmin(0.125, su / 64);
-    hv = fmin(0.125, sv / 64);
+    /* Steps of at most d6_step (1/8 texel: phi varies on that scale; finer
+     * for the interp D6 model at fine tolerances) resolve T_rec, and at most
+     * 1/64 of the box resolve F under magnification. */
+    hu = fmin(sc->d6_step, su / 64);
+    hv = fmin(sc->d6_step, sv / 64);
     work = ceil(su / hu) * ceil(sv / hv);
     if (work > DIRECT_MAX_WORK)
         return WT_ERR_SIZE;

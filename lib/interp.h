@@ -46,6 +46,14 @@ wt_interp_work *wt_interp_work_create(void);   /* NULL: out of memory */
 void wt_interp_work_free(wt_interp_work *w);
 const wt_interp_rep *wt_interp_work_rep(const wt_interp_work *w);
 
+/* sigma_eff: the scale in output pixels over which the prefilter varies
+ * (the level rule's unit; lib/interp_filter.c says why each). */
+double wt_interp_filter_scale(const wt_prefilter *f);
+/* The prefilter's jump at the edge of its support over its peak (1 for
+ * box and disc, exp(-R^2 / 2 sigma^2) for the gaussian, 0 for the filters
+ * that reach 0 continuously). */
+double wt_interp_edge_ratio(const wt_prefilter *f);
+
 /* The level rule at texture point (u, v), levels along u and v capped at
  * max_level: isotropic (aniso_levels = 0), the largest C >= 0 with
  * 2^C <= alpha * sigma_eff * s_min for both; else one per axis from the
@@ -66,10 +74,11 @@ int wt_interp_levels_of_pixel(const wt_scene *sc, double x0, double y0, int max_
  * the line cuts the square. Returns 0 (fp untouched) for user callbacks. */
 int wt_interp_footprint(const wt_scene *sc, double x0, double y0, wt_footprint *fp);
 
-/* Whether the level rule asks, at the pixel's probe, for a lattice finer
+/* Whether the level rule asks, at the pixel's probe or the four points of
+ * wt_interp_levels_of_pixel, for a lattice finer
  * than the texels (magnification): the D6 model then integrates the pixel
  * like direct-d6, since its pyramid starts at the texel lattice. */
-int wt_interp_subtexel(const wt_scene *sc, const wt_footprint *fp);
+int wt_interp_subtexel(const wt_scene *sc, const wt_footprint *fp, double x0, double y0);
 
 /* Builds the representation of pixel (x0, y0) into the work (levels capped
  * at max_level, the pyramid's). */

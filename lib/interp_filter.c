@@ -77,6 +77,13 @@ static int grow(void **p, size_t *cap, size_t need, size_t size)
     return 1;
 }
 
+/* k 2^j for lattice indices of either sign (a left shift of a negative
+ * value is undefined in C). */
+static inline int64_t shl(int64_t k, int j)
+{
+    return k * ((int64_t)1 << j);
+}
+
 /* 2^n for the small integer exponents of lattice steps and cell areas
  * (|n| < 64), without libm's ldexp on the hot paths. */
 static inline double pow2(int n)
@@ -128,7 +135,7 @@ const wt_interp_rep *wt_interp_work_rep(const wt_interp_work *w)
  * tent's kinks (at its centre lines, which no edge test sees) need R/4. The
  * discontinuous filters (box, disc, user) get R/2 and rely on the details
  * at their edges. */
-static double filter_scale(const wt_prefilter *f)
+double wt_interp_filter_scale(const wt_prefilter *f)
 {
     switch (f->kind) {
     case WT_FILTER_GAUSSIAN: return f->sigma;
@@ -191,13 +198,25 @@ static double jacobian_norms(const wt_scene *sc, double u, double v, double *nu,
     }
 }
 
-int wt_interp_subtexel(const wt_scene *sc, const wt_footprint *fp)
+int wt_interp_subtexel(const wt_scene *sc, const wt_footprint *fp, double x0, double y0)
 {
-    double nu, nv, smax;
-    if (!fp->has_probe)
-        return 0;
-    smax = jacobian_norms(sc, fp->probe_u, fp->probe_v, &nu, &nv);
-    return smax > 0 && sc->params.interp_alpha * filter_scale(&sc->filter) < smax;
+    static const double dx[5] = { 0, -1, 1, 1, -1 }, dy[5] = { 0, -1, -1, 1, 1 };
+    const double r = 0.7 * sc->filter_half_side, scale = sc->params.interp_alpha *
+                                                         wt_interp_filter_scale(&sc->filter);
+    int i;
+    /* The probe and the four points of levels_around. */
+    for (i = 0; i < 5; i++) {
+        double u = fp->probe_u, v = fp->probe_v, det, nu, nv, smax;
+        if (i == 0 && !fp->has_probe)
+            continue;
+        if (i > 0 && (!wt_map_inverse(&sc->map, x0 + r * dx[i], y0 + r * dy[i], &u, &v) ||
+                      !wt_map_jacobian(&sc->map, u, v, &det) || det < sc->far_det))
+            continue;
+        smax = jacobian_norms(sc, u, v, &nu, &nv);
+        if (smax > 0 && scale < smax)
+            return 1;
+    }
+    return 0;
 }
 
 /* The largest j <= max_level with 2^j <= r. */
@@ -213,7 +232,7 @@ void wt_interp_levels_at(const wt_scene *sc, double u, double v, int max_level, 
                          int *jy)
 {
     double nu = 0, nv = 0, smax = jacobian_norms(sc, u, v, &nu, &nv);
-    const double scale = sc->params.interp_alpha * filter_scale(&sc->filter);
+    const double scale = sc->params.interp_alpha * wt_interp_filter_scale(&sc->filter);
     const int aniso = sc->params.aniso_levels;
     *jx = *jy = 0;
     if (!(smax > 0))
@@ -459,7 +478,7 @@ typedef struct pixel_ctx {
 } pixel_ctx;
 
 /* F at lattice point (kx, ky) of the base level C (0 outside its rows). */
-static double base_at(const pixel_ctx *pc, int64_t kx, int64_t ky)
+static inline double base_at(const pixel_ctx *pc, int64_t kx, int64_t ky)
 {
     const base_row *r;
     if (ky < pc->row0 || ky >= pc->row0 + pc->nrows)
@@ -472,7 +491,7 @@ static double base_at(const pixel_ctx *pc, int64_t kx, int64_t ky)
 
 /* F at position (px, py): from the base grid where it is a level-C lattice
  * point, else the cache or a new evaluation. NaN on out of memory. */
-static double f_cached(pixel_ctx *pc, int64_t px, int64_t py)
+static inline double f_cached(pixel_ctx *pc, int64_t px, int64_t py)
 {
     const int64_t mx = ((int64_t)1 << pc->C[0]) - 1, my = ((int64_t)1 << pc->C[1]) - 1;
     sample_slot *s;
@@ -500,17 +519,74 @@ static const double PW[6] = { 3.0 / 256, -25.0 / 256, 150.0 / 256, 150.0 / 256, 
  * *edge is set when the point and its stencil mix zero and non-zero
  * samples: an edge of F's support (a jump) is in reach, where details do
  * not decay from level to level. */
-static double detail_at(pixel_ctx *pc, int jx, int jy, int64_t kx, int64_t ky, int ox, int oy,
-                        double f, int *edge)
+/* F at base column kx of a base row (0 outside it or without a row). */
+static inline double row_at(const pixel_ctx *pc, const base_row *r, int64_t kx)
+{
+    return r && kx >= r->c0 && kx < r->c1 ? pc->w->base_val[r->off + (size_t)(kx - r->c0)] : 0;
+}
+
+static inline const base_row *row_of(const pixel_ctx *pc, int64_t ky)
+{
+    return ky >= pc->row0 && ky < pc->row0 + pc->nrows ? &pc->w->rows[ky - pc->row0] : NULL;
+}
+
+/* detail_at where the coarser lattice is the base level C itself (the
+ * seeds, j = C, and the first refinement step, j = C - 1 on both axes):
+ * the stencil reads base rows directly. s = 0 (j = C) or 1 (j = C - 1):
+ * base index of offset o is (k + o) >> s. */
+static double detail_base(const pixel_ctx *pc, int s, int64_t kx, int64_t ky, int ox, int oy,
+                          double f, int *edge)
 {
     double pred = 0;
     int a, b, zero = f == 0, nonzero = f != 0;
     if (ox && oy) {
         for (b = 0; b < 6; b++) {
-            double r = 0;
-            int64_t py = (ky + 2 * b - 5) << jy;
+            const base_row *r = row_of(pc, (ky + 2 * b - 5) >> s);
+            double acc = 0;
             for (a = 0; a < 6; a++) {
-                double g = f_cached(pc, (kx + 2 * a - 5) << jx, py);
+                double g = row_at(pc, r, (kx + 2 * a - 5) >> s);
+                zero |= g == 0;
+                nonzero |= g != 0;
+                acc += PW[a] * g;
+            }
+            pred += PW[b] * acc;
+        }
+    } else if (ox) {
+        const base_row *r = row_of(pc, ky >> s);
+        for (a = 0; a < 6; a++) {
+            double g = row_at(pc, r, (kx + 2 * a - 5) >> s);
+            zero |= g == 0;
+            nonzero |= g != 0;
+            pred += PW[a] * g;
+        }
+    } else {
+        for (b = 0; b < 6; b++) {
+            double g = row_at(pc, row_of(pc, (ky + 2 * b - 5) >> s), kx >> s);
+            zero |= g == 0;
+            nonzero |= g != 0;
+            pred += PW[b] * g;
+        }
+    }
+    *edge = zero && nonzero;
+    return f - pred;
+}
+
+static double detail_at(pixel_ctx *pc, int jx, int jy, int64_t kx, int64_t ky, int ox, int oy,
+                        double f, int *edge)
+{
+    double pred = 0;
+    int a, b, zero = f == 0, nonzero = f != 0;
+    /* The coarser lattice is the base one: read its rows directly. */
+    if (jx == pc->C[0] && jy == pc->C[1])
+        return detail_base(pc, 0, kx, ky, ox, oy, f, edge);
+    if (jx == pc->C[0] - 1 && jy == pc->C[1] - 1)
+        return detail_base(pc, 1, kx, ky, ox, oy, f, edge);
+    if (ox && oy) {
+        for (b = 0; b < 6; b++) {
+            double r = 0;
+            int64_t py = shl(ky + 2 * b - 5, jy);
+            for (a = 0; a < 6; a++) {
+                double g = f_cached(pc, shl(kx + 2 * a - 5, jx), py);
                 zero |= g == 0;
                 nonzero |= g != 0;
                 r += PW[a] * g;
@@ -519,14 +595,14 @@ static double detail_at(pixel_ctx *pc, int jx, int jy, int64_t kx, int64_t ky, i
         }
     } else if (ox) {
         for (a = 0; a < 6; a++) {
-            double g = f_cached(pc, (kx + 2 * a - 5) << jx, ky << jy);
+            double g = f_cached(pc, shl(kx + 2 * a - 5, jx), shl(ky, jy));
             zero |= g == 0;
             nonzero |= g != 0;
             pred += PW[a] * g;
         }
     } else {
         for (b = 0; b < 6; b++) {
-            double g = f_cached(pc, kx << jx, (ky + 2 * b - 5) << jy);
+            double g = f_cached(pc, shl(kx, jx), shl(ky + 2 * b - 5, jy));
             zero |= g == 0;
             nonzero |= g != 0;
             pred += PW[b] * g;
@@ -655,7 +731,7 @@ static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
         } else {
             for (c = c0; c < c1; c++)
                 w->base_val[total + (size_t)(c - c0)] =
-                    f_at(sc, pc->x0, pc->y0, c << pc->C[0], (k0 + r) << pc->C[1]);
+                    f_at(sc, pc->x0, pc->y0, shl(c, pc->C[0]), shl(k0 + r, pc->C[1]));
         }
         total += (size_t)(c1 - c0);
     }
@@ -724,7 +800,7 @@ static wt_status push_active(wt_interp_work *w, int slot, int64_t kx, int64_t ky
  * peak: 1 for box and disc, exp(-R^2 / 2 sigma^2) for the truncated
  * gaussian, h just inside R over h(0) for a user function, 0 for the
  * filters that reach 0 continuously. */
-static double edge_ratio(const wt_prefilter *f)
+double wt_interp_edge_ratio(const wt_prefilter *f)
 {
     double peak;
     switch (f->kind) {
@@ -881,21 +957,21 @@ wt_status wt_interp_build(const wt_scene *sc, wt_interp_work *w, const wt_footpr
      * the cut. When even that jump's details would not matter one level
      * down, nothing is refined. */
     {
-        double jump = 0, fmax = 0;
+        double jump = 0, fmax_f = 0;
         const int cut = fp->far_weight != 0 || fp->sky_weight != 0;
         for (r = 0; r < pc.nrows; r++) {
             const base_row *row = &w->rows[r];
             int64_t ky = pc.row0 + r;
             for (c = row->c0; c < row->c1; c++) {
                 double f = fabs(w->base_val[row->off + (size_t)(c - row->c0)]);
-                fmax = f > fmax ? f : fmax;
+                fmax_f = f > fmax_f ? f : fmax_f;
                 if (cut && f > jump &&
                     (base_at(&pc, c - 1, ky) == 0 || base_at(&pc, c + 1, ky) == 0 ||
                      base_at(&pc, c, ky - 1) == 0 || base_at(&pc, c, ky + 1) == 0))
                     jump = f;
             }
         }
-        jump = fmax * edge_ratio(&sc->filter) > jump ? fmax * edge_ratio(&sc->filter) : jump;
+        jump = fmax(jump, fmax_f * wt_interp_edge_ratio(&sc->filter));
         if (jump * pow2(C[0] + C[1]) * child_factor(1, (C[0] > 0) + (C[1] > 0)) > thr &&
             (st = seed_edges(&pc, thr)) != WT_OK)
             return st;
@@ -957,14 +1033,14 @@ wt_status wt_interp_build(const wt_scene *sc, wt_interp_work *w, const wt_footpr
                         dx = dy = 2;   /* leave this parent */
                         break;
                     }
-                    s = slot_of(w, kx << lv[0], ky << lv[1]);
+                    s = slot_of(w, shl(kx, lv[0]), shl(ky, lv[1]));
                     if (!s)
                         return WT_ERR_OUT_OF_MEMORY;
                     if (s->detail_done)
                         continue;
                     s->detail_done = 1;
                     if (isnan(s->f)) {
-                        s->f = f_at(sc, x0, y0, kx << lv[0], ky << lv[1]);
+                        s->f = f_at(sc, x0, y0, shl(kx, lv[0]), shl(ky, lv[1]));
                         rep->samples++;
                     }
                     f = s->f;
@@ -1004,7 +1080,8 @@ wt_status wt_interp_build(const wt_scene *sc, wt_interp_work *w, const wt_footpr
                 }
         }
         /* This step's kept details into its rows. */
-        qsort(w->kept, w->nkept, sizeof *w->kept, cmp_kept);
+        if (w->nkept > 1)
+            qsort(w->kept, w->nkept, sizeof *w->kept, cmp_kept);
         for (i = 0; i < w->nkept; i++)
             if ((st = rep_add(rep, lv, w->kept[i].ky, w->kept[i].kx, w->kept[i].val)) != WT_OK)
                 return st;

@@ -204,22 +204,12 @@ double wt_cl_interp_alpha_scale(const wt_scene *sc)
     /* lib/interp_filter.c's filter_scale (a copy: it is static there; the
      * portability program compares the levels the kernel takes with the C
      * path's, so a change there that is not made here fails it). */
-    const wt_prefilter *f = &sc->filter;
-    double scale;
-    switch (f->kind) {
-    case WT_FILTER_GAUSSIAN: scale = f->sigma; break;
-    case WT_FILTER_LANCZOS3: scale = f->radius / 9; break;
-    case WT_FILTER_MITCHELL: scale = f->radius / 4; break;
-    case WT_FILTER_RAISED_COSINE: scale = f->radius / 3; break;
-    case WT_FILTER_TENT: scale = f->radius / 4; break;
-    default: scale = f->radius / 2; break;
-    }
-    return sc->params.interp_alpha * scale;
+    return sc->params.interp_alpha * wt_interp_filter_scale(&sc->filter);
 }
 
 /* Indices of the scene parameters, as kernels/interp.cl's P_*. */
 enum { P_H = 0, P_HINV = 9, P_ADET = 18, P_FAR = 19, P_S = 20, P_R = 21, P_SIGMA = 22,
-       P_ALPHA = 23, P_BG = 24, P_FARV = 28, P_COUNT = 32 };
+       P_ALPHA = 23, P_BG = 24, P_FARV = 28, P_DTOL = 32, P_EDGE = 33, P_COUNT = 34 };
 
 static void scene_params(const wt_scene *sc, double p[P_COUNT])
 {
@@ -233,12 +223,15 @@ static void scene_params(const wt_scene *sc, double p[P_COUNT])
     p[P_S] = sc->filter_half_side;
     p[P_R] = sc->filter.radius;
     p[P_SIGMA] = sc->filter.sigma;
-    /* as wt_interp_level_at: interp_alpha * filter_scale, then / sigma_max */
+    /* as wt_interp_levels_at: interp_alpha * filter_scale, then / the norms */
     p[P_ALPHA] = wt_cl_interp_alpha_scale(sc);
     for (i = 0; i < 4; i++) {
         p[P_BG + i] = sc->params.background[i];
         p[P_FARV + i] = sc->far_value[i];
     }
+    /* what decides whether the C path refines (FLAG_DETAILS) */
+    p[P_DTOL] = sc->params.max_depth > 0 ? sc->params.detail_tol : 0;
+    p[P_EDGE] = wt_interp_edge_ratio(&sc->filter);
 }
 
 /* ---- Device state. */

@@ -80,6 +80,7 @@ double wt_cl_interp_alpha_scale(const wt_scene *sc);
                                         model): the C path takes the nearest texel */
 #define WT_CL_INTERP_FLAG_EDGE 16    /* float: a sample within rounding of a filter's jump */
 #define WT_CL_INTERP_FLAG_RANGE 32   /* coordinates too large for the lattice arithmetic */
+#define WT_CL_INTERP_FLAG_MODEL 64   /* the D6 model magnified: direct-d6 (wt_interp_subtexel) */
 
 typedef struct wt_cl_interp wt_cl_interp;
 

@@ -23,6 +23,9 @@ typedef struct wt_scene {
     double far_det;
     /* Texture value used for the far part, per channel (docs/resampling.md). */
     double far_value[4];
+    /* direct-d6's quadrature step in texels (wt_scene_init: 1/8; the interp
+     * D6 model's magnified pixels use this integral, finer at fine tol). */
+    double d6_step;
     /* interp: the texture's pyramid (levels 0 .. pyramid->levels) and half
      * the texture's range, max - min per channel, for the error estimate. */
     const struct wt_pyramid *pyramid;

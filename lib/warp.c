@@ -172,7 +172,7 @@ static wt_status interp_near(const wt_scene *sc, wt_interp_work *iw, int merge_h
     const wt_interp_rep *rep;
     double t0 = wt_seconds_now(), t1;
     wt_status st;
-    if (sc->params.model == WT_MODEL_D6 && wt_interp_subtexel(sc, fp)) {
+    if (sc->params.model == WT_MODEL_D6 && wt_interp_subtexel(sc, fp, x0, y0)) {
         /* Magnified, the D6 model needs F below the texel lattice, where the
          * pyramid has no level: the integral of direct-d6 (docs/resampling.md). */
         st = wt_pixel_direct(sc, fp, x0, y0, 1, sum, wn, ps);
@@ -343,6 +343,12 @@ wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping
     sc->filter = *filter;
     sc->filter_half_side = wt_prefilter_half_side(filter);
     sc->h_integral = wt_prefilter_screen_integral(sc);
+    /* The midpoint rule's error on T_rec falls like the step squared: 1/8 of
+     * a texel is good to ~1e-4 on sharp edges; the D6 model's magnified
+     * pixels take 1/16 below tol 1e-4 and 1/32 below 1e-5 (16x the work). */
+    sc->d6_step = sc->params.method != WT_METHOD_INTERP || sc->params.tol >= 1e-4 ? 0.125
+                  : sc->params.tol >= 1e-5                                      ? 0.0625
+                                                                                : 0.03125;
     sc->out_w = out_w;
     sc->out_h = out_h;
     /* Horizon rule: a point whose output pixel covers more than

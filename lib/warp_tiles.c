@@ -142,8 +142,14 @@ static void *worker_run(void *arg)
                     st = wt_merge_pack_add(&w->pack, wt_wavelet_work_rep(w->work),
                                            &job->pix[2 * i], &job->pix[2 * i + 1]);
                 } else if (fp.has_near && sc->params.method == WT_METHOD_INTERP &&
-                           wt_interp_work_rep(w->iwork)->weight != 0) {
-                    /* (no weight: the nearest texel, already in the part) */
+                           wt_interp_work_rep(w->iwork)->weight != 0 &&
+                           !(sc->params.model == WT_MODEL_D6 &&
+                             wt_interp_subtexel(sc, &fp, (double)x + 0.5, (double)y + 0.5))) {
+                    /* A representation awaits its merge: not where interp_near
+                     * (lib/warp.c) took the nearest texel (no weight) or
+                     * direct-d6 (the D6 model magnified), whose sums are in
+                     * the part already and which leave the work's last
+                     * representation in place. */
                     st = wt_interp_pack_add(&w->ipack, wt_interp_work_rep(w->iwork), sc,
                                             &job->pix[2 * i], &job->pix[2 * i + 1]);
                 } else {

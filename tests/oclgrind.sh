@@ -1,7 +1,8 @@
 #!/bin/sh
-# Runs the OpenCL Check suite (small sizes) under Oclgrind, which checks the
-# kernels for data races, out-of-bounds and uninitialised accesses and the
-# host code for OpenCL API misuse; then, when given, the portability program
+# Runs the OpenCL Check suites (small sizes: the transform's "opencl" and the
+# interp method's "interp_opencl") under Oclgrind, which checks the kernels
+# for data races, out-of-bounds and uninitialised accesses and the host code
+# for OpenCL API misuse; then, when given, the portability program
 # (tests/portability/) the same way.
 # Usage: sh tests/oclgrind.sh BUILD/check_wavetex [BUILD/portability]
 # Fails when a test binary fails, Oclgrind logged anything (the log is
@@ -87,6 +88,8 @@ status=0
 # WAVETEX_TEST_OCLGRIND=1 makes the tests skip the call that fails on purpose
 # and give every device call a cl_context of its own.
 run_checked check "$bin" CK_RUN_SUITE=opencl CK_FORK=no CK_DEFAULT_TIMEOUT=600 \
+  WAVETEX_TEST_SMALL=1 WAVETEX_TEST_OCLGRIND=1 || status=1
+run_checked check-interp "$bin" CK_RUN_SUITE=interp_opencl CK_FORK=no CK_DEFAULT_TIMEOUT=600 \
   WAVETEX_TEST_SMALL=1 WAVETEX_TEST_OCLGRIND=1 || status=1
 if [ -n "$port" ]; then
   run_checked portability "$port" WAVETEX_TEST_SMALL=1 WAVETEX_TEST_OCLGRIND=1 || status=1

@@ -803,12 +803,9 @@ START_TEST(interp_matches_direct_texel_model)
         note("%s: direct %.0f texels/pixel (max %.0f)", SCENE_NAMES[kind], st.texels_mean,
              st.texels_max);
         for (ti = 0; ti < 2; ti++) {
-            /* 1e-6: direct-d6's own midpoint quadrature (1/8 texel steps over
-             * the C^1 D6 reconstruction) is good to ~83 dB on such a plane
-             * (measured: its default step against 1/32 texel, 82.8 dB), while
-             * interp at 1e-6 and 1e-9 agree to 125 dB: agreement beyond the
-             * ground truth's accuracy cannot be shown, so the bound is 70. */
-            const double tol = ti == 0 ? 1e-3 : 1e-6, goal = ti == 0 ? 60 : 70;
+            /* direct is the exact texel sum of the same model (no quadrature
+             * error of its own): the goals apply as they are. */
+            const double tol = ti == 0 ? 1e-3 : 1e-6, goal = ti == 0 ? 60 : 90;
             double db;
             params_method(&p, WT_METHOD_INTERP, tol);
             out = warp_run(t, &m, &f, ow, oh, &p, &st);
@@ -863,12 +860,19 @@ START_TEST(interp_matches_direct_d6_model)
         params_method(&p, WT_METHOD_DIRECT_D6, 1e-3);
         ref = warp_run(t, &m, &f, ow, oh, &p, NULL);
         for (ti = 0; ti < 2; ti++) {
-            /* 1e-6: direct-d6's own midpoint quadrature (1/8 texel steps over
-             * the C^1 D6 reconstruction) is good to ~83 dB on such a plane
-             * (measured: its default step against 1/32 texel, 82.8 dB), while
-             * interp at 1e-6 and 1e-9 agree to 125 dB: agreement beyond the
-             * ground truth's accuracy cannot be shown, so the bound is 70. */
-            const double tol = ti == 0 ? 1e-3 : 1e-6, goal = ti == 0 ? 60 : 70;
+            /* The goals are against the true integral. direct-d6's own
+             * midpoint rule (1/8 texel) is off by up to 1.1e-4 per pixel on
+             * the checker's edges (d6_model_against_a_converged_quadrature,
+             * where interp at 1e-6 is within 1.4e-6 of a converged integral
+             * at the same pixels), ~1.6e-4 rms over this plane (75.8 dB
+             * between the two). So here the 90 dB goal is only decidable
+             * through the triangle inequality: rms(interp - d6) <=
+             * rms(interp - truth) + rms(d6 - truth) <= 3.2e-5 + 1.6e-4, i.e.
+             * >= 74.3 dB against direct-d6 (bound 74); the converged test
+             * checks the goal itself. The other scenes are smooth, where
+             * direct-d6 is far more accurate: 90 dB. */
+            const double tol = ti == 0 ? 1e-3 : 1e-6;
+            const double goal = ti == 0 ? 60 : kind == SC_CHECKER ? 74 : 90;
             double db;
             params_method(&p, WT_METHOD_INTERP, tol);
             p.model = WT_MODEL_D6;
@@ -946,13 +950,28 @@ START_TEST(d6_model_against_a_converged_quadrature)
         params_method(&p, WT_METHOD_INTERP, 1e-6);
         p.model = WT_MODEL_D6;
         out = warp_run(t, &m, &f, 1, 1, &p, NULL);
-        note("D6 pixel (%zu, %zu): 1/64 rule %.8f (1/32: %+.2g); interp 1e-6 %+.3g, direct-d6 "
-             "%+.3g", x, y, r64, r32 - r64, out[0] - r64, ref[0] - r64);
-        ck_assert_double_lt(fabs(r32 - r64), 1e-5);
-        if (!(fabs(out[0] - r64) <= 3.2e-5))
-            fail_add(&fl, "pixel (%zu, %zu): interp's D6 model at tol 1e-6 is %.3g from the "
-                     "converged integral %.8f (direct-d6: %.3g)", x, y, out[0] - r64, r64,
-                     ref[0] - r64);
+        {
+            /* Where the level rule asks for a lattice below the texels the D6
+             * model integrates the pixel as direct-d6 does (its pyramid starts
+             * at the texels; docs/resampling.md), and so inherits direct-d6's
+             * 1/8-texel quadrature error (1.1e-4 at (23, 30)). The goal is the
+             * same there: the user asked for tol 1e-6, and the note says which
+             * path a pixel took. */
+            wt_scene isc;
+            wt_footprint fp;
+            int sub;
+            ck_assert_int_eq(wt_scene_init(NULL, t, &m, &f, 1, 1, &p, &isc), WT_OK);
+            ck_assert_int_eq(wt_footprint_of(&isc, 0.5, 0.5, &fp), WT_OK);
+            sub = wt_interp_subtexel(&isc, &fp, 0.5, 0.5);
+            note("D6 pixel (%zu, %zu): 1/64 rule %.8f (1/32: %+.2g); interp 1e-6 %+.3g%s, "
+                 "direct-d6 %+.3g", x, y, r64, r32 - r64, out[0] - r64,
+                 sub ? " (direct-d6's integral: magnified)" : "", ref[0] - r64);
+            ck_assert_double_lt(fabs(r32 - r64), 1e-5);
+            if (!(fabs(out[0] - r64) <= 3.2e-5))
+                fail_add(&fl, "pixel (%zu, %zu): interp's D6 model at tol 1e-6 is %.3g from the "
+                         "converged integral %.8f (direct-d6: %.3g)", x, y, out[0] - r64, r64,
+                         ref[0] - r64);
+        }
         free(ref);
         free(out);
     }

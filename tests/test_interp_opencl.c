@@ -10,8 +10,9 @@
  *           the C code only in the last bits of exp, sin and cos, ~1e-15,
  *           and the image is float) and 1e-5 in float (F in float, about
  *           1e-6 relative, tests/portability/port_interp.c);
- * the statistics (backend, precision, levels and samples as the C path
- * counts them), the error map written for every pixel, tiles and threads
+ * (both texel models); the statistics (backend, precision, levels and
+ * samples as the C path counts them), the error map written for every
+ * pixel, tiles and threads
  * not changing the image, user mappings falling back to MERGE, and a bad
  * interp_device. WAVETEX_TEST_SMALL=1 keeps the sizes for Oclgrind
  * (tests/oclgrind.sh); each warp opens a context of its own there. */
@@ -43,7 +44,9 @@ static size_t out_side(void)
 }
 
 /* A 3-channel checkerboard; wrap as asked, a plane to the horizon (sky,
- * far, near and magnified pixels) or a rotated minification. */
+ * far, near and magnified pixels; mapping 1), a rotated minification (0) or
+ * a steep plane, magnified up to ~4 times at the bottom and minified at the
+ * top (2). */
 typedef struct scene {
     wt_texture *tex;
     wt_mapping map;
@@ -51,13 +54,14 @@ typedef struct scene {
     size_t out;
 } scene;
 
-static void scene_make(scene *s, wt_wrap wrap, int horizon, wt_filter_kind kind)
+static void scene_make(scene *s, wt_wrap wrap, int mapping, wt_filter_kind kind)
 {
     static float px[TEX * TEX * 3];
     const double o = (double)out_side();
     const double src[8] = { 0, 0, TEX, 0, TEX, TEX, 0, TEX };
     const double plane[8] = { 0.375 * o, 0.47 * o, 0.625 * o, 0.47 * o, o, o, 0, o };
     const double turn[8] = { 0.2 * o, 0.1 * o, 0.9 * o, 0.3 * o, 0.7 * o, 1.0 * o, 0, 0.8 * o };
+    const double zoom[8] = { 0.375 * o, 0.25 * o, 0.625 * o, 0.25 * o, 3 * o, o, -2 * o, o };
     wt_texture_params tp;
     int x, y;
     for (y = 0; y < TEX; y++)
@@ -70,7 +74,10 @@ static void scene_make(scene *s, wt_wrap wrap, int horizon, wt_filter_kind kind)
     wt_texture_params_defaults(&tp);
     tp.wrap = wrap;
     ck_assert_int_eq(wt_texture_create(NULL, px, TEX, TEX, 3, &tp, &s->tex), WT_OK);
-    ck_assert_int_eq(wt_mapping_perspective(NULL, src, horizon ? plane : turn, &s->map), WT_OK);
+    ck_assert_int_eq(wt_mapping_perspective(NULL, src, mapping == 1 ? plane
+                                                      : mapping == 2 ? zoom
+                                                                     : turn, &s->map),
+                     WT_OK);
     wt_prefilter_defaults(&s->filter, kind);
     s->out = out_side();
 }
@@ -170,13 +177,15 @@ START_TEST(merge_matches_cpu)
         printf("interp_opencl: no OpenCL device, not tested\n");
         return;
     }
-    for (w = 0; w < 4; w++) {
+    /* every wrap, then the D6 model magnified (direct-d6 pixels among the
+     * merged ones) */
+    for (w = 0; w < 5; w++) {
         scene s;
         size_t count;
         float *cpu, *dev;
         wt_warp_params p;
         wt_warp_stats cs, ds;
-        scene_make(&s, wraps[w], w % 2 == 0, w == 2 ? WT_FILTER_BOX : WT_FILTER_GAUSSIAN);
+        scene_make(&s, wraps[w % 4], w == 4 ? 2 : w % 2 == 0, w == 2 ? WT_FILTER_BOX : WT_FILTER_GAUSSIAN);
         count = s.out * s.out * 3;
         cpu = malloc(count * sizeof *cpu);
         dev = malloc(count * sizeof *dev);
@@ -187,6 +196,8 @@ START_TEST(merge_matches_cpu)
         p.border[2] = 0.9f;
         p.interp_device = WT_INTERP_DEVICE_MERGE;
         p.tile_pixels = 37;   /* several tiles in the pipeline */
+        if (w == 4)
+            p.model = WT_MODEL_D6;
         warp_on(-1, &s, &p, cpu, &cs);
         for (d = 0; d < n; d++)
             for (prec = 1; prec >= 0; prec--) {
@@ -231,7 +242,7 @@ START_TEST(sample_matches_cpu_depth0)
         float *cpu, *dev, *emap;
         wt_warp_params p;
         wt_warp_stats cs, ds;
-        scene_make(&s, wraps[k % 4], k % 2 == 0, kinds[k]);
+        scene_make(&s, wraps[k % 4], k % 3 == 2 ? 2 : k % 2 == 0, kinds[k]);
         count = s.out * s.out * 3;
         cpu = malloc(count * sizeof *cpu);
         dev = malloc(count * sizeof *dev);
@@ -240,6 +251,9 @@ START_TEST(sample_matches_cpu_depth0)
         wt_warp_params_defaults(&p);
         p.border[0] = p.border[1] = p.border[2] = 0.5f;
         p.max_depth = 0;
+        /* the D6 model where it applies (its magnified pixels are the host's) */
+        if (wraps[k % 4] == WT_WRAP_MIRROR)
+            p.model = WT_MODEL_D6;
         ck_assert_int_eq(p.interp_device, WT_INTERP_DEVICE_SAMPLE);   /* the default */
         warp_on(-1, &s, &p, cpu, &cs);
         for (d = 0; d < n; d++)

@@ -70,6 +70,7 @@ typedef struct scene_spec {
     int kind;            /* wt_filter_kind */
     int mapping;         /* below */
     size_t out_w, out_h;
+    int d6;              /* the D6 texel model (periodic and mirror) */
 } scene_spec;
 
 /* Mappings: 0 a plane to the horizon (sky, far and near pixels), 1 a
@@ -78,28 +79,31 @@ typedef struct scene_spec {
 #define NMAPPINGS 5
 
 static const scene_spec specs_full[] = {
-    { 33, 17, 1, WT_WRAP_PERIODIC, WT_FILTER_GAUSSIAN, 0, 24, 20 },
-    { 33, 17, 3, WT_WRAP_MIRROR, WT_FILTER_BOX, 1, 17, 13 },
-    { 1, 9, 2, WT_WRAP_PERIODIC, WT_FILTER_TENT, 2, 11, 9 },
-    { 1, 9, 4, WT_WRAP_CLAMP, WT_FILTER_RAISED_COSINE, 1, 9, 7 },
-    { 40, 24, 4, WT_WRAP_BORDER, WT_FILTER_MITCHELL, 3, 21, 16 },
-    { 64, 48, 3, WT_WRAP_CLAMP, WT_FILTER_LANCZOS3, 0, 24, 20 },
-    { 64, 48, 2, WT_WRAP_BORDER, WT_FILTER_DISC, 4, 20, 16 },
-    { 32, 32, 1, WT_WRAP_MIRROR, WT_FILTER_GAUSSIAN, 4, 24, 16 },
-    { 48, 32, 1, WT_WRAP_PERIODIC, WT_FILTER_BOX, 0, 32, 24 },
-    { 17, 33, 2, WT_WRAP_CLAMP, WT_FILTER_DISC, 3, 15, 15 },
+    { 33, 17, 1, WT_WRAP_PERIODIC, WT_FILTER_GAUSSIAN, 0, 24, 20, 0 },
+    { 33, 17, 3, WT_WRAP_MIRROR, WT_FILTER_BOX, 1, 17, 13, 0 },
+    { 1, 9, 2, WT_WRAP_PERIODIC, WT_FILTER_TENT, 2, 11, 9, 0 },
+    { 1, 9, 4, WT_WRAP_CLAMP, WT_FILTER_RAISED_COSINE, 1, 9, 7, 0 },
+    { 40, 24, 4, WT_WRAP_BORDER, WT_FILTER_MITCHELL, 3, 21, 16, 0 },
+    { 64, 48, 3, WT_WRAP_CLAMP, WT_FILTER_LANCZOS3, 0, 24, 20, 0 },
+    { 64, 48, 2, WT_WRAP_BORDER, WT_FILTER_DISC, 4, 20, 16, 0 },
+    { 32, 32, 1, WT_WRAP_MIRROR, WT_FILTER_GAUSSIAN, 4, 24, 16, 0 },
+    { 48, 32, 1, WT_WRAP_PERIODIC, WT_FILTER_BOX, 0, 32, 24, 0 },
+    { 17, 33, 2, WT_WRAP_CLAMP, WT_FILTER_DISC, 3, 15, 15, 0 },
+    { 24, 18, 3, WT_WRAP_PERIODIC, WT_FILTER_BOX, 2, 13, 11, 1 },
+    { 20, 12, 1, WT_WRAP_MIRROR, WT_FILTER_MITCHELL, 0, 16, 14, 1 },
 };
 static const scene_spec specs_small[] = {
-    { 33, 17, 1, WT_WRAP_PERIODIC, WT_FILTER_GAUSSIAN, 0, 12, 10 },
-    { 33, 17, 3, WT_WRAP_MIRROR, WT_FILTER_BOX, 1, 9, 7 },
-    { 1, 9, 4, WT_WRAP_CLAMP, WT_FILTER_RAISED_COSINE, 2, 7, 5 },
-    { 40, 24, 2, WT_WRAP_BORDER, WT_FILTER_LANCZOS3, 3, 9, 8 },
-    { 32, 32, 1, WT_WRAP_PERIODIC, WT_FILTER_DISC, 4, 10, 8 },
+    { 33, 17, 1, WT_WRAP_PERIODIC, WT_FILTER_GAUSSIAN, 0, 12, 10, 0 },
+    { 33, 17, 3, WT_WRAP_MIRROR, WT_FILTER_BOX, 1, 9, 7, 0 },
+    { 1, 9, 4, WT_WRAP_CLAMP, WT_FILTER_RAISED_COSINE, 2, 7, 5, 0 },
+    { 40, 24, 2, WT_WRAP_BORDER, WT_FILTER_LANCZOS3, 3, 9, 8, 0 },
+    { 32, 32, 1, WT_WRAP_PERIODIC, WT_FILTER_DISC, 4, 10, 8, 0 },
+    { 24, 18, 3, WT_WRAP_PERIODIC, WT_FILTER_BOX, 2, 7, 6, 1 },
 };
 /* Pixels per merge tile, and per sampling launch (the rest of the scene in
  * the last). */
 static const int32_t merge_tiles_full[] = { 1, 7, 64, 333 };
-static const int32_t merge_tiles_small[] = { 1, 7, 50 };
+static const int32_t merge_tiles_small[] = { 1, 7, 24 };
 #define MAX_TILES 4
 
 typedef struct interp_tile {
@@ -473,6 +477,7 @@ static wt_status fixture_scene(const scene_spec *sp, uint64_t seed, port_interp_
         return st;
     wt_prefilter_defaults(&filter, (wt_filter_kind)sp->kind);
     wt_warp_params_defaults(&wp);
+    wp.model = sp->d6 ? WT_MODEL_D6 : WT_MODEL_TEXEL;
     for (c = 0; c < 4; c++)
         wp.border[c] = (float)(0.2 + 0.15 * c);
     /* some horizon rule at work on the plane scenes */
@@ -482,8 +487,9 @@ static wt_status fixture_scene(const scene_spec *sp, uint64_t seed, port_interp_
         return st;
     fx->npix = sp->out_w * sp->out_h;
     fx->can_sample = wt_cl_interp_can_sample(&fx->sc);
-    snprintf(fx->label, sizeof fx->label, "%zux%zu x%d %s, %s, mapping %d, %zux%zu (%d levels)",
-             sp->w, sp->h, sp->channels, wrap_name(sp->wrap),
+    snprintf(fx->label, sizeof fx->label,
+             "%zux%zu x%d %s%s, %s, mapping %d, %zux%zu (%d levels)", sp->w, sp->h,
+             sp->channels, wrap_name(sp->wrap), sp->d6 ? " d6" : "",
              wt_prefilter_name((wt_filter_kind)sp->kind), sp->mapping, sp->out_w, sp->out_h,
              fx->sc.pyramid->levels);
     return WT_OK;
@@ -644,7 +650,7 @@ static void merge_on(const port_device *d, const port_interp_fixture *fx, wt_cl_
 }
 
 typedef struct sample_cov {
-    long device, no_near, no_weight, flagged, eligible_flagged, flags[6];
+    long device, no_near, no_weight, flagged, eligible_flagged, flags[7];
 } sample_cov;
 
 /* The scene's pixels in launches of `chunk` (two in flight), against the
@@ -700,7 +706,7 @@ static void sample_on(const port_interp_fixture *fx, wt_cl_interp *m, wt_precisi
         if (in[0] != 0) {
             cov->flagged++;
             cov->eligible_flagged += fx->eligible[i] != 0;
-            for (c = 0; c < 6; c++)
+            for (c = 0; c < 7; c++)
                 cov->flags[c] += (in[0] >> c) & 1;
             continue;
         }
@@ -767,10 +773,14 @@ done:
 
 void port_interp(const port_device *d, const port_interp_fixture *fx, int count)
 {
-    static const size_t chunks_full[] = { 1, 7, 64 }, chunks_small[] = { 7, 64 };
+    /* Small (Oclgrind, where a work-item of the sampling kernel in
+     * double-float takes milliseconds): one launch size, and the first and
+     * the last work-group size of the run's. */
+    static const size_t chunks_full[] = { 1, 7, 64 }, chunks_small[] = { 7 };
     const size_t *chunks = d->small ? chunks_small : chunks_full;
     const size_t nchunks = d->small ? sizeof chunks_small / sizeof *chunks_small
                                     : sizeof chunks_full / sizeof *chunks_full;
+    const size_t wg_step = d->small && d->nwgs > 1 ? d->nwgs - 1 : 1;
     int p;
     for (p = 1; p >= 0; p--) {
         wt_precision prec = p ? WT_PRECISION_DOUBLE : WT_PRECISION_FLOAT;
@@ -789,7 +799,7 @@ void port_interp(const port_device *d, const port_interp_fixture *fx, int count)
             port_skipped(&st, "no fp64");
             continue;
         }
-        for (g = 0; g < d->nwgs; g++)
+        for (g = 0; g < d->nwgs; g += wg_step)
             for (i = 0; i < count; i++) {
                 wt_context *ctx;
                 wt_cl_interp *m = NULL;
@@ -839,11 +849,11 @@ void port_interp(const port_device *d, const port_interp_fixture *fx, int count)
         snprintf(extra, sizeof extra,
                  "; pixels: %ld on the device (%ld of them without a near part, %ld the "
                  "nearest texel), %ld flagged (%ld of them wholly near or without a near "
-                 "part; flags: sky %ld, far %ld, level %ld, weight %ld, edge %ld, range %ld)",
+                 "part; flags: sky %ld, far %ld, level %ld, weight %ld, edge %ld, range %ld, "
+                 "d6 magnified %ld)",
                  cov.device, cov.no_near, cov.no_weight, cov.flagged, cov.eligible_flagged,
-                 cov.flags[0],
-                 cov.flags[1],
-                 cov.flags[2], cov.flags[3], cov.flags[4], cov.flags[5]);
+                 cov.flags[0], cov.flags[1], cov.flags[2], cov.flags[3], cov.flags[4],
+                 cov.flags[5], cov.flags[6]);
         port_summary(&st, "|device - C| / sum|terms|",
                      prec == WT_PRECISION_DOUBLE ? TOL_SAMPLE_DOUBLE : TOL_SAMPLE_FLOAT, extra);
     }
