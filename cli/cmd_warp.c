@@ -447,6 +447,7 @@ int cmd_warp(int argc, char **argv)
     const char *error_map = NULL;
     float *error_values = NULL;
     long patch_levels = -1, max_depth = -1, aniso_levels = -1;
+    int tex_levels = 0;
     long levels_opt = -1, threads = 0, tile = 0;
     int merge_precision = WT_PRECISION_DOUBLE;
     int interp_device = WT_INTERP_DEVICE_SAMPLE;
@@ -459,7 +460,6 @@ int cmd_warp(int argc, char **argv)
     wt_context *ctx = NULL;
     wt_texture *tex = NULL;
     wt_texture_params tp;
-    wt_texture_info info;
     wt_compress_params cp;
     wt_compress_report report;
     wt_mapping map;
@@ -749,10 +749,10 @@ int cmd_warp(int argc, char **argv)
             goto done;
         }
     }
-    if ((st = wt_texture_get_info(tex, &info)) != WT_OK) {
-        rc = cli_status_error(ctx, st, "texture info");
-        goto done;
-    }
+    /* The level count for the report, without wt_texture_get_info, which
+     * would build the decomposition that interp and direct never use. */
+    tex_levels = levels_opt >= 0 ? (int)levels_opt
+                                 : wt_texture_levels_max(w, h, (wt_wrap)wrap, NULL, NULL);
     count = out_w * out_h * (size_t)img.channels;
     result = malloc(count * sizeof *result);
     if (compare >= 0)
@@ -806,7 +806,7 @@ int cmd_warp(int argc, char **argv)
         goto done;
 
     printf("input: %s, %zux%zu, %d channel%s; levels %d, wrap %s", in, w, h, img.channels,
-           img.channels == 1 ? "" : "s", info.levels, wrap_names[wrap]);
+           img.channels == 1 ? "" : "s", tex_levels, wrap_names[wrap]);
     if (wrap == WT_WRAP_BORDER) {
         printf(", ");
         print_colour("border", params.border, img.channels);

@@ -57,7 +57,7 @@ run() {
     _name=$1
     shift
     echo "running $_name ..." >&2
-    if ! "$BIN" warp "$TMP/checker.pfm" "$TMP/$_name.pfm" --size "${N}x${N}" --tol "$TOL" \
+    if ! "$BIN" warp "$TMP/checker.pfm" "$TMP/$_name.pfm" --method wavelet --size "${N}x${N}" --tol "$TOL" \
         --perspective "$PERSP" --stats "$@" >"$TMP/$_name.log" 2>&1; then
         echo "bench pipeline: $_name failed:" >&2
         cat "$TMP/$_name.log" >&2
