@@ -153,11 +153,12 @@ check-portability: $(PORTBIN)
 	$(PORTBIN)
 
 # The worker threads of the warp under ThreadSanitizer (C path, OpenCL
-# suites excluded as for sanitize): any data race fails the run.
+# suites excluded as for sanitize, and the interp suite's numerics, which
+# take over ten minutes there): any data race fails the run.
 tsan:
 	$(MAKE) BUILD=$(BUILD)/tsan OPT="-O1 -g" EXTRA_CFLAGS=-fsanitize=thread \
 	    EXTRA_LDFLAGS=-fsanitize=thread $(BUILD)/tsan/check_wavetex
-	TSAN_OPTIONS=halt_on_error=1 CK_EXCLUDE_TAGS=opencl CK_FORK=no CK_DEFAULT_TIMEOUT=600 \
+	TSAN_OPTIONS=halt_on_error=1 CK_EXCLUDE_TAGS="opencl numerics" CK_FORK=no CK_DEFAULT_TIMEOUT=600 \
 	    $(BUILD)/tsan/check_wavetex
 
 # C path under AddressSanitizer + UndefinedBehaviorSanitizer (OpenCL suites

@@ -2182,6 +2182,13 @@ Suite *suite_interp(void)
     tcase_add_test(tc, error_estimate);
     tcase_add_test(tc, estimate_bounds_the_error);
     tcase_add_test(tc, bad_input_is_refused);
+    /* The numerics above carry the tag "numerics", which `make tsan` leaves
+     * out (under ThreadSanitizer they take over ten minutes and have no
+     * threads of their own beyond the warp's, which these two exercise). */
+    tcase_set_tags(tc, "numerics");
+    suite_add_tcase(s, tc);
+    tc = tcase_create("interp-threads");
+    tcase_set_timeout(tc, 300);
     tcase_add_test(tc, threads_and_tiles_do_not_change_the_output);
     tcase_add_test(tc, concurrent_warps_on_one_texture);
     suite_add_tcase(s, tc);
