@@ -79,6 +79,9 @@ double wt_prefilter_screen_integral(const wt_scene *sc);
 typedef struct wt_pixel_stats {
     size_t patches, filter_coefs, merge_pairs, texels, samples;
     int level;                 /* interp: the sampled level */
+    int merge_pending;         /* interp: the work's representation is this pixel's
+                                  and its merge was left to the caller (not where
+                                  the pixel took the nearest texel or direct-d6) */
     double error;              /* interp: the error estimate */
     double build_seconds, merge_seconds;
 } wt_pixel_stats;

@@ -198,6 +198,8 @@ static wt_status interp_near(const wt_scene *sc, wt_interp_work *iw, int merge_h
         wt_interp_merge(rep, sc->pyramid, sum);
         ps->merge_pairs = rep->nent;
         ps->merge_seconds += wt_seconds_now() - t1;
+    } else {
+        ps->merge_pending = 1;
     }
     return WT_OK;
 }

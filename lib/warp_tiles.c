@@ -141,15 +141,10 @@ static void *worker_run(void *arg)
                 if (fp.has_near && sc->params.method == WT_METHOD_WAVELET) {
                     st = wt_merge_pack_add(&w->pack, wt_wavelet_work_rep(w->work),
                                            &job->pix[2 * i], &job->pix[2 * i + 1]);
-                } else if (fp.has_near && sc->params.method == WT_METHOD_INTERP &&
-                           wt_interp_work_rep(w->iwork)->weight != 0 &&
-                           !(sc->params.model == WT_MODEL_D6 &&
-                             wt_interp_subtexel(sc, &fp, (double)x + 0.5, (double)y + 0.5))) {
-                    /* A representation awaits its merge: not where interp_near
-                     * (lib/warp.c) took the nearest texel (no weight) or
-                     * direct-d6 (the D6 model magnified), whose sums are in
-                     * the part already and which leave the work's last
-                     * representation in place. */
+                } else if (ps.merge_pending) {
+                    /* interp_near (lib/warp.c) left this pixel's representation
+                     * to be merged (not where it took the nearest texel or
+                     * direct-d6, whose sums are in the part already). */
                     st = wt_interp_pack_add(&w->ipack, wt_interp_work_rep(w->iwork), sc,
                                             &job->pix[2 * i], &job->pix[2 * i + 1]);
                 } else {
