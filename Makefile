@@ -49,18 +49,21 @@ CLI_CXX   := $(sort $(wildcard cli/*.cpp))
 TEST_SRC  := $(sort $(wildcard tests/*.c))
 
 LIB_OBJ   := $(patsubst %.c,$(BUILD)/obj/%.o,$(LIB_SRC)) $(BUILD)/obj/gen/kernels_embedded.o
-CLI_OBJ   := $(patsubst %.c,$(BUILD)/obj/%.o,$(CLI_SRC)) $(patsubst %.cpp,$(BUILD)/obj/%.o,$(CLI_CXX))
+CLI_OBJ   := $(patsubst %.c,$(BUILD)/obj/%.o,$(CLI_SRC))
+OIIO_OBJ  := $(patsubst %.cpp,$(BUILD)/obj/%.o,$(CLI_CXX))
 TEST_OBJ  := $(patsubst %.c,$(BUILD)/obj/%.o,$(TEST_SRC))
 
 SHLIB     := $(BUILD)/libwavetex.so
 STLIB     := $(BUILD)/libwavetex.a
 CLI       := $(BUILD)/wavetex
+# The CLI's OpenImageIO module, loaded on first use (cli/image_io.c).
+OIIO_MOD  := $(BUILD)/wavetex-oiio.so
 TESTBIN   := $(BUILD)/check_wavetex
 MERGEBENCH := $(BUILD)/merge_bench
 PCFILE    := $(BUILD)/wavetex.pc
 
 .PHONY: all check check-unit check-cli check-pywt check-oclgrind sanitize tsan bench demo install clean
-all: $(SHLIB) $(STLIB) $(CLI) $(PCFILE) $(MERGEBENCH)
+all: $(SHLIB) $(STLIB) $(CLI) $(OIIO_MOD) $(PCFILE) $(MERGEBENCH)
 
 $(BUILD)/obj/lib/%.o: lib/%.c include/wavetex.h $(wildcard lib/*.h lib/*.inc)
 	@mkdir -p $(dir $@)
@@ -85,7 +88,7 @@ $(BUILD)/obj/cli/%.o: cli/%.c include/wavetex.h $(wildcard cli/*.h)
 $(BUILD)/obj/cli/%.o: cli/%.cpp $(wildcard cli/*.h)
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CXX     $<")
-	$(Q)$(CXX) $(CXXFLAGS_ALL) -Icli -c $< -o $@
+	$(Q)$(CXX) $(CXXFLAGS_ALL) -fPIC -Icli -c $< -o $@
 
 $(BUILD)/obj/tests/%.o: tests/%.c include/wavetex.h $(wildcard lib/*.h tests/*.h)
 	@mkdir -p $(dir $@)
@@ -101,10 +104,15 @@ $(STLIB): $(LIB_OBJ)
 	@$(if $(Q),echo "  AR      $@")
 	$(Q)rm -f $@ && ar rcs $@ $^
 
-# The CLI links the shared library, so it can use only the public ABI.
+# The CLI links the shared library, so it can use only the public ABI. It
+# does not link OpenImageIO: the module below is loaded when a file needs it.
 $(CLI): $(CLI_OBJ) $(SHLIB)
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CXX) -o $@ $(CLI_OBJ) -L$(BUILD) -lwavetex -Wl,-rpath,'$$ORIGIN:$$ORIGIN/../lib' $(LDFLAGS_ALL) $(OIIO_LIBS) -lm
+	$(Q)$(CC) -o $@ $(CLI_OBJ) -L$(BUILD) -lwavetex -Wl,-rpath,'$$ORIGIN:$$ORIGIN/../lib' $(LDFLAGS_ALL) -ldl -lm
+
+$(OIIO_MOD): $(OIIO_OBJ)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CXX) -shared -o $@ $(OIIO_OBJ) $(LDFLAGS_ALL) $(OIIO_LIBS)
 
 # Tests link the static library, so they may reach internal functions.
 $(TESTBIN): $(TEST_OBJ) $(STLIB)
@@ -137,10 +145,10 @@ check: check-unit check-cli check-pywt check-oclgrind check-portability
 check-unit: $(TESTBIN)
 	CK_DEFAULT_TIMEOUT=300 CK_FORK=no $(TESTBIN)
 
-check-cli: $(CLI)
+check-cli: $(CLI) $(OIIO_MOD)
 	sh tests/cli/run.sh $(CLI)
 
-check-pywt: $(SHLIB) $(CLI)
+check-pywt: $(SHLIB) $(CLI) $(OIIO_MOD)
 	$(PYTHON) tests/pywt_compare.py --lib $(SHLIB) --cli $(CLI)
 
 check-oclgrind: $(TESTBIN) $(PORTBIN)
@@ -168,12 +176,12 @@ sanitize:
 	ASAN_OPTIONS=detect_leaks=1 CK_EXCLUDE_TAGS=opencl CK_FORK=no CK_DEFAULT_TIMEOUT=300 $(BUILD)/asan/check_wavetex
 
 # BENCH_QUICK=1 makes scripts/bench_interp.sh small (a check of the script).
-bench: $(CLI) $(MERGEBENCH)
+bench: $(CLI) $(OIIO_MOD) $(MERGEBENCH)
 	sh scripts/bench.sh $(CLI)
 	$(MERGEBENCH)
 	sh scripts/bench_interp.sh $(CLI)
 
-demo: $(CLI)
+demo: $(CLI) $(OIIO_MOD)
 	$(CLI) demo --out demo-out
 
 install: all
@@ -184,6 +192,8 @@ install: all
 	install -m 644 $(STLIB) $(DESTDIR)$(PREFIX)/lib/
 	install -m 644 $(PCFILE) $(DESTDIR)$(PREFIX)/lib/pkgconfig/
 	install -m 755 $(CLI) $(DESTDIR)$(PREFIX)/bin/
+	install -d $(DESTDIR)$(PREFIX)/lib/wavetex
+	install -m 755 $(OIIO_MOD) $(DESTDIR)$(PREFIX)/lib/wavetex/
 
 clean:
 	rm -rf $(BUILD) demo-out

@@ -1,4 +1,6 @@
-/* Image files for the CLI: a small C adapter over OpenImageIO (cli/image_io.cpp).
+/* Image files for the CLI: PFM read and written in C (cli/image_io.c), every
+ * other format through a small adapter over OpenImageIO (cli/image_io_oiio.cpp),
+ * a module loaded on first use.
  *
  * Pixels are float32, channels interleaved, row-major, top row first, as the
  * library expects. Every call returns 0 on success or -1 with a message
@@ -38,6 +40,10 @@ typedef enum wtio_kind {
 } wtio_kind;
 
 wtio_kind wtio_output_kind(const char *path);
+
+/* Why formats other than PFM are unavailable (the OpenImageIO module,
+ * cli/image_io_oiio.h, was looked for and could not be loaded), or NULL. */
+const char *wtio_unavailable(void);
 
 /* The extension of path including the dot ("" when none); points into path. */
 const char *wtio_extension(const char *path);

@@ -143,6 +143,12 @@ int cli_check_output_format(const char *out)
     ext = wtio_extension(out);
     if (ext[0] == '\0')
         return cli_usage_error("OUT '%s' has no extension to choose an image format", out);
+    if (wtio_unavailable()) {
+        /* An installation problem, not a usage one. */
+        cli_error("OUT '%s': '%s' files need OpenImageIO, which could not be loaded: %s", out,
+                  ext, wtio_unavailable());
+        return CLI_EXIT_FAILURE;
+    }
     return cli_usage_error("OUT '%s': no image format writes '%s' files", out, ext);
 }
 

@@ -245,6 +245,7 @@ static real_t filter_eval(int kind, real_t R, real_t sigma, real_t dx, real_t dy
 static int level_for(real_t r, int max_level, real_t eps, int *ambiguous)
 {
     int j = 0;
+    r *= 1 + (real_t)WT_INTERP_LEVEL_SLACK;
     while (j < max_level && ldexp((real_t)1, j + 1) <= r)
         j++;
     if ((j < max_level && r >= ldexp((real_t)1, j + 1) * (1 - eps)) ||
@@ -549,6 +550,7 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
     real_t h[9], hinv[9], q[8], sum[4] = { 0, 0, 0, 0 }, weight = 0, x0, y0, s, R, sigma;
     real_t adet, far_det, alpha_scale, step, vstep, scale4, bd[WT_CHANNELS], qvmin, qvmax, M = 0;
     real_t fpeak = 0;   /* the largest |F| sampled */
+    real_t nden;        /* -1 / (2 sigma^2), the gaussian's exponent factor */
 #ifndef WT_ACC_DOUBLE
     real_t comp[4] = { 0, 0, 0, 0 }, wcomp = 0;
     df_t ds;
@@ -586,6 +588,7 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
     sigma = P[2 * P_SIGMA];
     alpha_scale = P[2 * P_ALPHA];
 #endif
+    nden = -1 / (2 * sigma * sigma);
     for (c = 0; c < WT_CHANNELS; c++)
         bd[c] = border[c];
     /* p - (p / w) w rather than p % w: clang pairs the two into a form with
@@ -825,9 +828,17 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
                 real_t f = 0;
 #ifdef WT_ACC_DOUBLE
                 if (Wc > 0) {
-                    const real_t det = adet / (Wc * Wc * Wc);
-                    if (det >= far_det)
-                        f = det * filter_eval(kind, R, sigma, X / Wc - x0, Y / Wc - y0);
+                    /* as lib/interp_filter.c's sample_base: one division */
+                    const real_t iw = 1 / Wc, det = adet * (iw * iw * iw);
+                    if (det >= far_det) {
+                        const real_t dx = X * iw - x0, dy = Y * iw - y0;
+                        if (kind == K_GAUSSIAN) {
+                            const real_t r2 = dx * dx + dy * dy;
+                            f = r2 < R * R ? det * exp(r2 * nden) : 0;
+                        } else {
+                            f = det * filter_eval(kind, R, sigma, dx, dy);
+                        }
+                    }
                 }
                 X += dX;
                 Y += dY;

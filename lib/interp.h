@@ -18,6 +18,10 @@
 
 #include <stdint.h>
 
+/* The level rule's relative slack (level_for in lib/interp_filter.c; the
+ * OpenCL kernels get the same value as a build option). */
+#define WT_INTERP_LEVEL_SLACK 1e-9
+
 /* One filter row of one level: entries first .. end - 1. */
 /* One filter row of one level (level along u, level_y along v; equal
  * unless the pixel samples anisotropically, params.aniso_levels > 0). */

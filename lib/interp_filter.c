@@ -156,15 +156,16 @@ static double jacobian_norms(const wt_scene *sc, double u, double v, double *nu,
     double a, b, c, d;
     if (!sc->map.forward) {
         const double *h = sc->map.h;
-        double w = h[6] * u + h[7] * v + h[8], x, y;
+        double w = h[6] * u + h[7] * v + h[8], iw, x, y;
         if (!(w > 0))
             return 0;
-        x = (h[0] * u + h[1] * v + h[2]) / w;
-        y = (h[3] * u + h[4] * v + h[5]) / w;
-        a = (h[0] - x * h[6]) / w;
-        b = (h[1] - x * h[7]) / w;
-        c = (h[3] - y * h[6]) / w;
-        d = (h[4] - y * h[7]) / w;
+        iw = 1 / w;
+        x = (h[0] * u + h[1] * v + h[2]) * iw;
+        y = (h[3] * u + h[4] * v + h[5]) * iw;
+        a = (h[0] - x * h[6]) * iw;
+        b = (h[1] - x * h[7]) * iw;
+        c = (h[3] - y * h[6]) * iw;
+        d = (h[4] - y * h[7]) * iw;
     } else {
         /* Central differences over a thousandth of a texel. */
         const double e = 1e-3;
@@ -182,15 +183,19 @@ static double jacobian_norms(const wt_scene *sc, double u, double v, double *nu,
     {
         /* sigma_max^2 = (S + sqrt(S^2 - 4 det^2)) / 2, S = |J|_F^2; scaled
          * by the largest entry so that no square overflows. */
-        double m = fmax(fmax(fabs(a), fabs(b)), fmax(fabs(c), fabs(d))), S, det, disc;
+        double m = fmax(fmax(fabs(a), fabs(b)), fmax(fabs(c), fabs(d))), S, det, disc, im;
         if (!(m > 0) || !isfinite(m))
             return 0;
-        *nu = hypot(a, c);
-        *nv = hypot(b, d);
-        a /= m;
-        b /= m;
-        c /= m;
-        d /= m;
+        im = 1 / m;   /* finite: m >= DBL_MIN, else the entries are 0 to 1e-308 */
+        if (!isfinite(im))
+            return 0;
+        a *= im;
+        b *= im;
+        c *= im;
+        d *= im;
+        /* Column norms from the scaled entries (no overflow, cheaper than hypot). */
+        *nu = m * sqrt(a * a + c * c);
+        *nv = m * sqrt(b * b + d * d);
         S = a * a + b * b + c * c + d * d;
         det = a * d - b * c;
         disc = S * S - 4 * det * det;
@@ -219,10 +224,15 @@ int wt_interp_subtexel(const wt_scene *sc, const wt_footprint *fp, double x0, do
     return 0;
 }
 
-/* The largest j <= max_level with 2^j <= r. */
+/* The largest j <= max_level with 2^j <= r, up to a relative slack of
+ * WT_INTERP_LEVEL_SLACK: a scene that sits on a power of two (a rotation
+ * with a 4x minification: r = 2 exactly) gets the same level at every
+ * pixel whatever the rounding of its Jacobian, on every machine, and not
+ * a mix of two levels with a quarter of the cost between them. */
 static int level_for(double r, int max_level)
 {
     int j = 0;
+    r *= 1 + WT_INTERP_LEVEL_SLACK;
     while (j < max_level && j < 62 && pow2(j + 1) <= r)
         j++;
     return j;
@@ -294,13 +304,42 @@ static int levels_around(const wt_scene *sc, int has_probe, double pu, double pv
     return any;
 }
 
+static int near_polygon(const wt_scene *sc, double x0, double y0, double *poly, int *whole);
+
+/* The probe of pixel (x0, y0), where its level rule is read: the centre's
+ * preimage when it is near, else (a homography) the vertex mean of the near
+ * polygon q (n points, inside it: it is convex). 0 when there is none. The
+ * warp's pre-pass and the build must agree on it: a pyramid band the
+ * pre-pass did not ask for sends the pixel to finer levels. */
+static int pixel_probe(const wt_scene *sc, double x0, double y0, const double *q, int n,
+                       double *pu, double *pv)
+{
+    double u, v, det;
+    int i;
+    if (wt_map_inverse(&sc->map, x0, y0, &u, &v) && wt_map_jacobian(&sc->map, u, v, &det) &&
+        det >= sc->far_det) {
+        *pu = u;
+        *pv = v;
+        return 1;
+    }
+    if (n <= 0)
+        return 0;
+    *pu = *pv = 0;
+    for (i = 0; i < n; i++) {
+        *pu += q[2 * i] / n;
+        *pv += q[2 * i + 1] / n;
+    }
+    return 1;
+}
+
+#define POLY_MAX 8
 int wt_interp_levels_of_pixel(const wt_scene *sc, double x0, double y0, int max_level,
                               int level[2])
 {
-    double u = 0, v = 0, det;
-    int lo[2], near = wt_map_inverse(&sc->map, x0, y0, &u, &v) &&
-                      wt_map_jacobian(&sc->map, u, v, &det) && det >= sc->far_det;
-    return levels_around(sc, near, u, v, x0, y0, max_level, lo, level);
+    double u = 0, v = 0, q[2 * POLY_MAX];
+    int lo[2], whole, n = near_polygon(sc, x0, y0, q, &whole);
+    int has = pixel_probe(sc, x0, y0, q, n, &u, &v);
+    return levels_around(sc, has, u, v, x0, y0, max_level, lo, level);
 }
 
 static void footprint_levels(const wt_scene *sc, const wt_footprint *fp, double x0, double y0,
@@ -321,7 +360,6 @@ static void footprint_levels(const wt_scene *sc, const wt_footprint *fp, double 
  * polygon of up to 5 vertices (u, v pairs in poly). Returns the vertex
  * count (0: nothing near), or -1 where it does not apply (callbacks);
  * *whole is 1 when nothing was cut. */
-#define POLY_MAX 8
 static int near_polygon(const wt_scene *sc, double x0, double y0, double *poly, int *whole)
 {
     static const double cx[4] = { -1, 1, 1, -1 }, cy[4] = { -1, -1, 1, 1 };
@@ -335,7 +373,7 @@ static int near_polygon(const wt_scene *sc, double x0, double y0, double *poly, 
     c = hi[6] * h[2] + hi[7] * h[5] + hi[8] * h[8];
     if (!(c != 0) || !isfinite(c))
         return -1;
-    lim = 1.0 / cbrt(fabs(sc->map.det) / sc->far_det);
+    lim = sc->near_inv_w;
     for (i = 0; i < 4; i++) {
         px[i] = x0 + cx[i] * s;
         py[i] = y0 + cy[i] * s;
@@ -372,7 +410,7 @@ static int near_polygon(const wt_scene *sc, double x0, double y0, double *poly, 
 
 int wt_interp_footprint(const wt_scene *sc, double x0, double y0, wt_footprint *fp)
 {
-    double q[2 * POLY_MAX], u, v, det;
+    double q[2 * POLY_MAX];
     int i, whole, n = near_polygon(sc, x0, y0, q, &whole);
     if (n < 0)
         return 0;
@@ -395,19 +433,7 @@ int wt_interp_footprint(const wt_scene *sc, double x0, double y0, wt_footprint *
     fp->u1 += WT_FP_PAD_TEXELS + WT_FP_PAD_FRAC * (fp->u1 - fp->u0);
     fp->v0 -= WT_FP_PAD_TEXELS + WT_FP_PAD_FRAC * (fp->v1 - fp->v0);
     fp->v1 += WT_FP_PAD_TEXELS + WT_FP_PAD_FRAC * (fp->v1 - fp->v0);
-    /* The probe: the centre's preimage when it is near, else the near
-     * polygon's vertex mean (inside it: it is convex). */
-    fp->has_probe = 1;
-    if (wt_map_inverse(&sc->map, x0, y0, &u, &v) && wt_map_jacobian(&sc->map, u, v, &det) &&
-        det >= sc->far_det) {
-        fp->probe_u = u;
-        fp->probe_v = v;
-    } else {
-        for (i = 0; i < n; i++) {
-            fp->probe_u += q[2 * i] / n;
-            fp->probe_v += q[2 * i + 1] / n;
-        }
-    }
+    fp->has_probe = pixel_probe(sc, x0, y0, q, n, &fp->probe_u, &fp->probe_v);
     return 1;
 }
 
@@ -656,6 +682,9 @@ static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
     const wt_scene *sc = pc->sc;
     wt_interp_work *w = pc->w;
     const double step = pow2(pc->C[0]), vstep = pow2(pc->C[1]);
+    const int gauss = sc->filter.kind == WT_FILTER_GAUSSIAN;
+    const double R2 = sc->filter.radius * sc->filter.radius,
+                 nden = -1 / (2 * sc->filter.sigma * sc->filter.sigma);
     double q[2 * POLY_MAX], bu0 = fp->u0, bu1 = fp->u1, bv0 = fp->v0, bv1 = fp->v1;
     int whole, nq = near_polygon(sc, pc->x0, pc->y0, q, &whole), i;
     int64_t r, k0, k1;
@@ -715,18 +744,38 @@ static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
             double X = h[0] * u + h[1] * v + h[2], Y = h[3] * u + h[4] * v + h[5];
             double Wc = h[6] * u + h[7] * v + h[8];
             const double dX = h[0] * step, dY = h[3] * step, dW = h[6] * step;
-            for (c = c0; c < c1; c++) {
-                double f = 0;
-                if (Wc > 0) {
-                    double det = adet / (Wc * Wc * Wc);
-                    if (det >= sc->far_det)
-                        f = det * wt_prefilter_eval(&sc->filter, X / Wc - pc->x0,
-                                                    Y / Wc - pc->y0);
+            double *out = w->base_val + total;
+            if (gauss) {
+                /* wt_prefilter_eval's gaussian inline, one division a sample. */
+                for (c = c0; c < c1; c++) {
+                    double f = 0;
+                    if (Wc > 0) {
+                        const double iw = 1 / Wc, det = adet * (iw * iw * iw);
+                        if (det >= sc->far_det) {
+                            const double dx = X * iw - pc->x0, dy = Y * iw - pc->y0;
+                            const double r2 = dx * dx + dy * dy;
+                            f = r2 < R2 ? det * exp(r2 * nden) : 0;
+                        }
+                    }
+                    out[c - c0] = f;
+                    X += dX;
+                    Y += dY;
+                    Wc += dW;
                 }
-                w->base_val[total + (size_t)(c - c0)] = f;
-                X += dX;
-                Y += dY;
-                Wc += dW;
+            } else {
+                for (c = c0; c < c1; c++) {
+                    double f = 0;
+                    if (Wc > 0) {
+                        const double iw = 1 / Wc, det = adet * (iw * iw * iw);
+                        if (det >= sc->far_det)
+                            f = det * wt_prefilter_eval(&sc->filter, X * iw - pc->x0,
+                                                        Y * iw - pc->y0);
+                    }
+                    out[c - c0] = f;
+                    X += dX;
+                    Y += dY;
+                    Wc += dW;
+                }
             }
         } else {
             for (c = c0; c < c1; c++)
@@ -741,36 +790,90 @@ static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
 
 /* ---- The representation. */
 
+/* Room for `segs` more rows and `ents` more entries (entry indices are
+ * int32_t). col and val share cap_ent: both grow to the same capacity. */
+static wt_status rep_reserve(wt_interp_rep *rep, size_t segs, size_t ents)
+{
+    size_t cap;
+    if (rep->nent + ents > INT32_MAX)
+        return WT_ERR_SIZE;
+    if (!grow((void **)&rep->seg, &rep->cap_seg, rep->nseg + segs, sizeof *rep->seg))
+        return WT_ERR_OUT_OF_MEMORY;
+    if (rep->nent + ents <= rep->cap_ent)
+        return WT_OK;
+    cap = rep->cap_ent;
+    if (!grow((void **)&rep->col, &cap, rep->nent + ents, sizeof *rep->col))
+        return WT_ERR_OUT_OF_MEMORY;
+    cap = rep->cap_ent;
+    if (!grow((void **)&rep->val, &cap, rep->nent + ents, sizeof *rep->val))
+        return WT_ERR_OUT_OF_MEMORY;
+    rep->cap_ent = cap;
+    return WT_OK;
+}
+
 static wt_status rep_add(wt_interp_rep *rep, const int level[2], int64_t row, int64_t col,
                          double val)
 {
+    wt_status st = rep_reserve(rep, 1, 1);
+    if (st != WT_OK)
+        return st;
     if (rep->nseg == 0 || rep->seg[rep->nseg - 1].level != level[0] ||
         rep->seg[rep->nseg - 1].level_y != level[1] || rep->seg[rep->nseg - 1].row != row) {
-        wt_interp_seg *s;
-        if (!grow((void **)&rep->seg, &rep->cap_seg, rep->nseg + 1, sizeof *rep->seg))
-            return WT_ERR_OUT_OF_MEMORY;
-        s = &rep->seg[rep->nseg++];
+        wt_interp_seg *s = &rep->seg[rep->nseg++];
         s->level = level[0];
         s->level_y = level[1];
         s->row = row;
         s->first = s->end = (int32_t)rep->nent;
-    }
-    if (rep->nent >= INT32_MAX)
-        return WT_ERR_SIZE;
-    if (rep->nent == rep->cap_ent) {
-        size_t cap = rep->cap_ent;
-        if (!grow((void **)&rep->col, &cap, rep->nent + 1, sizeof *rep->col))
-            return WT_ERR_OUT_OF_MEMORY;
-        cap = rep->cap_ent;
-        if (!grow((void **)&rep->val, &cap, rep->nent + 1, sizeof *rep->val))
-            return WT_ERR_OUT_OF_MEMORY;
-        rep->cap_ent = cap;
     }
     rep->col[rep->nent] = col;
     rep->val[rep->nent] = val;
     rep->nent++;
     rep->seg[rep->nseg - 1].end = (int32_t)rep->nent;
     rep->weight += val;
+    return WT_OK;
+}
+
+/* The samples of level C are its coefficients: the non-zero ones, a row
+ * each (what rep_add would do sample by sample, in one pass); *fsum is the
+ * sum of all samples. */
+static wt_status rep_add_base(pixel_ctx *pc, size_t total, double *fsum)
+{
+    wt_interp_rep *rep = &pc->w->rep;
+    const double scale = pow2(pc->C[0] + pc->C[1]);
+    const double *bv = pc->w->base_val;
+    double sum = 0, weight = rep->weight;
+    size_t n;
+    int64_t r;
+    wt_status st = rep_reserve(rep, (size_t)pc->nrows, total);
+    if (st != WT_OK)
+        return st;
+    n = rep->nent;
+    for (r = 0; r < pc->nrows; r++) {
+        const base_row *row = &pc->w->rows[r];
+        const size_t first = n;
+        int64_t c;
+        for (c = row->c0; c < row->c1; c++) {
+            const double f = bv[row->off + (size_t)(c - row->c0)];
+            sum += f;
+            if (f != 0) {
+                rep->col[n] = c;
+                rep->val[n] = f * scale;
+                weight += rep->val[n];
+                n++;
+            }
+        }
+        if (n > first) {
+            wt_interp_seg *sg = &rep->seg[rep->nseg++];
+            sg->level = pc->C[0];
+            sg->level_y = pc->C[1];
+            sg->row = pc->row0 + r;
+            sg->first = (int32_t)first;
+            sg->end = (int32_t)n;
+        }
+    }
+    rep->nent = n;
+    rep->weight = weight;
+    *fsum = sum;
     return WT_OK;
 }
 
@@ -922,13 +1025,9 @@ wt_status wt_interp_build(const wt_scene *sc, wt_interp_work *w, const wt_footpr
     pc.y0 = y0;
     pc.C[0] = C[0];
     pc.C[1] = C[1];
-    if ((st = sample_base(&pc, fp)) != WT_OK)
+    if ((st = sample_base(&pc, fp)) != WT_OK ||
+        (st = rep_add_base(&pc, rep->samples, &base_weight)) != WT_OK)
         return st;
-    for (r = 0; r < pc.nrows; r++) {
-        const base_row *row = &w->rows[r];
-        for (c = row->c0; c < row->c1; c++)
-            base_weight += w->base_val[row->off + (size_t)(c - row->c0)];
-    }
     base_weight *= pow2(C[0] + C[1]);
     /* Thresholds are relative to the pixel's whole weight (near, far and
      * sky: a sliver of near part next to the horizon rule's cut matters in
@@ -936,16 +1035,6 @@ wt_status wt_interp_build(const wt_scene *sc, wt_interp_work *w, const wt_footpr
      * rule is invariant to the mapping's scale. */
     thr = sc->params.detail_tol * (fabs(base_weight) + fp->far_weight + fp->sky_weight);
 
-    /* The samples of level C are its coefficients. */
-    for (r = 0; r < pc.nrows; r++) {
-        const base_row *row = &w->rows[r];
-        for (c = row->c0; c < row->c1; c++) {
-            double f = w->base_val[row->off + (size_t)(c - row->c0)];
-            if (f != 0 &&
-                (st = rep_add(rep, C, pc.row0 + r, c, f * pow2(C[0] + C[1]))) != WT_OK)
-                return st;
-        }
-    }
     if ((C[0] == 0 && C[1] == 0) || !(thr > 0) || sc->params.max_depth == 0)
         return WT_OK;
 
@@ -1091,6 +1180,41 @@ wt_status wt_interp_build(const wt_scene *sc, wt_interp_work *w, const wt_footpr
     return WT_OK;
 }
 
+/* Entry of lattice column k + 1 from e, that of k, on a periodic axis: it
+ * steps by t / stride entries modulo n (t = 2^j mod W is a multiple of
+ * the stride). */
+static inline int64_t next_periodic_entry(const wt_pyr_axis *a, int64_t e)
+{
+    e += a->t / a->stride;
+    return e >= a->n ? e - a->n : e;
+}
+
+/* One row of entries against one row of G (grow_, NULL when the row lies
+ * outside a border-wrapped texture): consecutive columns, the common case,
+ * step their entry index instead of wrapping each. NC is the channel count
+ * when known at compile time. */
+#define MERGE_ROW(NC)                                                                \
+    do {                                                                             \
+        int64_t ex = -2, prev = 0;                                                   \
+        for (e = sg->first; e < sg->end; e++) {                                      \
+            const double v = rep->val[e];                                            \
+            const int64_t k = rep->col[e];                                           \
+            ex = !grow_ ? -1                                                         \
+                 : ex >= 0 && k == prev + 1 && !l->x.bounded                         \
+                     ? next_periodic_entry(&l->x, ex)                                \
+                     : wt_pyr_entry(&l->x, k, clamp);                                \
+            prev = k;                                                                \
+            if (ex < 0) {                                                            \
+                for (ch = 0; ch < (NC); ch++)                                        \
+                    sum[ch] += v * pyr->border[ch];                                  \
+            } else {                                                                 \
+                const double *g = grow_ + (size_t)ex * (size_t)(NC);                 \
+                for (ch = 0; ch < (NC); ch++)                                        \
+                    sum[ch] += v * g[ch];                                            \
+            }                                                                        \
+        }                                                                            \
+    } while (0)
+
 void wt_interp_merge(const wt_interp_rep *rep, const wt_pyramid *pyr, double sum[4])
 {
     const int nc = pyr->channels, clamp = pyr->wrap == WT_WRAP_CLAMP;
@@ -1102,17 +1226,11 @@ void wt_interp_merge(const wt_interp_rep *rep, const wt_pyramid *pyr, double sum
         const double *grow_ = ey >= 0 ? l->g + (size_t)ey * (size_t)l->x.n * (size_t)nc : NULL;
         int32_t e;
         int ch;
-        for (e = sg->first; e < sg->end; e++) {
-            const double v = rep->val[e];
-            const int64_t ex = grow_ ? wt_pyr_entry(&l->x, rep->col[e], clamp) : -1;
-            if (ex < 0) {
-                for (ch = 0; ch < nc; ch++)
-                    sum[ch] += v * pyr->border[ch];
-            } else {
-                const double *g = grow_ + (size_t)ex * (size_t)nc;
-                for (ch = 0; ch < nc; ch++)
-                    sum[ch] += v * g[ch];
-            }
+        switch (nc) {
+        case 1: MERGE_ROW(1); break;
+        case 3: MERGE_ROW(3); break;
+        case 4: MERGE_ROW(4); break;
+        default: MERGE_ROW(nc); break;
         }
     }
 }

@@ -412,7 +412,7 @@ wt_status wt_cl_interp_create(wt_context *ctx, const wt_scene *sc, wt_precision 
 {
     wt_cl_interp *m;
     cl_program prog = NULL;
-    char options[64];
+    char options[128];
     wt_status st;
 
     *out = NULL;
@@ -439,8 +439,8 @@ wt_status wt_cl_interp_create(wt_context *ctx, const wt_scene *sc, wt_precision 
     m->out_w = sc->out_w;
     m->total = sc->out_w * sc->out_h;
     m->dbl = precision == WT_PRECISION_DOUBLE && ctx->device.has_fp64;
-    snprintf(options, sizeof options, "-DWT_CHANNELS=%d%s", m->channels,
-             m->dbl ? " -DWT_ACC_DOUBLE" : "");
+    snprintf(options, sizeof options, "-DWT_CHANNELS=%d -DWT_INTERP_LEVEL_SLACK=%.17g%s",
+             m->channels, WT_INTERP_LEVEL_SLACK, m->dbl ? " -DWT_ACC_DOUBLE" : "");
     st = wt_cl_program(ctx, "interp.cl", options, &prog);
     if (st == WT_OK)
         st = kernel_of(m, prog, "wt_interp_merge", &m->merge, &m->merge_wg);

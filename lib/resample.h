@@ -21,6 +21,9 @@ typedef struct wt_scene {
     /* Horizon rule: texture points with |det D tau| below this are "far";
      * = 1 / (horizon_periods * pw * ph). */
     double far_det;
+    /* A homography's near limit of 1/W: points with 1/W >= this are near,
+     * (far_det / |det H|)^(1/3) (interp's near polygon; 0 for callbacks). */
+    double near_inv_w;
     /* Texture value used for the far part, per channel (docs/resampling.md). */
     double far_value[4];
     /* direct-d6's quadrature step in texels (wt_scene_init: 1/8; the interp

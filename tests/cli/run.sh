@@ -448,6 +448,27 @@ round_trip dwt-roundtrip-double gray.pfm coef.tiff 1e-6 --precision double
 round_trip dwt-roundtrip-zero-levels odd.pfm coef.pfm 1e-30
 round_trip dwt-roundtrip-one-level rgb.pfm coef.pfm 1e-5 --levels 1
 
+# PFM is read in C (cli/image_io.c): a short or malformed file is an error
+# naming the problem, and a big-endian file (positive scale) reads the same
+# as a little-endian one.
+printf 'PF\n4 4\n-1.0\n0123456789' >"$WORK/trunc.pfm"
+expect_failure warp-truncated-pfm 1 trunc.pfm out.pfm \
+    "^wavetex: warp: cannot read 'trunc.pfm': truncated PFM data \(0 of 4 rows\)$" \
+    "$BIN" warp trunc.pfm out.pfm --homography 1,0,0,0,1,0,0,0,1
+printf 'Pf\n4 x\n-1.0\n' >"$WORK/badhdr.pfm"
+expect_failure warp-bad-pfm-header 1 badhdr.pfm out.pfm \
+    "^wavetex: warp: cannot read 'badhdr.pfm': PFM height 'x' is not a positive integer$" \
+    "$BIN" warp badhdr.pfm out.pfm --homography 1,0,0,0,1,0,0,0,1
+printf 'Pf\n1 1\n1.0\n\077\000\000\000' >"$WORK/big.pfm"      # 0.5, big-endian
+printf 'Pf\n1 1\n-1.0\n\000\000\000\077' >"$WORK/little.pfm"  # 0.5, little-endian
+expect_ok warp-big-endian-pfm "$BIN" warp big.pfm big-out.pfm --homography 1,0,0,0,1,0,0,0,1 \
+    --method direct --backend cpu
+t_end
+expect_ok warp-little-endian-pfm "$BIN" warp little.pfm little-out.pfm \
+    --homography 1,0,0,0,1,0,0,0,1 --method direct --backend cpu
+[ "$(pfm_max_diff big-out.pfm little-out.pfm)" = 0 ] || t_why "big- and little-endian PFM differ"
+t_end
+
 # On success a pre-existing OUT is replaced.
 printf 'old\n' >"$WORK/replace.pfm"
 expect_ok dwt-replaces-existing-out "$BIN" dwt gray.pfm replace.pfm --backend cpu

@@ -1,6 +1,9 @@
-// Image files for the CLI over OpenImageIO; see image_io.h. Every entry point
-// catches all C++ exceptions, so none reaches the C code that calls it.
-#include "image_io.h"
+// The OpenImageIO half of the CLI's image files (cli/image_io.h), built as
+// the module wavetex-oiio.so that cli/image_io.c loads on first use, so that
+// a run that reads and writes only PFM never loads OpenImageIO and its few
+// hundred shared libraries. Every entry point catches all C++ exceptions, so
+// none reaches the C code that calls it.
+#include "image_io_oiio.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -115,6 +118,17 @@ std::string lower(std::string s)
     for (char &c : s)
         c = (char)std::tolower((unsigned char)c);
     return s;
+}
+
+// The extension of path including the dot ("" when none), as wtio_extension.
+std::string extension_of(const char *path)
+{
+    if (path == nullptr)
+        return "";
+    const char *slash = std::strrchr(path, '/');
+    const char *name = slash ? slash + 1 : path;
+    const char *dot = std::strrchr(name, '.');
+    return dot == nullptr || dot == name ? "" : dot;
 }
 
 bool is_float_extension(const std::string &ext)
@@ -234,37 +248,6 @@ std::string mention_target(std::string msg, const std::string &tmp, const std::s
     return msg;
 }
 
-// PFM (OpenImageIO 2.4 reads it but has no writer): "Pf" grey or "PF" RGB,
-// "W H", a negative scale for little-endian data, rows bottom to top.
-bool write_pfm(const std::string &file, const float *pixels, int width, int height,
-               int channels, std::string &detail)
-{
-    if (channels != 1 && channels != 3) {
-        detail = "PFM holds 1 or 3 channels, not " + std::to_string(channels) +
-                 "; use .exr or .tif";
-        return false;
-    }
-    const uint16_t probe = 1;
-    unsigned char first;
-    std::memcpy(&first, &probe, 1);
-    const bool little = first == 1;
-    std::FILE *f = std::fopen(file.c_str(), "wb");
-    if (f == nullptr) {
-        detail = std::string("cannot create the file: ") + std::strerror(errno);
-        return false;
-    }
-    bool ok = std::fprintf(f, "%s\n%d %d\n%s\n", channels == 1 ? "Pf" : "PF", width, height,
-                           little ? "-1.0" : "1.0") > 0;
-    const size_t row = (size_t)width * (size_t)channels;
-    for (int y = height - 1; ok && y >= 0; --y)
-        ok = std::fwrite(pixels + (size_t)y * row, sizeof(float), row, f) == row;
-    if (std::fclose(f) != 0)
-        ok = false;
-    if (!ok)
-        detail = std::string("write failed: ") + std::strerror(errno);
-    return ok;
-}
-
 int write_impl(const char *path, const float *pixels, int width, int height, int channels,
                char *err, size_t errlen)
 {
@@ -295,29 +278,14 @@ int write_impl(const char *path, const float *pixels, int width, int height, int
         set_err(err, errlen, "cannot write '" + target + "': '" + dir + "' is not a directory");
         return -1;
     }
-    const wtio_kind kind = wtio_output_kind(path);
+    const wtio_kind kind = (wtio_kind)wtio_oiio_output_kind(path);
     if (kind == WTIO_KIND_UNKNOWN) {
         set_err(err, errlen, "cannot write '" + target + "': no image format for the extension '" +
-                wtio_extension(path) + "'");
+                extension_of(path) + "'");
         return -1;
     }
 
     const std::string tmp = temp_path_for(target);
-    if (lower(wtio_extension(path)) == ".pfm") {
-        std::string detail;
-        if (!write_pfm(tmp, pixels, width, height, channels, detail)) {
-            std::remove(tmp.c_str());
-            set_err(err, errlen, "cannot write '" + target + "': " + detail);
-            return -1;
-        }
-        if (std::rename(tmp.c_str(), path) != 0) {
-            const int e = errno;
-            std::remove(tmp.c_str());
-            set_err(err, errlen, "cannot write '" + target + "': " + std::strerror(e));
-            return -1;
-        }
-        return 0;
-    }
     auto out = OIIO::ImageOutput::create(tmp);
     if (!out) {
         set_err(err, errlen, with_detail("cannot write '" + target + "'",
@@ -389,7 +357,12 @@ int write_impl(const char *path, const float *pixels, int width, int height, int
 
 extern "C" {
 
-int wtio_read(const char *path, wtio_image *out, char *err, size_t errlen)
+int wtio_oiio_abi(void)
+{
+    return WTIO_OIIO_ABI;
+}
+
+int wtio_oiio_read(const char *path, wtio_image *out, char *err, size_t errlen)
 {
     if (out == nullptr || path == nullptr) {
         set_err(err, errlen, "internal error: NULL argument");
@@ -409,31 +382,10 @@ int wtio_read(const char *path, wtio_image *out, char *err, size_t errlen)
     return -1;
 }
 
-void wtio_image_free(wtio_image *img)
-{
-    if (img == nullptr)
-        return;
-    std::free(img->pixels);
-    img->pixels = nullptr;
-    img->width = img->height = img->channels = 0;
-}
-
-const char *wtio_extension(const char *path)
-{
-    if (path == nullptr)
-        return "";
-    const char *slash = std::strrchr(path, '/');
-    const char *name = slash ? slash + 1 : path;
-    const char *dot = std::strrchr(name, '.');
-    if (dot == nullptr || dot == name)
-        return "";
-    return dot;
-}
-
-wtio_kind wtio_output_kind(const char *path)
+int wtio_oiio_output_kind(const char *path)
 {
     try {
-        const std::string ext = wtio_extension(path);
+        const std::string ext = extension_of(path);
         if (ext.empty())
             return WTIO_KIND_UNKNOWN;
         if (is_float_extension(ext))
@@ -450,8 +402,8 @@ wtio_kind wtio_output_kind(const char *path)
     }
 }
 
-int wtio_write(const char *path, const float *pixels, int width, int height, int channels,
-               char *err, size_t errlen)
+int wtio_oiio_write(const char *path, const float *pixels, int width, int height, int channels,
+                    char *err, size_t errlen)
 {
     if (path == nullptr) {
         set_err(err, errlen, "internal error: NULL path");

@@ -1,0 +1,394 @@
+/* Image files for the CLI (cli/image_io.h): PFM read and written here, every
+ * other format through the OpenImageIO module (cli/image_io_oiio.cpp,
+ * wavetex-oiio.so), loaded with dlopen the first time a file needs it.
+ * OpenImageIO pulls in a few hundred shared libraries whose loading costs
+ * 0.2 to 0.4 s per process on the development machine; a run on PFM files
+ * (the benchmarks', and any pipeline of float images) does not pay it. */
+#define _POSIX_C_SOURCE 200809L
+#include "image_io.h"
+#include "image_io_oiio.h"
+
+#include <ctype.h>
+#include <dlfcn.h>
+#include <errno.h>
+#include <limits.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define MODULE_NAME "wavetex-oiio.so"
+
+static void set_err(char *err, size_t errlen, const char *fmt, ...)
+{
+    va_list ap;
+    if (!err || errlen == 0)
+        return;
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+}
+
+/* ---- The OpenImageIO module. */
+
+static struct {
+    int tried, ok;
+    int (*read)(const char *, wtio_image *, char *, size_t);
+    int (*output_kind)(const char *);
+    int (*write)(const char *, const float *, int, int, int, char *, size_t);
+    char why[PATH_MAX + 256];   /* why it could not be loaded */
+} oiio;
+
+/* Opens dir/rel and resolves the module's functions; 0 when it is not there. */
+static int module_try(const char *dir, const char *rel)
+{
+    char path[PATH_MAX];
+    void *h;
+    int (*abi)(void);
+    if (snprintf(path, sizeof path, "%s/%s", dir, rel) >= (int)sizeof path)
+        return 0;
+    if (access(path, F_OK) != 0)
+        return 0;
+    h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+        snprintf(oiio.why, sizeof oiio.why, "%s", dlerror());
+        return 0;
+    }
+    /* POSIX: a function pointer may be converted from dlsym's void *. */
+    *(void **)&abi = dlsym(h, "wtio_oiio_abi");
+    *(void **)&oiio.read = dlsym(h, "wtio_oiio_read");
+    *(void **)&oiio.output_kind = dlsym(h, "wtio_oiio_output_kind");
+    *(void **)&oiio.write = dlsym(h, "wtio_oiio_write");
+    if (!abi || !oiio.read || !oiio.output_kind || !oiio.write || abi() != WTIO_OIIO_ABI) {
+        snprintf(oiio.why, sizeof oiio.why, "%s is not the module of this wavetex (ABI %d)",
+                 path, WTIO_OIIO_ABI);
+        dlclose(h);
+        return 0;
+    }
+    return 1;
+}
+
+/* The module sits next to the executable (the build tree) or in
+ * ../lib/wavetex from it (make install: PREFIX/bin and PREFIX/lib/wavetex). */
+static int module_load(void)
+{
+    char exe[PATH_MAX];
+    ssize_t n;
+    if (oiio.tried)
+        return oiio.ok;
+    oiio.tried = 1;
+    snprintf(oiio.why, sizeof oiio.why, "%s was not found next to the wavetex executable "
+             "or in ../lib/wavetex from it", MODULE_NAME);
+    n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n > 0) {
+        char *slash;
+        exe[n] = '\0';
+        slash = strrchr(exe, '/');
+        if (slash) {
+            *slash = '\0';
+            oiio.ok = module_try(exe, MODULE_NAME) || module_try(exe, "../lib/wavetex/" MODULE_NAME);
+        }
+    }
+    return oiio.ok;
+}
+
+const char *wtio_unavailable(void)
+{
+    return oiio.tried && !oiio.ok ? oiio.why : NULL;
+}
+
+/* ---- PFM: "PF" (RGB) or "Pf" (grey), width, height, a scale whose sign
+ * gives the byte order (negative: little-endian), one whitespace byte, then
+ * float32 rows from the bottom row up. The scale's magnitude is not applied
+ * (as OpenImageIO and ImageMagick read it). */
+
+static int host_little(void)
+{
+    const uint16_t one = 1;
+    unsigned char b;
+    memcpy(&b, &one, 1);
+    return b == 1;
+}
+
+/* A PFM file: its first two bytes are "PF" or "Pf" and a whitespace follows. */
+static int is_pfm(FILE *f)
+{
+    unsigned char m[3];
+    int yes = fread(m, 1, 3, f) == 3 && m[0] == 'P' && (m[1] == 'F' || m[1] == 'f') &&
+              isspace(m[2]);
+    rewind(f);
+    return yes;
+}
+
+/* The next whitespace-separated header token into tok; 0 at the end. */
+static int token(FILE *f, char *tok, size_t cap)
+{
+    int ch;
+    size_t n = 0;
+    while ((ch = fgetc(f)) != EOF && isspace(ch))
+        ;
+    while (ch != EOF && !isspace(ch)) {
+        if (n + 1 < cap)
+            tok[n++] = (char)ch;
+        ch = fgetc(f);
+    }
+    tok[n] = '\0';
+    return n > 0;   /* the whitespace after the token is consumed */
+}
+
+static int read_pfm(FILE *f, const char *path, wtio_image *out, char *err, size_t errlen)
+{
+    char magic[8], ws[32], hs[32], ss[64], *end;
+    long w, h;
+    double scale;
+    size_t row, total, y, i;
+    float *px;
+    if (!token(f, magic, sizeof magic) || !token(f, ws, sizeof ws) || !token(f, hs, sizeof hs) ||
+        !token(f, ss, sizeof ss)) {
+        set_err(err, errlen, "cannot read '%s': truncated PFM header", path);
+        return -1;
+    }
+    errno = 0;
+    w = strtol(ws, &end, 10);
+    if (*end || errno || w <= 0 || w > INT_MAX) {
+        set_err(err, errlen, "cannot read '%s': PFM width '%s' is not a positive integer", path, ws);
+        return -1;
+    }
+    h = strtol(hs, &end, 10);
+    if (*end || errno || h <= 0 || h > INT_MAX) {
+        set_err(err, errlen, "cannot read '%s': PFM height '%s' is not a positive integer", path,
+                hs);
+        return -1;
+    }
+    scale = strtod(ss, &end);
+    if (*end || !(scale == scale) || scale == 0) {
+        set_err(err, errlen, "cannot read '%s': PFM scale '%s' is not a non-zero number", path, ss);
+        return -1;
+    }
+    out->channels = magic[1] == 'F' ? 3 : 1;
+    row = (size_t)w * (size_t)out->channels;
+    if ((size_t)h > SIZE_MAX / sizeof(float) / row) {
+        set_err(err, errlen, "cannot read '%s': image too large", path);
+        return -1;
+    }
+    total = row * (size_t)h;
+    px = malloc(total * sizeof *px);
+    if (!px) {
+        set_err(err, errlen, "cannot read '%s': out of memory", path);
+        return -1;
+    }
+    /* Bottom row first in the file, top row first in memory. */
+    for (y = 0; y < (size_t)h; y++) {
+        size_t got = fread(px + ((size_t)h - 1 - y) * row, sizeof(float), row, f);
+        if (got != row) {
+            if (ferror(f))
+                set_err(err, errlen, "cannot read '%s': %s", path, strerror(errno));
+            else
+                set_err(err, errlen, "cannot read '%s': truncated PFM data (%zu of %zu rows)",
+                        path, y, (size_t)h);
+            free(px);
+            return -1;
+        }
+    }
+    if ((scale < 0) != host_little()) {
+        for (i = 0; i < total; i++) {
+            unsigned char b[4], t;
+            memcpy(b, &px[i], 4);
+            t = b[0], b[0] = b[3], b[3] = t;
+            t = b[1], b[1] = b[2], b[2] = t;
+            memcpy(&px[i], b, 4);
+        }
+    }
+    out->width = (int)w;
+    out->height = (int)h;
+    out->pixels = px;
+    return 0;
+}
+
+int wtio_read(const char *path, wtio_image *out, char *err, size_t errlen)
+{
+    struct stat st;
+    FILE *f;
+    int rc;
+    if (!out || !path) {
+        set_err(err, errlen, "internal error: NULL argument");
+        return -1;
+    }
+    out->width = out->height = out->channels = 0;
+    out->pixels = NULL;
+    if (stat(path, &st) != 0) {
+        set_err(err, errlen, "cannot read '%s': %s", path, strerror(errno));
+        return -1;
+    }
+    if (S_ISDIR(st.st_mode)) {
+        set_err(err, errlen, "cannot read '%s': is a directory", path);
+        return -1;
+    }
+    f = S_ISREG(st.st_mode) ? fopen(path, "rb") : NULL;
+    if (S_ISREG(st.st_mode) && !f) {
+        set_err(err, errlen, "cannot read '%s': %s", path, strerror(errno));
+        return -1;
+    }
+    if (f && is_pfm(f)) {
+        rc = read_pfm(f, path, out, err, errlen);
+        fclose(f);
+        return rc;
+    }
+    if (f)
+        fclose(f);
+    if (!module_load()) {
+        set_err(err, errlen, "cannot read '%s': OpenImageIO could not be loaded: %s", path,
+                oiio.why);
+        return -1;
+    }
+    return oiio.read(path, out, err, errlen);
+}
+
+void wtio_image_free(wtio_image *img)
+{
+    if (!img)
+        return;
+    free(img->pixels);
+    img->pixels = NULL;
+    img->width = img->height = img->channels = 0;
+}
+
+const char *wtio_extension(const char *path)
+{
+    const char *slash, *name, *dot;
+    if (!path)
+        return "";
+    slash = strrchr(path, '/');
+    name = slash ? slash + 1 : path;
+    dot = strrchr(name, '.');
+    return !dot || dot == name ? "" : dot;
+}
+
+static int is_pfm_name(const char *path)
+{
+    const char *e = wtio_extension(path);
+    return strlen(e) == 4 && e[0] == '.' && tolower((unsigned char)e[1]) == 'p' &&
+           tolower((unsigned char)e[2]) == 'f' && tolower((unsigned char)e[3]) == 'm';
+}
+
+wtio_kind wtio_output_kind(const char *path)
+{
+    if (is_pfm_name(path))
+        return WTIO_KIND_FLOAT;
+    if (!*wtio_extension(path) || !module_load())
+        return WTIO_KIND_UNKNOWN;
+    return (wtio_kind)oiio.output_kind(path);
+}
+
+/* dir + "/.wavetex-PID-" + name: same directory and extension as path. */
+static int temp_path_for(const char *path, char *tmp, size_t cap)
+{
+    const char *slash = strrchr(path, '/');
+    const int dirlen = slash ? (int)(slash - path + 1) : 0;
+    return snprintf(tmp, cap, "%.*s.wavetex-%ld-%s", dirlen, path, (long)getpid(),
+                    slash ? slash + 1 : path) < (int)cap;
+}
+
+/* The checks of the module's writer (cli/image_io_oiio.cpp, write_impl),
+ * with its messages: the target is a file name in an existing directory. */
+static int check_target(const char *path, char *err, size_t errlen)
+{
+    struct stat st;
+    const char *slash = strrchr(path, '/');
+    char dir[PATH_MAX];
+    if (!*path || (slash && slash[1] == '\0')) {
+        set_err(err, errlen, "cannot write '%s': not a file name", path);
+        return -1;
+    }
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+        set_err(err, errlen, "cannot write '%s': is a directory", path);
+        return -1;
+    }
+    if (!slash)
+        snprintf(dir, sizeof dir, ".");
+    else if (slash == path)
+        snprintf(dir, sizeof dir, "/");
+    else
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+    if (stat(dir, &st) != 0) {
+        set_err(err, errlen, "cannot write '%s': directory '%s': %s", path, dir, strerror(errno));
+        return -1;
+    }
+    if (!S_ISDIR(st.st_mode)) {
+        set_err(err, errlen, "cannot write '%s': '%s' is not a directory", path, dir);
+        return -1;
+    }
+    return 0;
+}
+
+static int write_pfm(const char *path, const float *pixels, int width, int height, int channels,
+                     char *err, size_t errlen)
+{
+    char tmp[PATH_MAX + 64];
+    const size_t row = (size_t)width * (size_t)channels;
+    FILE *f;
+    int ok, y, e;
+    if (channels != 1 && channels != 3) {
+        set_err(err, errlen, "cannot write '%s': PFM holds 1 or 3 channels, not %d; use .exr or .tif",
+                path, channels);
+        return -1;
+    }
+    if (!temp_path_for(path, tmp, sizeof tmp)) {
+        set_err(err, errlen, "cannot write '%s': the name is too long", path);
+        return -1;
+    }
+    f = fopen(tmp, "wb");
+    if (!f) {
+        set_err(err, errlen, "cannot write '%s': cannot create the file: %s", path,
+                strerror(errno));
+        return -1;
+    }
+    ok = fprintf(f, "%s\n%d %d\n%s\n", channels == 1 ? "Pf" : "PF", width, height,
+                 host_little() ? "-1.0" : "1.0") > 0;
+    for (y = height - 1; ok && y >= 0; --y)
+        ok = fwrite(pixels + (size_t)y * row, sizeof(float), row, f) == row;
+    e = errno;
+    if (fclose(f) != 0 && ok) {
+        ok = 0;
+        e = errno;
+    }
+    if (!ok) {
+        remove(tmp);
+        set_err(err, errlen, "cannot write '%s': write failed: %s", path, strerror(e));
+        return -1;
+    }
+    if (rename(tmp, path) != 0) {
+        e = errno;
+        remove(tmp);
+        set_err(err, errlen, "cannot write '%s': %s", path, strerror(e));
+        return -1;
+    }
+    return 0;
+}
+
+int wtio_write(const char *path, const float *pixels, int width, int height, int channels,
+               char *err, size_t errlen)
+{
+    if (!path) {
+        set_err(err, errlen, "internal error: NULL path");
+        return -1;
+    }
+    if (!is_pfm_name(path)) {
+        if (!module_load()) {
+            set_err(err, errlen, "cannot write '%s': OpenImageIO could not be loaded: %s", path,
+                    oiio.why);
+            return -1;
+        }
+        return oiio.write(path, pixels, width, height, channels, err, errlen);
+    }
+    if (width <= 0 || height <= 0 || channels <= 0 || !pixels) {
+        set_err(err, errlen, "cannot write '%s': empty image", path);
+        return -1;
+    }
+    if (check_target(path, err, errlen) != 0)
+        return -1;
+    return write_pfm(path, pixels, width, height, channels, err, errlen);
+}

@@ -1,0 +1,30 @@
+/* The OpenImageIO module of the CLI's image files (cli/image_io_oiio.cpp,
+ * built as wavetex-oiio.so next to the wavetex binary, installed in
+ * $(PREFIX)/lib/wavetex): cli/image_io.c loads it with dlopen the first time
+ * a file needs a format other than PFM, and looks these symbols up by name.
+ * Each function has the contract of the wtio_ function of the same name
+ * (cli/image_io.h). */
+#ifndef WAVETEX_CLI_IMAGE_IO_OIIO_H
+#define WAVETEX_CLI_IMAGE_IO_OIIO_H
+
+#include "image_io.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Raised with any change to the functions below; the loader refuses a
+ * module that reports another value. */
+#define WTIO_OIIO_ABI 1
+int wtio_oiio_abi(void);
+
+int wtio_oiio_read(const char *path, wtio_image *out, char *err, size_t errlen);
+int wtio_oiio_output_kind(const char *path);   /* a wtio_kind */
+int wtio_oiio_write(const char *path, const float *pixels, int width, int height,
+                    int channels, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
