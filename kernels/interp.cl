@@ -339,24 +339,28 @@ static int quad_row(const real_t *q, real_t v, real_t *lo, real_t *hi)
  * its columns. */
 static real_t jac_norms(const real_t *h, real_t u, real_t v, real_t *nu, real_t *nv)
 {
-    real_t w = h[6] * u + h[7] * v + h[8], x, y, a, b, c, d, m, S, det, disc;
+    real_t w = h[6] * u + h[7] * v + h[8], iw, x, y, a, b, c, d, m, im, S, det, disc;
     if (!(w > 0))
         return 0;
-    x = (h[0] * u + h[1] * v + h[2]) / w;
-    y = (h[3] * u + h[4] * v + h[5]) / w;
-    a = (h[0] - x * h[6]) / w;
-    b = (h[1] - x * h[7]) / w;
-    c = (h[3] - y * h[6]) / w;
-    d = (h[4] - y * h[7]) / w;
+    iw = 1 / w;
+    x = (h[0] * u + h[1] * v + h[2]) * iw;
+    y = (h[3] * u + h[4] * v + h[5]) * iw;
+    a = (h[0] - x * h[6]) * iw;
+    b = (h[1] - x * h[7]) * iw;
+    c = (h[3] - y * h[6]) * iw;
+    d = (h[4] - y * h[7]) * iw;
     m = fmax(fmax(fabs(a), fabs(b)), fmax(fabs(c), fabs(d)));
     if (!(m > 0) || !isfinite(m))
         return 0;
-    *nu = hypot(a, c);
-    *nv = hypot(b, d);
-    a /= m;
-    b /= m;
-    c /= m;
-    d /= m;
+    im = 1 / m;
+    if (!isfinite(im))
+        return 0;
+    a *= im;
+    b *= im;
+    c *= im;
+    d *= im;
+    *nu = m * sqrt(a * a + c * c);
+    *nv = m * sqrt(b * b + d * d);
     S = a * a + b * b + c * c + d * d;
     det = a * d - b * c;
     disc = S * S - 4 * det * det;
