@@ -181,6 +181,7 @@ int main(int argc, char **argv)
     free(sums);
     free(pairs);
     wt_wavelet_work_free(work);
+    wt_scene_release(&sc);
     wt_texture_free(tex);
     wt_context_free(ctx);
     return 0;

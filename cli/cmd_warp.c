@@ -30,7 +30,8 @@ void cmd_warp_help(FILE *f)
             "                    [--size WxH] [--filter NAME] [--sigma S] [--radius R]\n"
             "                    [--method interp|wavelet|direct|direct-d6] [--tol T]\n"
             "                    [--model texel|d6] [--alpha A] [--detail-tol T]\n"
-            "                    [--aniso-levels N] [--interp-device sample|merge]\n"
+            "                    [--aniso-levels N] [--shear N]\n"
+            "                    [--interp-device sample|merge]\n"
             "                    [--error-map FILE] [--keep F]\n"
             "                    [--levels N] [--wrap periodic|mirror|clamp|border]\n"
             "                    [--background C] [--border C] [--horizon-periods K]\n"
@@ -97,6 +98,11 @@ void cmd_warp_help(FILE *f)
             "                      up to 2^N, so that a footprint stretched along an\n"
             "                      axis samples at its own scale along each, 0..16\n"
             "                      (default 6; 0: one step, the short axis's)\n"
+            "  --shear N           interp: a footprint along a diagonal of the texture\n"
+            "                      may sample in the texture sheared by an integer up\n"
+            "                      to N texels per row or column (the same texels,\n"
+            "                      re-indexed; texel model, periodic and mirror wraps),\n"
+            "                      0..16 (default 16; 0: never)\n"
             "  --model M           interp's texture model: texel (default; the texel-centre\n"
             "                      sum, as direct) or d6 (the D6 reconstruction, as\n"
             "                      direct-d6; periodic and mirror wraps)\n"
@@ -200,7 +206,8 @@ enum {
     OPT_MODEL,
     OPT_ERROR_MAP,
     OPT_INTERP_DEVICE,
-    OPT_ANISO_LEVELS
+    OPT_ANISO_LEVELS,
+    OPT_SHEAR
 };
 
 static const char *const wrap_names[] = { "periodic", "mirror", "clamp", "border", NULL };
@@ -256,6 +263,8 @@ void cli_print_warp_stats(const char *indent, wt_method method, const wt_warp_st
                (double)s->pyramid_bytes / 1048576.0);
         printf("%sfilter samples per pixel: mean %.2f, max %.0f\n", indent, s->samples_mean,
                s->samples_max);
+        printf("%ssheared: %zu pixels, %d shear%s\n", indent, s->sheared_pixels, s->shears,
+               s->shears == 1 ? "" : "s");
         printf("%sfilter coefficients per pixel: mean %.2f, max %.0f\n", indent,
                s->filter_coefs_mean, s->filter_coefs_max);
         printf("%serror estimate: mean %.3g, max %.3g\n", indent, s->error_mean, s->error_max);
@@ -428,6 +437,7 @@ int cmd_warp(int argc, char **argv)
         { "merge-precision", required_argument, NULL, OPT_MERGE_PRECISION },
         { "interp-device", required_argument, NULL, OPT_INTERP_DEVICE },
         { "aniso-levels", required_argument, NULL, OPT_ANISO_LEVELS },
+        { "shear", required_argument, NULL, OPT_SHEAR },
         { "alpha", required_argument, NULL, OPT_ALPHA },
         { "detail-tol", required_argument, NULL, OPT_DETAIL_TOL },
         { "model", required_argument, NULL, OPT_MODEL },
@@ -446,7 +456,7 @@ int cmd_warp(int argc, char **argv)
     double refine_tol = -1.0, filter_threshold = -1.0, alpha = -1.0, detail_tol = -1.0;
     const char *error_map = NULL;
     float *error_values = NULL;
-    long patch_levels = -1, max_depth = -1, aniso_levels = -1;
+    long patch_levels = -1, max_depth = -1, aniso_levels = -1, shear = -1;
     int tex_levels = 0;
     long levels_opt = -1, threads = 0, tile = 0;
     int merge_precision = WT_PRECISION_DOUBLE;
@@ -612,6 +622,10 @@ int cmd_warp(int argc, char **argv)
                 return CLI_EXIT_USAGE;
             break;
         }
+        case OPT_SHEAR:
+            if (cli_parse_long("--shear", optarg, 0, 16, &shear) != 0)
+                return CLI_EXIT_USAGE;
+            break;
         case OPT_ANISO_LEVELS:
             if (cli_parse_long("--aniso-levels", optarg, 0, 16, &aniso_levels) != 0)
                 return CLI_EXIT_USAGE;
@@ -700,6 +714,8 @@ int cmd_warp(int argc, char **argv)
         params.interp_alpha = alpha;
     if (aniso_levels >= 0)
         params.aniso_levels = (int)aniso_levels;
+    if (shear >= 0)
+        params.interp_shear = (int)shear;
     if (detail_tol >= 0)
         params.detail_tol = detail_tol;
     params.model = (wt_texel_model)model;

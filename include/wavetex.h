@@ -411,6 +411,11 @@ typedef struct wt_warp_params {
                                 along an axis samples at its own scale along each
                                 (default 6; 0: one step for both, set by the short
                                 axis; 0..16) */
+    int interp_shear;        /* the largest integer shear of the texture that a
+                                pixel whose footprint lies along a diagonal may
+                                sample in (0..16, default 16; 0: none; texel
+                                model, periodic and mirror wraps, homographies;
+                                docs/resampling.md) */
     double detail_tol;       /* a detail d of level j is kept (and refined) where
                                 |d| 4^j exceeds this times the pixel's weight
                                 (default min(tol / 10, 1e-3)) */
@@ -459,6 +464,9 @@ typedef struct wt_warp_stats {
     double level_mean, level_max;                /* interp: sampled level */
     double error_mean, error_max;                /* interp: error estimate, in the
                                                     texture's units (docs/resampling.md) */
+    size_t sheared_pixels;                       /* interp: pixels sampled in a
+                                                    sheared texture */
+    int shears;                                  /* interp: distinct shears used */
     int pyramid_levels;                          /* interp: pyramid levels built */
     size_t pyramid_bytes;                        /* interp: their memory */
     double build_seconds;     /* filter build (and direct sums), summed over threads */

@@ -46,6 +46,8 @@ typedef float real_t;
 #define FLAG_EDGE 16      /* float: a sample within rounding of a filter's jump */
 #define FLAG_RANGE 32     /* coordinates too large for the lattice arithmetic */
 #define FLAG_MODEL 64     /* the D6 model, magnified: direct-d6 (wt_interp_subtexel) */
+#define FLAG_SHEAR 256   /* the C path may sample the pixel in a sheared texture
+                            (lib/interp_shear.c), with its own pyramid */
 #define FLAG_DETAILS 128  /* the C path would refine (max_depth > 0): an edge whose jump
                              matters or a footprint whose level varies (interp_filter.c) */
 
@@ -176,7 +178,8 @@ __kernel void wt_interp_merge(__global const int *pix,        /* 2 per pixel: se
 #define P_FARV 28    /* the far part's value (4) */
 #define P_DTOL 32    /* detail_tol, 0 when max_depth is 0 (no details) */
 #define P_EDGE 33    /* the prefilter's jump at its radius over its peak */
-#define P_COUNT 34
+#define P_SHEAR 34   /* the largest shear the C path may use, 0 for none */
+#define P_COUNT 35
 /* A scene number in the kernel's precision. */
 #ifdef WT_ACC_DOUBLE
 #define P_AT(i) P[(i)]
@@ -529,6 +532,58 @@ static float jac_norms_df(__global const float *P, df_t u, df_t v, float *nu, fl
 }
 #endif
 
+/* lib/interp_shear.c's cell_area: the lattice cell in texels that the
+ * level rule gives columns of norms na, nb (output pixels per texel). */
+static real_t shear_cell(real_t k, real_t cap, real_t na, real_t nb)
+{
+    real_t su = na > 0 ? fmax((real_t)1, k / na) : 1, sv = nb > 0 ? fmax((real_t)1, k / nb) : 1;
+    if (su > cap * sv)
+        su = cap * sv;
+    if (sv > cap * su)
+        sv = cap * su;
+    return su * sv;
+}
+
+/* Whether wt_interp_shear_choose (lib/interp_shear.c) may shear the pixel
+ * whose centre's preimage is (u, v): the same test with a margin, both
+ * roundings of each family's shear, and no look at which shears the warp
+ * admitted (the host decides those pixels; unsheared there, they come out
+ * as the device would have them). */
+#define SHEAR_MARGIN 1e-4
+static int shear_possible(const real_t *h, real_t u, real_t v, real_t k, real_t cap, int smax)
+{
+    real_t w = h[6] * u + h[7] * v + h[8], x, y, a0, a1, b0, b1, aa, bb, ab, na, nb, best, f;
+    int i, sv;
+    if (smax <= 0 || !(w > 0))
+        return 0;
+    x = (h[0] * u + h[1] * v + h[2]) / w;
+    y = (h[3] * u + h[4] * v + h[5]) / w;
+    a0 = (h[0] - x * h[6]) / w;
+    a1 = (h[3] - y * h[6]) / w;
+    b0 = (h[1] - x * h[7]) / w;
+    b1 = (h[4] - y * h[7]) / w;
+    aa = a0 * a0 + a1 * a1;
+    bb = b0 * b0 + b1 * b1;
+    ab = a0 * b0 + a1 * b1;
+    na = sqrt(aa);
+    nb = sqrt(bb);
+    if (!(na > 0) || !(nb > 0) || !isfinite(na * nb))
+        return 1;   /* the host decides */
+    best = fmax(2 * shear_cell(k, cap, na, nb), (real_t)4) * (1 - (real_t)SHEAR_MARGIN);
+    for (i = 0; i < 4; i++) {
+        f = i < 2 ? -ab / aa : -ab / bb;
+        f = fmin(fmax(f, (real_t)-smax), (real_t)smax);
+        sv = (int)(i % 2 ? ceil(f) : floor(f));
+        if (sv == 0)
+            continue;
+        if (i < 2 && shear_cell(k, cap, na, sqrt(fmax((real_t)0, sv * sv * aa + 2 * sv * ab + bb))) >= best)
+            return 1;
+        if (i >= 2 && shear_cell(k, cap, sqrt(fmax((real_t)0, aa + 2 * sv * ab + sv * sv * bb)), nb) >= best)
+            return 1;
+    }
+    return 0;
+}
+
 __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_COUNT (float: pairs) */
                                const int kind,
                                __global const long *lv,        /* 16 per band */
@@ -750,6 +805,22 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
     }
     if (ambiguous)
         flags |= FLAG_LEVEL;
+    if (!flags && aniso > 0 && texel0 && !clamp) {
+        /* at the centre's preimage, the probe of the C path's choice */
+        real_t u, v;
+#ifdef WT_ACC_DOUBLE
+        const int smax = (int)P[P_SHEAR];
+        const int vis = projective(hinv, x0, y0, &u, &v);
+#else
+        const int smax = (int)P[2 * P_SHEAR];
+        df_t du, dv;
+        const int vis = df_projective(P + 2 * P_HINV, df_of(x0), df_of(y0), &du, &dv);
+        u = du.x;
+        v = dv.x;
+#endif
+        if (!vis || shear_possible(h, u, v, alpha_scale, ldexp((real_t)1, aniso), smax))
+            flags |= FLAG_SHEAR;
+    }
 
     step = ldexp((real_t)1, Cx);
     vstep = ldexp((real_t)1, Cy);

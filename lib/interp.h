@@ -42,6 +42,8 @@ typedef struct wt_interp_rep {
     double dropped;     /* sum of |val| of details computed and dropped, plus the
                            estimate for refinement stopped by max_depth */
     size_t samples;     /* evaluations of F */
+    int incomplete;     /* a sheared scene lacked a level the pixel asked for
+                           (lib/warp.c then builds it in the texture's own) */
 } wt_interp_rep;
 
 typedef struct wt_interp_work wt_interp_work;
@@ -65,9 +67,10 @@ double wt_interp_edge_ratio(const wt_prefilter *f);
  * is not available. */
 void wt_interp_levels_at(const wt_scene *sc, double u, double v, int max_level, int *jx,
                          int *jy);
-/* The coarsest levels the rule asks at output pixel (x0, y0), as the
- * pixel's build chooses them: at the centre's preimage and at four points
- * inside the prefilter's support. Returns 0 when none of them is near. */
+/* The levels pixel (x0, y0) samples at, as its build chooses them: the
+ * coarsest the rule asks at its probe and at four points inside the
+ * prefilter's support, or the finest where the two differ by one. Returns
+ * 0 when none of those points is near. */
 int wt_interp_levels_of_pixel(const wt_scene *sc, double x0, double y0, int max_level,
                               int level[2]);
 
@@ -83,6 +86,26 @@ int wt_interp_footprint(const wt_scene *sc, double x0, double y0, wt_footprint *
  * than the texels (magnification): the D6 model then integrates the pixel
  * like direct-d6, since its pyramid starts at the texel lattice. */
 int wt_interp_subtexel(const wt_scene *sc, const wt_footprint *fp, double x0, double y0);
+
+/* The probe of pixel (x0, y0), where its level rule is read: the centre's
+ * preimage when it is near, else (a homography) the near polygon's vertex
+ * mean. 0 when there is none. */
+int wt_interp_probe(const wt_scene *sc, double x0, double y0, double *u, double *v);
+
+/* ---- Integer shears (lib/interp_shear.c; the sheared textures and the
+ * index are lib/pyramid.h's). */
+/* M with H M the sheared texture's homography (the texture point of the
+ * sheared one's point, a centre to a centre). */
+void wt_interp_shear_matrix(int idx, double M[9]);
+/* Whether the scene may use shear idx (params.interp_shear, and a sheared
+ * period of at most WT_SHEAR_MAX_PERIODS periods). */
+int wt_interp_shear_allowed(const wt_scene *sc, int idx);
+/* The shear for pixel (x0, y0) of a homography scene: the one that at
+ * least halves the samples the level rule asks at the probe, 0 for none
+ * (or where shears do not apply: callbacks, clamp and border, the D6
+ * model, isotropic levels). *saving (may be NULL): an estimate of the
+ * samples it saves. */
+int wt_interp_shear_choose(const wt_scene *sc, double x0, double y0, double *saving);
 
 /* Builds the representation of pixel (x0, y0) into the work (levels capped
  * at max_level, the pyramid's). */

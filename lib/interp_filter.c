@@ -333,13 +333,34 @@ static int pixel_probe(const wt_scene *sc, double x0, double y0, const double *q
 }
 
 #define POLY_MAX 8
+int wt_interp_probe(const wt_scene *sc, double x0, double y0, double *u, double *v)
+{
+    double q[2 * POLY_MAX];
+    int whole, n = near_polygon(sc, x0, y0, q, &whole);
+    return pixel_probe(sc, x0, y0, q, n, u, v);
+}
+
+/* The sampled level from the finest and coarsest the rule asks over the
+ * footprint (hi becomes it): a footprint whose scale spans one level
+ * samples at the finer one, since refining most of it would cost as much,
+ * and more to predict. */
+static void sampled_levels(const int lo[2], int hi[2])
+{
+    int t;
+    for (t = 0; t < 2; t++)
+        if (hi[t] - lo[t] == 1)
+            hi[t] = lo[t];
+}
+
 int wt_interp_levels_of_pixel(const wt_scene *sc, double x0, double y0, int max_level,
                               int level[2])
 {
     double u = 0, v = 0, q[2 * POLY_MAX];
     int lo[2], whole, n = near_polygon(sc, x0, y0, q, &whole);
     int has = pixel_probe(sc, x0, y0, q, n, &u, &v);
-    return levels_around(sc, has, u, v, x0, y0, max_level, lo, level);
+    has = levels_around(sc, has, u, v, x0, y0, max_level, lo, level);
+    sampled_levels(lo, level);
+    return has;
 }
 
 static void footprint_levels(const wt_scene *sc, const wt_footprint *fp, double x0, double y0,
@@ -993,6 +1014,7 @@ wt_status wt_interp_build(const wt_scene *sc, wt_interp_work *w, const wt_footpr
     wt_status st;
 
     rep->nseg = rep->nent = 0;
+    rep->incomplete = 0;
     rep->weight = rep->dropped = 0;
     rep->samples = 0;
     if (++w->stamp == 0) {
@@ -1004,15 +1026,15 @@ wt_status wt_interp_build(const wt_scene *sc, wt_interp_work *w, const wt_footpr
     w->nkept = 0;
 
     footprint_levels(sc, fp, x0, y0, max_level, C_lo, C);
-    /* A footprint whose scale spans one level samples at the finer one:
-     * refining most of it would cost as much, and more to predict. */
-    for (t = 0; t < 2; t++)
-        if (C[t] - C_lo[t] == 1)
-            C[t] = C_lo[t];
+    sampled_levels(C_lo, C);
     /* Levels the pyramid lacks (the warp built those its pixels' centres
      * ask for) give way to finer ones, which it has. */
-    while (!sc->band[C[0]][C[1]]) {   /* (0, 0) always is */
+    while (!sc->band[C[0]][C[1]]) {   /* (0, 0) always is, but in a sheared scene */
         const int x = C[0] >= C[1], y = C[1] >= C[0];
+        if (sc->base) {
+            rep->incomplete = 1;
+            return WT_OK;
+        }
         C[0] -= x;
         C[1] -= y;
     }
@@ -1098,8 +1120,12 @@ wt_status wt_interp_build(const wt_scene *sc, wt_interp_work *w, const wt_footpr
         size_t a;
         lv[0] -= rx;
         lv[1] -= ry;
-        if (!sc->band[lv[0]][lv[1]])
-            break;   /* not built: the pixel stops one step short */
+        if (!sc->band[lv[0]][lv[1]]) {
+            /* Not built: the pixel stops one step short; a sheared scene
+             * builds only its coarse levels, the texture's has them all. */
+            rep->incomplete = sc->base != NULL;
+            break;
+        }
         last = t == sc->params.max_depth || (lv[0] == 0 && lv[1] == 0);
         scale = pow2(lv[0] + lv[1]);
         w->nact[nxt] = 0;

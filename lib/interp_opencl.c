@@ -209,7 +209,8 @@ double wt_cl_interp_alpha_scale(const wt_scene *sc)
 
 /* Indices of the scene parameters, as kernels/interp.cl's P_*. */
 enum { P_H = 0, P_HINV = 9, P_ADET = 18, P_FAR = 19, P_S = 20, P_R = 21, P_SIGMA = 22,
-       P_ALPHA = 23, P_BG = 24, P_FARV = 28, P_DTOL = 32, P_EDGE = 33, P_COUNT = 34 };
+       P_ALPHA = 23, P_BG = 24, P_FARV = 28, P_DTOL = 32, P_EDGE = 33, P_SHEAR = 34,
+       P_COUNT = 35 };
 
 static void scene_params(const wt_scene *sc, double p[P_COUNT])
 {
@@ -232,6 +233,11 @@ static void scene_params(const wt_scene *sc, double p[P_COUNT])
     /* what decides whether the C path refines (FLAG_DETAILS) */
     p[P_DTOL] = sc->params.max_depth > 0 ? sc->params.detail_tol : 0;
     p[P_EDGE] = wt_interp_edge_ratio(&sc->filter);
+    /* whether the C path may shear a pixel (wt_interp_shear_choose) */
+    p[P_SHEAR] = sc->params.model == WT_MODEL_TEXEL && sc->tex.wrap != WT_WRAP_CLAMP &&
+                         sc->tex.wrap != WT_WRAP_BORDER
+                     ? sc->params.interp_shear
+                     : 0;
 }
 
 /* ---- Device state. */

@@ -377,3 +377,79 @@ void wt_pyramid_value_aniso(const wt_pyramid *p, int jx, int jy, int64_t kx, int
         out[c] = l->g[((size_t)ey * (size_t)l->x.n + (size_t)ex) * (size_t)p->channels +
                       (size_t)c];
 }
+
+/* ---- Sheared textures (lib/interp_shear.c says what they are for). */
+
+
+static void shear_decode(int idx, int *transposed, int *s)
+{
+    const int i = idx - 1, m = WT_SHEAR_MAX;
+    *transposed = i >= 2 * m;
+    *s = i % (2 * m) < m ? i % (2 * m) - m : i % (2 * m) - m + 1;
+}
+
+int wt_shear_index(int transposed, int s)
+{
+    const int m = WT_SHEAR_MAX;
+    return 1 + transposed * 2 * m + (s < 0 ? s + m : s + m - 1);
+}
+
+void wt_shear_of_index(int idx, int *transposed, int *s)
+{
+    if (idx <= 0 || idx >= WT_SHEAR_COUNT) {
+        *transposed = *s = 0;
+        return;
+    }
+    shear_decode(idx, transposed, s);
+}
+
+
+/* How many periods the sheared texture's repeat spans along the sheared
+ * axis: T_s(m_u, m_v + ph) = T_s(m_u + s ph, m_v), which closes after
+ * pw / gcd(pw, s ph mod pw) periods. */
+size_t wt_shear_period_factor(int transposed, int s, size_t pw, size_t ph)
+{
+    const size_t along = transposed ? ph : pw, across = transposed ? pw : ph;
+    const size_t shift = (size_t)((long long)s % (long long)along + (long long)along) % along *
+                         (across % along) % along;
+    return along / (size_t)gcd64((int64_t)along, (int64_t)shift);
+}
+
+wt_status wt_shear_planes(int idx, const float *planes, size_t pw, size_t ph, int channels,
+                                 float **out, size_t *out_pw, size_t *out_ph)
+{
+    int transposed, s, ch;
+    size_t q, w, h, x, y;
+    float *p;
+    wt_shear_of_index(idx, &transposed, &s);
+    q = wt_shear_period_factor(transposed, s, pw, ph);
+    w = transposed ? pw * q : pw;
+    h = transposed ? ph : ph * q;
+    *out = NULL;
+    if (q > WT_SHEAR_MAX_PERIODS)
+        return WT_ERR_SIZE;
+    p = malloc(w * h * (size_t)channels * sizeof *p);
+    if (!p)
+        return WT_ERR_OUT_OF_MEMORY;
+    /* T_s(m_u, m_v) = T(m_u + s m_v, m_v), T_t(m_u, m_v) = T(m_u, m_v + t m_u),
+     * indices onto the period. */
+    for (ch = 0; ch < channels; ch++) {
+        const float *src = planes + (size_t)ch * pw * ph;
+        float *dst = p + (size_t)ch * w * h;
+        for (y = 0; y < h; y++)
+            for (x = 0; x < w; x++) {
+                long long su = (long long)x, sv = (long long)y;
+                if (transposed)
+                    sv = (sv + (long long)s * (long long)x) % (long long)ph;
+                else
+                    su = (su + (long long)s * (long long)y) % (long long)pw;
+                su = (su % (long long)pw + (long long)pw) % (long long)pw;
+                sv = (sv % (long long)ph + (long long)ph) % (long long)ph;
+                dst[y * w + x] = src[(size_t)sv * pw + (size_t)su];
+            }
+    }
+    *out = p;
+    *out_pw = w;
+    *out_ph = h;
+    return WT_OK;
+}

@@ -54,6 +54,7 @@ typedef struct wt_pyr_level {
 
 typedef struct wt_pyramid {
     wt_texel_model model;
+    int shear;                   /* the texture's integer shear (lib/interp_shear.c), 0 none */
     wt_wrap wrap;                /* periodic for mirror (its extension is periodic) */
     int channels;
     int levels;                  /* built: 0 .. levels */
@@ -79,6 +80,31 @@ wt_status wt_pyramid_extend(wt_pyramid *p, int levels);
 /* Builds level (jx, jy) and what it is made from: the isotropic level
  * min(jx, jy), then passes along the other axis. */
 wt_status wt_pyramid_require(wt_pyramid *p, int jx, int jy);
+
+/* ---- Sheared textures: T_s(m) = T(m_u + s m_v, m_v) for an integer s, or
+ * (transposed) T_t(m) = T(m_u, m_v + t m_u), a re-indexing of the texels
+ * (lib/interp_shear.c). Index 0 is no shear; 1 .. 2 MAX are s = -MAX .. -1,
+ * 1 .. MAX; 2 MAX + 1 .. 4 MAX the transposed family's. */
+#define WT_SHEAR_MAX 16
+#define WT_SHEAR_COUNT (1 + 4 * WT_SHEAR_MAX)
+/* A sheared period longer than this many periods is not built (sizes whose
+ * shear closes late: 451 x 300 with s = 1 repeats after 451 periods). */
+#define WT_SHEAR_MAX_PERIODS 8
+/* A sheared texture's pyramid holds the levels whose cell, 2^(jx + jy)
+ * texels, is at least this: memory per level at most a quarter of the
+ * texture's level 0. */
+#define WT_SHEAR_FINEST_CELL 4
+void wt_shear_of_index(int idx, int *transposed, int *s);   /* 0, 0 for index 0 */
+int wt_shear_index(int transposed, int s);                  /* s != 0, |s| <= MAX */
+/* How many periods the sheared texture's period spans along the axis the
+ * shear extends: pw / gcd(pw, s ph mod pw) (transposed: ph / gcd(ph, t pw
+ * mod ph)). */
+size_t wt_shear_period_factor(int transposed, int s, size_t pw, size_t ph);
+/* The sheared texture's period from the texture's (channels planes of pw *
+ * ph floats): *out (malloc'd) of *out_pw x *out_ph. WT_ERR_SIZE beyond
+ * WT_SHEAR_MAX_PERIODS. */
+wt_status wt_shear_planes(int idx, const float *planes, size_t pw, size_t ph, int channels,
+                          float **out, size_t *out_pw, size_t *out_ph);
 
 /* Level (jx, jy), NULL when not built. */
 static inline const wt_pyr_level *wt_pyramid_band(const wt_pyramid *p, int jx, int jy)

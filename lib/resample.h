@@ -36,6 +36,13 @@ typedef struct wt_scene {
     /* The pyramid's levels (jx, jy) built when the warp started (NULL: not
      * built); indices 0..30 (WT_PYRAMID_MAX_LEVELS). */
     const struct wt_pyr_level *band[31][31];
+    /* interp: the scene of each integer shear some pixel uses (index as
+     * lib/interp_shear.c; NULL when unused), each the same warp of the
+     * sheared texture, with its own mapping, pyramid and bands; a shear's
+     * scene points back to this one (base, NULL here). wt_scene_release
+     * frees them. */
+    struct wt_scene *shear[1 + 4 * 16];   /* WT_SHEAR_COUNT (lib/pyramid.h) */
+    const struct wt_scene *base;
 } wt_scene;
 
 /* ---- Mapping helpers (lib/mapping.c). Return 1 when the point is visible. */
@@ -86,6 +93,7 @@ typedef struct wt_pixel_stats {
                                   and its merge was left to the caller (not where
                                   the pixel took the nearest texel or direct-d6) */
     double error;              /* interp: the error estimate */
+    int sheared;               /* interp: sampled in a sheared texture */
     double build_seconds, merge_seconds;
 } wt_pixel_stats;
 
@@ -146,6 +154,9 @@ typedef struct wt_pixel_part {
 wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
                         const wt_prefilter *filter, size_t out_w, size_t out_h,
                         const wt_warp_params *params, wt_scene *sc);
+/* Frees what wt_scene_init allocated (the shears' scenes); the scene
+ * itself is the caller's. Accepts a scene whose init failed. */
+void wt_scene_release(wt_scene *sc);
 
 /* Everything of pixel (x, y) except, when merge_here is 0, the wavelet
  * merge (whose sums the caller adds to num). work: the thread's wavelet

@@ -634,11 +634,11 @@ wt_status wt_texture_pyramid(wt_context *ctx, const wt_texture *tex, wt_texel_mo
     memset(need, 0, sizeof need);
     for (j = 0; j <= levels && j <= WT_PYRAMID_MAX_LEVELS; j++)
         need[j][j] = 1;
-    return wt_texture_pyramid_bands(ctx, tex, model, border, need, out, NULL);
+    return wt_texture_pyramid_bands(ctx, tex, model, border, 0, need, out, NULL);
 }
 
 wt_status wt_texture_pyramid_bands(wt_context *ctx, const wt_texture *tex, wt_texel_model model,
-                                   const float border[4],
+                                   const float border[4], int shear,
                                    const unsigned char need[WT_PYRAMID_MAX_LEVELS + 1]
                                                           [WT_PYRAMID_MAX_LEVELS + 1],
                                    const wt_pyramid **out,
@@ -655,11 +655,16 @@ wt_status wt_texture_pyramid_bands(wt_context *ctx, const wt_texture *tex, wt_te
                        "warp: the interp method's D6 model supports the periodic and mirror "
                        "wraps, not %s (use the texel-centre model, or direct-d6)",
                        t->wrap == WT_WRAP_CLAMP ? "clamp" : "border");
+    if (shear != 0 && (model != WT_MODEL_TEXEL || t->wrap == WT_WRAP_CLAMP ||
+                       t->wrap == WT_WRAP_BORDER))
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                       "warp: sheared pyramids are for the texel model on periodic and "
+                       "mirror wraps");
     pthread_mutex_lock(&t->lock);
-    /* One per model (and border colour for the border wrap); none is freed
-     * before the texture, since warps in flight may read it. */
+    /* One per model and shear (and border colour for the border wrap); none
+     * is freed before the texture, since warps in flight may read it. */
     for (p = t->pyramids; p; p = p->next) {
-        int same = p->model == model;
+        int same = p->model == model && p->shear == shear;
         for (c = 0; c < t->channels && same && t->wrap == WT_WRAP_BORDER; c++)
             same = p->border[c] == (double)border[c];
         if (same)
@@ -667,13 +672,23 @@ wt_status wt_texture_pyramid_bands(wt_context *ctx, const wt_texture *tex, wt_te
     }
     if (!p) {
         float *planes = NULL;
+        size_t pw = t->pw, ph = t->ph;
         st = pyramid_base(ctx, t, model, &planes);
+        if (st == WT_OK && shear != 0) {
+            /* The sheared texture's period (lib/interp_shear.c): periodic. */
+            float *sheared;
+            st = wt_shear_planes(shear, planes, t->pw, t->ph, t->channels, &sheared, &pw,
+                                        &ph);
+            free(planes);
+            planes = sheared;
+        }
         if (st == WT_OK) {
             /* Clamp and border: the texture itself; the level-0 planes are the
              * period, which for those wraps is the texture. */
-            st = wt_pyramid_create(model, t->wrap, planes, t->pw, t->ph, t->channels, border,
-                                   &p);
+            st = wt_pyramid_create(model, shear ? WT_WRAP_PERIODIC : t->wrap, planes, pw, ph,
+                                   t->channels, border, &p);
             if (st == WT_OK) {
+                p->shear = shear;
                 p->next = t->pyramids;
                 t->pyramids = p;
             }

@@ -30,9 +30,10 @@ wt_status wt_texture_pyramid(wt_context *ctx, const wt_texture *tex, wt_texel_mo
 /* The same with the levels (jx, jy) marked in need (anisotropic ones
  * too); bands (may be NULL) receives every level built at that moment
  * (NULL for the others), read under the lock: a warp checks availability
- * there, not in the pyramid, which concurrent warps may be extending. */
+ * there, not in the pyramid, which concurrent warps may be extending.
+ * shear: that sheared texture's pyramid (lib/pyramid.h), 0 the texture's. */
 wt_status wt_texture_pyramid_bands(wt_context *ctx, const wt_texture *tex, wt_texel_model model,
-                                   const float border[4],
+                                   const float border[4], int shear,
                                    const unsigned char need[WT_PYRAMID_MAX_LEVELS + 1]
                                                           [WT_PYRAMID_MAX_LEVELS + 1],
                                    const wt_pyramid **out,

@@ -6,6 +6,8 @@
 #include "texel.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -17,6 +19,7 @@ void wt_warp_params_defaults(wt_warp_params *params)
     params->method = WT_METHOD_INTERP;
     params->model = WT_MODEL_TEXEL;
     params->aniso_levels = 6;
+    params->interp_shear = WT_SHEAR_MAX;
     params->max_depth = 8;
     params->horizon_periods = 4;
     params->backend = WT_BACKEND_CPU;
@@ -103,6 +106,9 @@ static wt_status check_params(wt_context *ctx, const wt_warp_params *p)
     if (p->aniso_levels < 0 || p->aniso_levels > 16)
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: aniso_levels %d is outside 0..16",
                        p->aniso_levels);
+    if (p->interp_shear < 0 || p->interp_shear > WT_SHEAR_MAX)
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT, "warp: interp_shear %d is outside 0..%d",
+                       p->interp_shear, WT_SHEAR_MAX);
     if (!isfinite(p->detail_tol) || p->detail_tol < 0)
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
                        "warp: detail_tol %g must be finite and >= 0", p->detail_tol);
@@ -165,9 +171,9 @@ static void fallback_value(const wt_scene *sc, double x0, double y0, double val[
 /* The interp method's near part: the representation, its merge with the
  * pyramid (when merge_here), and the texel-centre sum's fallback where no
  * lattice point carries weight (magnification onto a sliver). */
-static wt_status interp_near(const wt_scene *sc, wt_interp_work *iw, int merge_here,
-                             const wt_footprint *fp, double x0, double y0, double sum[4],
-                             double *wn, wt_pixel_stats *ps)
+static wt_status interp_near(const wt_scene *sc, const wt_scene *base, wt_interp_work *iw,
+                             int merge_here, const wt_footprint *fp, double x0, double y0,
+                             double sum[4], double *wn, wt_pixel_stats *ps, int *redo)
 {
     const wt_interp_rep *rep;
     double t0 = wt_seconds_now(), t1;
@@ -183,6 +189,10 @@ static wt_status interp_near(const wt_scene *sc, wt_interp_work *iw, int merge_h
     if (st != WT_OK)
         return st;
     rep = wt_interp_work_rep(iw);
+    if (rep->incomplete) {
+        *redo = 1;   /* the caller builds the pixel unsheared */
+        return WT_OK;
+    }
     t1 = wt_seconds_now();
     ps->build_seconds += t1 - t0;
     ps->samples = rep->samples;
@@ -190,7 +200,8 @@ static wt_status interp_near(const wt_scene *sc, wt_interp_work *iw, int merge_h
     ps->level = rep->level;
     ps->error = rep->dropped;   /* scaled by the caller once den is known */
     if (rep->weight == 0) {
-        wt_pixel_nearest_texel(sc, fp, x0, y0, sum, wn);
+        /* In the texture's own coordinates: a sheared scene has no texels. */
+        wt_pixel_nearest_texel(base, fp, x0, y0, sum, wn);
         return WT_OK;
     }
     *wn = rep->weight;
@@ -210,9 +221,20 @@ wt_status wt_warp_pixel(const wt_scene *sc, wt_wavelet_work *work, wt_interp_wor
 {
     double x0 = (double)x + 0.5, y0 = (double)y + 0.5;
     double sum[4] = { 0, 0, 0, 0 }, wn = 0;
+    const wt_scene *base = sc;
     wt_status st;
     int c;
     memset(ps, 0, sizeof *ps);
+    if (sc->params.method == WT_METHOD_INTERP) {
+        /* A footprint along a diagonal: the same sum in a sheared texture,
+         * merged here (the device holds the texture's pyramid only). */
+        const int k = wt_interp_shear_choose(sc, x0, y0, NULL);
+        if (k > 0 && sc->shear[k]) {
+            sc = sc->shear[k];
+            merge_here = 1;
+            ps->sheared = 1;
+        }
+    }
     if (sc->params.method != WT_METHOD_INTERP || !wt_interp_footprint(sc, x0, y0, fp)) {
         st = wt_footprint_of(sc, x0, y0, fp);
         if (st != WT_OK)
@@ -224,7 +246,23 @@ wt_status wt_warp_pixel(const wt_scene *sc, wt_wavelet_work *work, wt_interp_wor
             if (st == WT_OK && merge_here)
                 wt_pixel_wavelet_merge(sc, work, sum, ps);
         } else if (sc->params.method == WT_METHOD_INTERP) {
-            st = interp_near(sc, iwork, merge_here, fp, x0, y0, sum, &wn, ps);
+            int redo = 0;
+            st = interp_near(sc, base, iwork, merge_here, fp, x0, y0, sum, &wn, ps, &redo);
+            if (st == WT_OK && redo) {
+                /* The sheared texture lacks a fine level this pixel's
+                 * details reach: the pixel in the texture's own. */
+                sc = base;
+                ps->sheared = 0;
+                memset(fp, 0, sizeof *fp);
+                if (!wt_interp_footprint(sc, x0, y0, fp) &&
+                    (st = wt_footprint_of(sc, x0, y0, fp)) != WT_OK)
+                    return st;
+                memset(sum, 0, sizeof sum);
+                wn = 0;
+                st = fp->has_near ? interp_near(sc, base, iwork, merge_here, fp, x0, y0, sum,
+                                                &wn, ps, &redo)
+                                  : WT_OK;
+            }
         } else {
             st = wt_pixel_direct(sc, fp, x0, y0, sc->params.method == WT_METHOD_DIRECT_D6, sum,
                                  &wn, ps);
@@ -259,34 +297,148 @@ void wt_warp_pixel_value(const wt_scene *sc, size_t x, size_t y, const wt_pixel_
 /* The interp method's part of the scene: the levels the pixels ask for
  * (each pixel's coarsest pair and the steps of its refinement towards
  * (0, 0)), the pyramid with just those, and the texture's range. */
+/* The scene of shear k: this warp of the sheared texture (its mapping
+ * H M, lib/interp_shear.c); its pyramid comes with the pre-pass. NULL when
+ * that mapping is refused (the shear is then not used). */
+static wt_scene *shear_scene(const wt_scene *sc, int k)
+{
+    double M[9], h[9];
+    wt_scene *v;
+    int i, j;
+    wt_interp_shear_matrix(k, M);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            h[3 * i + j] = sc->map.h[3 * i] * M[j] + sc->map.h[3 * i + 1] * M[3 + j] +
+                           sc->map.h[3 * i + 2] * M[6 + j];
+    v = malloc(sizeof *v);
+    if (!v)
+        return NULL;
+    *v = *sc;
+    memset(v->shear, 0, sizeof v->shear);
+    v->base = sc;
+    v->pyramid = NULL;
+    memset(v->band, 0, sizeof v->band);
+    if (wt_mapping_homography(NULL, h, &v->map) != WT_OK) {
+        free(v);
+        return NULL;
+    }
+    return v;
+}
+
+/* The levels each pixel's build can ask, from its coarsest pair and the
+ * steps of its refinement towards (0, 0). */
+static void wanted_levels(const wt_scene *sc, const unsigned char (*seen)[WT_PYRAMID_MAX_LEVELS + 1],
+                          unsigned char (*want)[WT_PYRAMID_MAX_LEVELS + 1])
+{
+    int jx, jy, t;
+    memset(want, 0, sizeof(unsigned char[WT_PYRAMID_MAX_LEVELS + 1][WT_PYRAMID_MAX_LEVELS + 1]));
+    want[0][0] = 1;
+    for (jx = 0; jx <= WT_PYRAMID_MAX_LEVELS; jx++)
+        for (jy = 0; jy <= WT_PYRAMID_MAX_LEVELS; jy++)
+            for (t = 0; seen[jx][jy] && t <= sc->params.max_depth; t++)
+                want[jx - t > 0 ? jx - t : 0][jy - t > 0 ? jy - t : 0] = 1;
+}
+
+/* Memory of the levels in want for a pw x ph period (an estimate: the
+ * levels of sizes that do not halve keep a little more). */
+static double levels_bytes(const unsigned char (*want)[WT_PYRAMID_MAX_LEVELS + 1], size_t pw,
+                           size_t ph, int channels)
+{
+    double bytes = 0;
+    int jx, jy;
+    for (jx = 0; jx <= WT_PYRAMID_MAX_LEVELS; jx++)
+        for (jy = 0; jy <= WT_PYRAMID_MAX_LEVELS; jy++)
+            if (want[jx][jy])
+                bytes += ceil((double)pw / ldexp(1, jx)) * ceil((double)ph / ldexp(1, jy)) *
+                         channels * sizeof(double);
+    return bytes;
+}
+
+/* The sheared pyramids together hold at most this much (or the
+ * texture's level 0 in double, when that is more): the shears that the most
+ * pixels chose come first, the others' pixels are sampled unsheared. */
+#define SHEAR_BUDGET_BYTES (64.0 * 1048576.0)
+/* A shear is used where its pixels save this many samples per texel of
+ * its texture (the pyramid's build reads each texel a few times per level). */
+#define SHEAR_MIN_GAIN 4.0
+
 static wt_status scene_interp(wt_context *ctx, wt_scene *sc)
 {
+    typedef unsigned char level_set[WT_PYRAMID_MAX_LEVELS + 1][WT_PYRAMID_MAX_LEVELS + 1];
     const wt_texture_view *tv = &sc->tex;
     const size_t n = tv->width * tv->height;
-    unsigned char seen[WT_PYRAMID_MAX_LEVELS + 1][WT_PYRAMID_MAX_LEVELS + 1];
-    int c, jx, jy, t;
+    level_set *seen = calloc(WT_SHEAR_COUNT, sizeof *seen), want;
+    double saved[WT_SHEAR_COUNT];   /* per shear: the samples its pixels save */
+    double budget = fmax(SHEAR_BUDGET_BYTES,
+                         (double)tv->pw * (double)tv->ph * tv->channels * sizeof(double));
+    int c, k;
     size_t x, y, i;
-    wt_status st;
-    memset(seen, 0, sizeof seen);
+    wt_status st = WT_OK;
+    if (!seen)
+        return wt_fail(ctx, WT_ERR_OUT_OF_MEMORY, "warp: out of memory for the pre-pass");
+    memset(saved, 0, sizeof saved);
+    /* Each pixel's levels in the texture (every pixel: a sheared one falls
+     * back to it where its details reach finer levels than the shear's
+     * pyramid holds), its shear (lib/interp_shear.c) and its levels there. */
     for (y = 0; y < sc->out_h; y++)
         for (x = 0; x < sc->out_w; x++) {
+            const double x0 = (double)x + 0.5, y0 = (double)y + 0.5;
             int lv[2];
-            if (wt_interp_levels_of_pixel(sc, (double)x + 0.5, (double)y + 0.5,
-                                          WT_PYRAMID_MAX_LEVELS, lv))
-                seen[lv[0]][lv[1]] = 1;
+            if (wt_interp_levels_of_pixel(sc, x0, y0, WT_PYRAMID_MAX_LEVELS, lv))
+                seen[0][lv[0]][lv[1]] = 1;
+            double saving;
+            k = wt_interp_shear_choose(sc, x0, y0, &saving);
+            if (k <= 0)
+                continue;
+            if (!sc->shear[k] && !(sc->shear[k] = shear_scene(sc, k)))
+                continue;   /* its mapping was refused: wt_warp_pixel finds no scene */
+            saved[k] += saving;
+            if (wt_interp_levels_of_pixel(sc->shear[k], x0, y0, WT_PYRAMID_MAX_LEVELS, lv))
+                seen[k][lv[0]][lv[1]] = 1;
         }
-    {
-        unsigned char want[WT_PYRAMID_MAX_LEVELS + 1][WT_PYRAMID_MAX_LEVELS + 1];
-        memset(want, 0, sizeof want);
-        want[0][0] = 1;
-        for (jx = 0; jx <= WT_PYRAMID_MAX_LEVELS; jx++)
-            for (jy = 0; jy <= WT_PYRAMID_MAX_LEVELS; jy++)
-                for (t = 0; seen[jx][jy] && t <= sc->params.max_depth; t++)
-                    want[jx - t > 0 ? jx - t : 0][jy - t > 0 ? jy - t : 0] = 1;
-        st = wt_texture_pyramid_bands(ctx, sc->texture, sc->params.model, sc->params.border,
+    /* The texture's pyramid, then the shears' by the samples they save,
+     * where that pays for their pyramid, within the budget; a shear's pyramid has no level with a cell under
+     * WT_SHEAR_FINEST_CELL texels. */
+    for (;;) {
+        int best = sc->pyramid ? -1 : 0, jx, jy;
+        wt_scene *vs;
+        for (k = 1; k < WT_SHEAR_COUNT && best != 0; k++)
+            if (sc->shear[k] && !sc->shear[k]->pyramid && (best < 0 || saved[k] > saved[best]))
+                best = k;
+        if (best < 0 || st != WT_OK)
+            break;
+        vs = best == 0 ? sc : sc->shear[best];
+        wanted_levels(sc, (const unsigned char(*)[WT_PYRAMID_MAX_LEVELS + 1])seen[best], want);
+        if (best > 0) {
+            int tr, sh;
+            size_t f;
+            for (jx = 0; jx <= WT_PYRAMID_MAX_LEVELS; jx++)
+                for (jy = 0; jy <= WT_PYRAMID_MAX_LEVELS; jy++)
+                    if (ldexp(1, jx + jy) < WT_SHEAR_FINEST_CELL)
+                        want[jx][jy] = 0;
+            wt_shear_of_index(best, &tr, &sh);
+            f = wt_shear_period_factor(tr, sh, tv->pw, tv->ph);
+            /* Worth its pyramid: a sample costs about what a texel of the
+             * pyramid's build does; ask for four times the texels saved. */
+            if (saved[best] < SHEAR_MIN_GAIN * (double)tv->pw * (double)tv->ph * (double)f) {
+                free(sc->shear[best]);
+                sc->shear[best] = NULL;
+                continue;
+            }
+            budget -= levels_bytes((const unsigned char(*)[WT_PYRAMID_MAX_LEVELS + 1])want,
+                                   tr ? tv->pw * f : tv->pw, tr ? tv->ph : tv->ph * f,
+                                   tv->channels);
+            if (budget < 0) {
+                free(sc->shear[best]);   /* over the budget: its pixels unsheared */
+                sc->shear[best] = NULL;
+                continue;
+            }
+        }
+        st = wt_texture_pyramid_bands(ctx, sc->texture, sc->params.model, sc->params.border, best,
                                       (const unsigned char(*)[WT_PYRAMID_MAX_LEVELS + 1])want,
-                                      &sc->pyramid, sc->band);
+                                      &vs->pyramid, vs->band);
     }
+    free(seen);
     if (st != WT_OK)
         return st;
     sc->half_range = 0;
@@ -304,7 +456,21 @@ static wt_status scene_interp(wt_context *ctx, wt_scene *sc)
         if (0.5 * (hi - lo) > sc->half_range)
             sc->half_range = 0.5 * (hi - lo);
     }
+    for (k = 1; k < WT_SHEAR_COUNT; k++)
+        if (sc->shear[k])
+            sc->shear[k]->half_range = sc->half_range;
     return WT_OK;
+}
+
+void wt_scene_release(wt_scene *sc)
+{
+    int k;
+    if (!sc || sc->base)
+        return;
+    for (k = 0; k < WT_SHEAR_COUNT; k++) {
+        free(sc->shear[k]);
+        sc->shear[k] = NULL;
+    }
 }
 
 wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
@@ -379,6 +545,7 @@ wt_status wt_warp(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
     st = wt_scene_init(ctx, tex, map, filter, out_w, out_h, params, &sc);
     if (st == WT_OK)
         st = wt_warp_run(ctx, &sc, out, stats);
+    wt_scene_release(&sc);
     if (st == WT_OK && stats)
         stats->total_seconds = wt_seconds_now() - t_start;
     return st;

@@ -49,6 +49,7 @@ static void accum_merge(accum *a, const accum *b)
 
 typedef struct worker_stats {
     accum patches, coefs, pairs, texels, samples, level, error;
+    size_t sheared;
     double build_s, merge_s, pack_s;
 } worker_stats;
 
@@ -61,6 +62,7 @@ static void stats_merge(worker_stats *a, const worker_stats *b)
     accum_merge(&a->samples, &b->samples);
     accum_merge(&a->level, &b->level);
     accum_merge(&a->error, &b->error);
+    a->sheared += b->sheared;
     a->build_s += b->build_s;
     a->merge_s += b->merge_s;
     a->pack_s += b->pack_s;
@@ -172,6 +174,7 @@ static void *worker_run(void *arg)
             accum_add(&w->stats.samples, (double)ps.samples);
             accum_add(&w->stats.level, (double)ps.level);
             accum_add(&w->stats.error, ps.error);
+            w->stats.sheared += (size_t)ps.sheared;
             if (sc->params.error_map)
                 sc->params.error_map[p] = (float)ps.error;
             w->stats.build_s += ps.build_seconds;
@@ -491,8 +494,12 @@ wt_status wt_warp_run(wt_context *ctx, const wt_scene *sc, float *out, wt_warp_s
     if (st != WT_OK || !stats)
         return st;
 
-    if (device)
+    if (device) {
+        /* The device's pairs, and the host's for the pixels merged there
+         * (interp: the sheared ones; every other pixel counts 0 there). */
+        accum_merge(&device_stats.pairs, &total_stats.pairs);
         total_stats.pairs = device_stats.pairs;
+    }
     memset(stats, 0, sizeof *stats);
     stats->pixels = total;
     stats->patches_mean = total_stats.patches.sum / (double)total;
@@ -510,9 +517,17 @@ wt_status wt_warp_run(wt_context *ctx, const wt_scene *sc, float *out, wt_warp_s
     stats->error_mean = total_stats.error.sum / (double)total;
     stats->error_max = total_stats.error.max;
     if (sc->pyramid) {
+        int sh;
         stats->pyramid_levels = sc->pyramid->levels;
         stats->pyramid_bytes = sc->pyramid->bytes;
+        /* The sheared textures' pyramids count in the memory. */
+        for (sh = 1; sh < WT_SHEAR_COUNT; sh++)
+            if (sc->shear[sh] && sc->shear[sh]->pyramid) {
+                stats->shears++;
+                stats->pyramid_bytes += sc->shear[sh]->pyramid->bytes;
+            }
     }
+    stats->sheared_pixels = total_stats.sheared;
     /* Sampling: build is the host's part (the pixels it computed in full),
      * merge the kernel's time (sampling and sum together). */
     stats->build_seconds = total_stats.build_s;

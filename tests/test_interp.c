@@ -947,6 +947,7 @@ START_TEST(d6_model_against_a_converged_quadrature)
         ck_assert_int_eq(wt_scene_init(NULL, t, &m, &f, 1, 1, &p, &sc), WT_OK);
         r32 = d6_fine(&sc, 0, 0, 32);
         r64 = d6_fine(&sc, 0, 0, 64);
+        wt_scene_release(&sc);
         params_method(&p, WT_METHOD_INTERP, 1e-6);
         p.model = WT_MODEL_D6;
         out = warp_run(t, &m, &f, 1, 1, &p, NULL);
@@ -963,6 +964,7 @@ START_TEST(d6_model_against_a_converged_quadrature)
             ck_assert_int_eq(wt_scene_init(NULL, t, &m, &f, 1, 1, &p, &isc), WT_OK);
             ck_assert_int_eq(wt_footprint_of(&isc, 0.5, 0.5, &fp), WT_OK);
             sub = wt_interp_subtexel(&isc, &fp, 0.5, 0.5);
+            wt_scene_release(&isc);
             note("D6 pixel (%zu, %zu): 1/64 rule %.8f (1/32: %+.2g); interp 1e-6 %+.3g%s, "
                  "direct-d6 %+.3g", x, y, r64, r32 - r64, out[0] - r64,
                  sub ? " (direct-d6's integral: magnified)" : "", ref[0] - r64);
@@ -1497,6 +1499,132 @@ START_TEST(anisotropy_1000)
 }
 END_TEST
 
+/* ==== 5b. Integer shears (lib/interp_shear.c) =========================== */
+
+START_TEST(shear_index_and_planes)
+{
+    /* The index round-trips, and a sheared period is the re-indexing
+     * T_s(m) = T(m_u + s m_v, m_v) (T_t(m) = T(m_u, m_v + t m_u)) over the
+     * period the shear closes on: 6 x 4 with s = 1 repeats after 3 periods
+     * along v (s ph mod pw = 4, gcd(6, 4) = 2), with t = -3 after 2 along u. */
+    static const int cases[][4] = { { 0, 1, 6, 12 }, { 1, -3, 12, 4 }, { 0, -6, 6, 4 } };
+    float px[2 * 6 * 4];
+    int idx, tr, sh, k, c;
+    for (idx = 1; idx < WT_SHEAR_COUNT; idx++) {
+        wt_shear_of_index(idx, &tr, &sh);
+        ck_assert(sh != 0 && abs(sh) <= WT_SHEAR_MAX);
+        ck_assert_int_eq(wt_shear_index(tr, sh), idx);
+    }
+    for (k = 0; k < 2 * 6 * 4; k++)
+        px[k] = (float)k;
+    for (k = 0; k < 3; k++) {
+        float *out;
+        size_t w, h, x, y;
+        idx = wt_shear_index(cases[k][0], cases[k][1]);
+        ck_assert_int_eq(wt_shear_planes(idx, px, 6, 4, 2, &out, &w, &h), WT_OK);
+        ck_assert_uint_eq(w, (size_t)cases[k][2]);
+        ck_assert_uint_eq(h, (size_t)cases[k][3]);
+        for (c = 0; c < 2; c++)
+            for (y = 0; y < h; y++)
+                for (x = 0; x < w; x++) {
+                    long su = (long)x, sv = (long)y;
+                    if (cases[k][0])
+                        sv += cases[k][1] * (long)x;
+                    else
+                        su += cases[k][1] * (long)y;
+                    su = ((su % 6) + 6) % 6;
+                    sv = ((sv % 4) + 4) % 4;
+                    ck_assert_float_eq(out[(size_t)c * w * h + y * w + x],
+                                       px[(size_t)c * 24 + (size_t)sv * 6 + (size_t)su]);
+                }
+        free(out);
+    }
+}
+END_TEST
+
+START_TEST(sheared_footprints_against_direct)
+{
+    /* Footprints 4 x 120 texels along a diagonal of the texture (45 degrees:
+     * s = 1; 26.6: t = 2; 33: between them), on a square, a non-square (48
+     * x 32: shear periods of 3) and a mirrored texture: the pixels sample
+     * in sheared textures (the stats say so), at the default tol's goal of
+     * 60 dB against direct and at 90 dB at tol 1e-6, with fewer samples
+     * than the plain lattices (interp_shear = 0, which must meet the same
+     * goal). A constant comes back within 1e-6 (float output). */
+    static const struct {
+        size_t w, h;
+        wt_wrap wrap;
+        double phi;
+    } cases[] = { { 32, 32, WT_WRAP_PERIODIC, 0.785398163397448 },
+                  { 48, 32, WT_WRAP_PERIODIC, 0.463647609000806 },
+                  { 24, 16, WT_WRAP_MIRROR, 0.58 } };
+    const size_t out = 8, n = out * out * 3;
+    float *px = malloc(48 * 32 * 3 * sizeof *px);
+    size_t i, k;
+    ck_assert_ptr_nonnull(px);
+    for (k = 0; k < sizeof cases / sizeof *cases; k++) {
+        wt_texture *t, *tc;
+        wt_mapping m;
+        wt_prefilter f;
+        wt_warp_params p;
+        wt_warp_stats st, st0;
+        float *ref, *sheared, *plain, *fine, *cst;
+        double db, db0, dbf;
+        img_photo(px, cases[k].w, cases[k].h, 3, 40 + k);
+        t = tex_new(px, cases[k].w, cases[k].h, 3, cases[k].wrap);
+        map_affine(&m, 1.0 / 4, 1.0 / 120, 0.3, cases[k].phi, 7, 5, 4, 4);
+        wt_prefilter_defaults(&f, WT_FILTER_GAUSSIAN);
+        params_method(&p, WT_METHOD_DIRECT, 1e-3);
+        p.horizon_periods = 1e6;   /* summed, not averaged */
+        ref = warp_run(t, &m, &f, out, out, &p, &st);
+        p.method = WT_METHOD_INTERP;
+        sheared = warp_run(t, &m, &f, out, out, &p, &st);
+        p.interp_shear = 0;
+        plain = warp_run(t, &m, &f, out, out, &p, &st0);
+        p.interp_shear = WT_SHEAR_MAX;
+        wt_warp_params_set_tol(&p, 1e-6);
+        fine = warp_run(t, &m, &f, out, out, &p, NULL);
+        db = psnr_of(ref, sheared, n, 1.0);
+        db0 = psnr_of(ref, plain, n, 1.0);
+        dbf = psnr_of(ref, fine, n, 1.0);
+        note("shears %zu x %zu wrap %d: %zu of %zu pixels sheared (%d shears), %.0f samples/px "
+             "(plain %.0f); %.1f dB (plain %.1f), tol 1e-6 %.1f dB", cases[k].w, cases[k].h,
+             (int)cases[k].wrap, st.sheared_pixels, st.pixels, st.shears, st.samples_mean,
+             st0.samples_mean, db, db0, dbf);
+        ck_assert_msg(st.sheared_pixels == out * out, "%zu pixels sheared", st.sheared_pixels);
+        ck_assert_int_ge(st.shears, 1);
+        ck_assert_uint_eq(st0.sheared_pixels, 0);
+        /* An exact direction (atan 1, atan 1/2) saves most of the samples;
+         * 33 degrees lies between two, where a shear is chosen when it
+         * saves about half (lib/interp_shear.c), and the lattice's powers
+         * of two make that 0.50 here. */
+        ck_assert_msg(st.samples_mean <= (k < 2 ? 0.25 : 0.55) * st0.samples_mean,
+                      "case %zu: sheared %.2f samples per pixel, plain %.2f", k, st.samples_mean,
+                      st0.samples_mean);
+        ck_assert_msg(db >= 60 && db0 >= 60, "%.2f dB sheared, %.2f plain (goal 60)", db, db0);
+        ck_assert_msg(dbf >= 90, "%.2f dB at tol 1e-6 (goal 90)", dbf);
+        /* a constant */
+        for (i = 0; i < cases[k].w * cases[k].h * 3; i++)
+            px[i] = CONST3[i % 3];
+        tc = tex_new(px, cases[k].w, cases[k].h, 3, cases[k].wrap);
+        wt_warp_params_set_tol(&p, 1e-3);
+        cst = warp_run(tc, &m, &f, out, out, &p, &st);
+        ck_assert_uint_eq(st.sheared_pixels, out * out);
+        for (i = 0; i < n; i++)
+            ck_assert_msg(fabs(cst[i] - CONST3[i % 3]) <= 1e-6, "constant: %.9g, not %.9g",
+                          cst[i], CONST3[i % 3]);
+        free(ref);
+        free(sheared);
+        free(plain);
+        free(fine);
+        free(cst);
+        wt_texture_free(t);
+        wt_texture_free(tc);
+    }
+    free(px);
+}
+END_TEST
+
 /* ==== 6. Wraps ========================================================== */
 
 START_TEST(wraps_against_direct)
@@ -1803,6 +1931,7 @@ START_TEST(error_estimate)
         mx = fmax(mx, emap[i]);
     }
     wt_interp_work_free(iw);
+    wt_scene_release(&sc);
     ck_assert_double_eq_tol(sum / (double)n, st.error_mean, 1e-6 * st.error_max);
     ck_assert_double_eq_tol(mx, st.error_max, 1e-6 * st.error_max);
     free(out);
@@ -1938,6 +2067,8 @@ START_TEST(bad_input_is_refused)
     REFUSED(t, q.max_depth = 17, "max_depth");
     REFUSED(t, q.aniso_levels = -1, "aniso_levels");
     REFUSED(t, q.aniso_levels = 17, "aniso_levels");
+    REFUSED(t, q.interp_shear = -1, "interp_shear");
+    REFUSED(t, q.interp_shear = 17, "interp_shear");
     REFUSED(t, (q.method = WT_METHOD_WAVELET, q.max_depth = 0), "max_depth");
     REFUSED(tc, q.model = WT_MODEL_D6, "clamp");
     REFUSED(tb, q.model = WT_MODEL_D6, "border");
@@ -2176,6 +2307,8 @@ Suite *suite_interp(void)
     tcase_add_test(tc, million_texel_footprints);
     tcase_add_test(tc, anisotropy_1000);
     tcase_add_test(tc, wraps_against_direct);
+    tcase_add_test(tc, shear_index_and_planes);
+    tcase_add_test(tc, sheared_footprints_against_direct);
     tcase_add_test(tc, border_colour_per_warp);
     tcase_add_test(tc, compressed_texture);
     tcase_add_test(tc, lazy_decomposition);

@@ -206,7 +206,9 @@ START_TEST(merge_matches_cpu)
                 ck_assert_int_eq(ds.backend, WT_BACKEND_OPENCL);
                 ck_assert(ds.samples_mean == cs.samples_mean);
                 ck_assert(ds.level_mean == cs.level_mean);
-                ck_assert(ds.merge_pairs_mean == cs.merge_pairs_mean);
+                ck_assert_msg(ds.merge_pairs_mean == cs.merge_pairs_mean,
+                              "merge pairs %.17g, C %.17g", ds.merge_pairs_mean,
+                              cs.merge_pairs_mean);
                 if (prec && has_fp64(d)) {
                     ck_assert_int_eq(ds.merge_precision, WT_PRECISION_DOUBLE);
                     ck_assert_msg(memcmp(cpu, dev, count * sizeof *cpu) == 0,
@@ -291,6 +293,51 @@ START_TEST(sample_matches_cpu_depth0)
         free(emap);
         wt_texture_free(s.tex);
     }
+}
+END_TEST
+
+/* Footprints along a diagonal (4 x 120 texels at 45 degrees) sample in a
+ * sheared texture on the host (lib/interp_shear.c): the SAMPLE kernel
+ * leaves them to it (FLAG_SHEAR) and MERGE merges them on the host, so
+ * both modes give the C path's image, the same pixels sheared; bit for bit
+ * in double where every pixel is the host's, as here. */
+START_TEST(sheared_pixels_match_cpu)
+{
+    int n = device_count(), d, mode;
+    scene s;
+    size_t count;
+    float *cpu, *dev;
+    wt_warp_params p;
+    wt_warp_stats cs, ds;
+    const double a = 0.25 / sqrt(2.0), b = 1.0 / 120 / sqrt(2.0);
+    /* x = diag(1/4, 1/120) R(45 degrees) u, centred */
+    const double h[9] = { a, -a, 0.5 * (double)out_side(), b, b, 0.5 * (double)out_side(),
+                          0, 0, 1 };
+    if (n == 0)
+        return;
+    scene_make(&s, WT_WRAP_PERIODIC, 0, WT_FILTER_GAUSSIAN);
+    ck_assert_int_eq(wt_mapping_homography(NULL, h, &s.map), WT_OK);
+    count = s.out * s.out * 3;
+    cpu = malloc(count * sizeof *cpu);
+    dev = malloc(count * sizeof *dev);
+    ck_assert(cpu && dev);
+    wt_warp_params_defaults(&p);
+    p.horizon_periods = 1e6;   /* summed, not averaged */
+    warp_on(-1, &s, &p, cpu, &cs);
+    ck_assert_msg(cs.sheared_pixels == s.out * s.out, "C path: %zu pixels sheared",
+                  cs.sheared_pixels);
+    for (d = 0; d < n; d++)
+        for (mode = 0; mode < 2; mode++) {
+            p.interp_device = mode ? WT_INTERP_DEVICE_MERGE : WT_INTERP_DEVICE_SAMPLE;
+            warp_on(d, &s, &p, dev, &ds);
+            ck_assert_uint_eq(ds.sheared_pixels, cs.sheared_pixels);
+            ck_assert_msg(memcmp(cpu, dev, count * sizeof *cpu) == 0,
+                          "device %d mode %d: differs from the C path by %g", d, mode,
+                          max_abs_diff(cpu, dev, count));
+        }
+    free(cpu);
+    free(dev);
+    wt_texture_free(s.tex);
 }
 END_TEST
 
@@ -418,6 +465,7 @@ Suite *suite_interp_opencl(void)
     tcase_add_test(tc, merge_matches_cpu);
     tcase_add_test(tc, sample_matches_cpu_depth0);
     tcase_add_test(tc, sample_against_default_and_tiles);
+    tcase_add_test(tc, sheared_pixels_match_cpu);
     tcase_add_test(tc, user_mapping_and_bad_mode);
     suite_add_tcase(s, tc);
     return s;

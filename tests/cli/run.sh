@@ -513,6 +513,7 @@ expect_failure warp-out-is-in 2 image.png - "" "$BIN" warp image.png ./image.png
 expect_failure warp-unknown-format 2 image.png out.xyz "" "$BIN" warp image.png out.xyz --homography $ID
 expect_failure warp-unknown-option 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --frobnicate
 expect_failure warp-homography-8-values 2 image.png out.png "" "$BIN" warp image.png out.png --homography 1,0,0,0,1,0,0,0
+expect_failure warp-shear-out-of-range 2 image.png out.png "^wavetex: warp: --shear: 17 is out of range \(0 to 16\)$" "$BIN" warp image.png out.png --homography $ID --shear 17
 expect_failure warp-homography-10-values 2 image.png out.png "" "$BIN" warp image.png out.png --homography 1,0,0,0,1,0,0,0,1,0
 expect_failure warp-homography-nan 2 image.png out.png "" "$BIN" warp image.png out.png --homography 1,0,0,0,nan,0,0,0,1
 expect_failure warp-homography-abc 2 image.png out.png "" "$BIN" warp image.png out.png --homography 1,0,0,0,1,0,0,0,abc

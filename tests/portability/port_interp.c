@@ -447,6 +447,7 @@ static void fixture_free(port_interp_fixture *fx)
     free(fx->ref_coefs);
     free(fx->eligible);
     free(fx->ref_val);
+    wt_scene_release(&fx->sc);
     wt_texture_free(fx->tex);
 }
 
@@ -482,6 +483,9 @@ static wt_status fixture_scene(const scene_spec *sp, uint64_t seed, port_interp_
         wp.border[c] = (float)(0.2 + 0.15 * c);
     /* some horizon rule at work on the plane scenes */
     wp.horizon_periods = 2;
+    /* the texture's own pyramid for every pixel: the device merges against
+     * it (sheared pixels are the host's; tests/test_interp_opencl.c) */
+    wp.interp_shear = 0;
     st = wt_scene_init(NULL, fx->tex, &map, &filter, sp->out_w, sp->out_h, &wp, &fx->sc);
     if (st != WT_OK)
         return st;
