@@ -716,7 +716,7 @@ part5() {
             "$(ratio "$(ms "$b-im")" "$(ms "$b-interp1")") | >= ${gl}x: $(goal "$r" ">=" "$gl") |"
     done <"$TMP/p5"
     echo
-    echo "Ratios and goals from the process wall times. A wavetex process spends about 0.2 s before main (loading and initialising the ~300 shared libraries that OpenImageIO pulls in; \`wavetex --version\` alone takes as long), ImageMagick's about 0.01 s: the (wt_warp s) columns are the resampling alone."
+    echo "Ratios and goals from the process wall times. Both read and write PFM here; wavetex does so itself and loads OpenImageIO (a few hundred shared libraries, 0.2 to 0.4 s) only for other formats. The (wt_warp s) columns are the resampling alone."
     echo
     echo "PSNR against \`direct\` (all pixels / minified px: visible, near and >= 1 texel per pixel, with their share of the image):"
     echo
