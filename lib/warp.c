@@ -479,6 +479,8 @@ wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping
 {
     wt_status st;
     int c;
+    /* First: wt_scene_release reads the scene whatever the outcome. */
+    memset(sc, 0, sizeof *sc);
     if (!tex || !map || !filter)
         return wt_fail(ctx, WT_ERR_NULL, "warp: the %s pointer is NULL",
                        !tex ? "texture" : !map ? "mapping" : "prefilter");
@@ -487,7 +489,6 @@ wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping
         return wt_fail(ctx, WT_ERR_SIZE,
                        "warp: output size %zu x %zu is outside 1..%zu per side, %zu pixels",
                        out_w, out_h, (size_t)WT_MAX_SIDE, (size_t)WT_MAX_PIXELS);
-    memset(sc, 0, sizeof *sc);
     if (params)
         sc->params = *params;
     else
