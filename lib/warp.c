@@ -437,6 +437,14 @@ static wt_status scene_interp(wt_context *ctx, wt_scene *sc)
         st = wt_texture_pyramid_bands(ctx, sc->texture, sc->params.model, sc->params.border, best,
                                       (const unsigned char(*)[WT_PYRAMID_MAX_LEVELS + 1])want,
                                       &vs->pyramid, vs->band);
+        if (st != WT_OK && best > 0) {
+            /* A shear is an optimisation: one whose pyramid cannot be built
+             * (out of memory) leaves its pixels unsheared, not the warp failed. */
+            wt_clear_error(ctx);
+            free(sc->shear[best]);
+            sc->shear[best] = NULL;
+            st = WT_OK;
+        }
     }
     free(seen);
     if (st != WT_OK)
