@@ -6,7 +6,6 @@
 #include "texel.h"
 
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -294,9 +293,6 @@ void wt_warp_pixel_value(const wt_scene *sc, size_t x, size_t y, const wt_pixel_
         o[c] = (float)val[c];
 }
 
-/* The interp method's part of the scene: the levels the pixels ask for
- * (each pixel's coarsest pair and the steps of its refinement towards
- * (0, 0)), the pyramid with just those, and the texture's range. */
 /* The scene of shear k: this warp of the sheared texture (its mapping
  * H M, lib/interp_shear.c); its pyramid comes with the pre-pass. NULL when
  * that mapping is refused (the shear is then not used). */
@@ -362,6 +358,10 @@ static double levels_bytes(const unsigned char (*want)[WT_PYRAMID_MAX_LEVELS + 1
  * its texture (the pyramid's build reads each texel a few times per level). */
 #define SHEAR_MIN_GAIN 4.0
 
+/* The interp method's part of the scene: the levels the pixels ask for
+ * (each pixel's sampled pair and the steps of its refinement towards
+ * (0, 0)), in the texture and in the shears its pixels choose, the
+ * pyramids with just those, and the texture's range. */
 static wt_status scene_interp(wt_context *ctx, wt_scene *sc)
 {
     typedef unsigned char level_set[WT_PYRAMID_MAX_LEVELS + 1][WT_PYRAMID_MAX_LEVELS + 1];
