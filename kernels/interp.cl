@@ -277,6 +277,23 @@ static void levels_of(real_t smax, real_t nu, real_t nv, real_t scale, int max_l
         *jy = *jx + aniso;
 }
 
+/* wt_interp_homography_jacobian (lib/interp_filter.c): D tau of the
+ * homography h at (u, v), row-major; 0 where W <= 0. */
+static int homography_jacobian(const real_t *h, real_t u, real_t v, real_t *J)
+{
+    real_t w = h[6] * u + h[7] * v + h[8], iw, x, y;
+    if (!(w > 0))
+        return 0;
+    iw = 1 / w;
+    x = (h[0] * u + h[1] * v + h[2]) * iw;
+    y = (h[3] * u + h[4] * v + h[5]) * iw;
+    J[0] = (h[0] - x * h[6]) * iw;
+    J[1] = (h[1] - x * h[7]) * iw;
+    J[2] = (h[3] - y * h[6]) * iw;
+    J[3] = (h[4] - y * h[7]) * iw;
+    return 1;
+}
+
 #ifdef WT_ACC_DOUBLE
 /* ------------------------------------------------ double: the C code. */
 
@@ -342,16 +359,13 @@ static int quad_row(const real_t *q, real_t v, real_t *lo, real_t *hi)
  * its columns. */
 static real_t jac_norms(const real_t *h, real_t u, real_t v, real_t *nu, real_t *nv)
 {
-    real_t w = h[6] * u + h[7] * v + h[8], iw, x, y, a, b, c, d, m, im, S, det, disc;
-    if (!(w > 0))
+    real_t J[4], a, b, c, d, m, im, S, det, disc;
+    if (!homography_jacobian(h, u, v, J))
         return 0;
-    iw = 1 / w;
-    x = (h[0] * u + h[1] * v + h[2]) * iw;
-    y = (h[3] * u + h[4] * v + h[5]) * iw;
-    a = (h[0] - x * h[6]) * iw;
-    b = (h[1] - x * h[7]) * iw;
-    c = (h[3] - y * h[6]) * iw;
-    d = (h[4] - y * h[7]) * iw;
+    a = J[0];
+    b = J[1];
+    c = J[2];
+    d = J[3];
     m = fmax(fmax(fabs(a), fabs(b)), fmax(fabs(c), fabs(d)));
     if (!(m > 0) || !isfinite(m))
         return 0;
@@ -552,16 +566,14 @@ static real_t shear_cell(real_t k, real_t cap, real_t na, real_t nb)
 #define SHEAR_MARGIN 1e-4
 static int shear_possible(const real_t *h, real_t u, real_t v, real_t k, real_t cap, int smax)
 {
-    real_t w = h[6] * u + h[7] * v + h[8], x, y, a0, a1, b0, b1, aa, bb, ab, na, nb, best, f;
+    real_t J[4], a0, a1, b0, b1, aa, bb, ab, na, nb, best, f;
     int i, sv;
-    if (smax <= 0 || !(w > 0))
+    if (smax <= 0 || !homography_jacobian(h, u, v, J))
         return 0;
-    x = (h[0] * u + h[1] * v + h[2]) / w;
-    y = (h[3] * u + h[4] * v + h[5]) / w;
-    a0 = (h[0] - x * h[6]) / w;
-    a1 = (h[3] - y * h[6]) / w;
-    b0 = (h[1] - x * h[7]) / w;
-    b1 = (h[4] - y * h[7]) / w;
+    a0 = J[0];
+    a1 = J[2];
+    b0 = J[1];
+    b1 = J[3];
     aa = a0 * a0 + a1 * a1;
     bb = b0 * b0 + b1 * b1;
     ab = a0 * b0 + a1 * b1;

@@ -92,6 +92,11 @@ int wt_interp_subtexel(const wt_scene *sc, const wt_footprint *fp, double x0, do
  * mean. 0 when there is none. */
 int wt_interp_probe(const wt_scene *sc, double x0, double y0, double *u, double *v);
 
+/* The Jacobian of homography h at texture point (u, v), output pixels per
+ * texel, row-major: J[0] = dx/du, J[1] = dx/dv, J[2] = dy/du, J[3] = dy/dv.
+ * 0 where the point is not visible (W <= 0). */
+int wt_interp_homography_jacobian(const double h[9], double u, double v, double J[4]);
+
 /* ---- Integer shears (lib/interp_shear.c; the sheared textures and the
  * index are lib/pyramid.h's). */
 /* M with H M the sheared texture's homography (the texture point of the
@@ -100,6 +105,10 @@ void wt_interp_shear_matrix(int idx, double M[9]);
 /* Whether the scene may use shear idx (params.interp_shear, and a sheared
  * period of at most WT_SHEAR_MAX_PERIODS periods). */
 int wt_interp_shear_allowed(const wt_scene *sc, int idx);
+/* Whether the scene's settings let any pixel be sheared (interp_shear > 0,
+ * the texel model, a periodic or mirror wrap); the kind of mapping and the
+ * levels are wt_interp_shear_choose's to check. */
+int wt_interp_shears_apply(const wt_scene *sc);
 /* The shear for pixel (x0, y0) of a homography scene: the one that at
  * least halves the samples the level rule asks at the probe, 0 for none
  * (or where shears do not apply: callbacks, clamp and border, the D6

@@ -151,21 +151,32 @@ double wt_interp_filter_scale(const wt_prefilter *f)
  * the footprint's short axis, inverted) and, in *nu and *nv, the norms of
  * its columns (output pixels per texel along u and along v); 0 when
  * unavailable. */
+int wt_interp_homography_jacobian(const double h[9], double u, double v, double J[4])
+{
+    double w = h[6] * u + h[7] * v + h[8], iw, x, y;
+    if (!(w > 0))
+        return 0;
+    iw = 1 / w;
+    x = (h[0] * u + h[1] * v + h[2]) * iw;
+    y = (h[3] * u + h[4] * v + h[5]) * iw;
+    J[0] = (h[0] - x * h[6]) * iw;
+    J[1] = (h[1] - x * h[7]) * iw;
+    J[2] = (h[3] - y * h[6]) * iw;
+    J[3] = (h[4] - y * h[7]) * iw;
+    return 1;
+}
+
 static double jacobian_norms(const wt_scene *sc, double u, double v, double *nu, double *nv)
 {
     double a, b, c, d;
     if (!sc->map.forward) {
-        const double *h = sc->map.h;
-        double w = h[6] * u + h[7] * v + h[8], iw, x, y;
-        if (!(w > 0))
+        double J[4];
+        if (!wt_interp_homography_jacobian(sc->map.h, u, v, J))
             return 0;
-        iw = 1 / w;
-        x = (h[0] * u + h[1] * v + h[2]) * iw;
-        y = (h[3] * u + h[4] * v + h[5]) * iw;
-        a = (h[0] - x * h[6]) * iw;
-        b = (h[1] - x * h[7]) * iw;
-        c = (h[3] - y * h[6]) * iw;
-        d = (h[4] - y * h[7]) * iw;
+        a = J[0];
+        b = J[1];
+        c = J[2];
+        d = J[3];
     } else {
         /* Central differences over a thousandth of a texel. */
         const double e = 1e-3;
@@ -766,37 +777,24 @@ static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
             double Wc = h[6] * u + h[7] * v + h[8];
             const double dX = h[0] * step, dY = h[3] * step, dW = h[6] * step;
             double *out = w->base_val + total;
-            if (gauss) {
-                /* wt_prefilter_eval's gaussian inline, one division a sample. */
-                for (c = c0; c < c1; c++) {
-                    double f = 0;
-                    if (Wc > 0) {
-                        const double iw = 1 / Wc, det = adet * (iw * iw * iw);
-                        if (det >= sc->far_det) {
-                            const double dx = X * iw - pc->x0, dy = Y * iw - pc->y0;
-                            const double r2 = dx * dx + dy * dy;
-                            f = r2 < R2 ? det * exp(r2 * nden) : 0;
-                        }
+            for (c = c0; c < c1; c++) {
+                double f = 0;
+                if (Wc > 0) {
+                    /* one division a sample; the gaussian (the default) inline */
+                    const double iw = 1 / Wc, det = adet * (iw * iw * iw);
+                    if (det >= sc->far_det) {
+                        const double dx = X * iw - pc->x0, dy = Y * iw - pc->y0;
+                        const double r2 = dx * dx + dy * dy;
+                        if (!gauss)
+                            f = det * wt_prefilter_eval(&sc->filter, dx, dy);
+                        else if (r2 < R2)
+                            f = det * exp(r2 * nden);
                     }
-                    out[c - c0] = f;
-                    X += dX;
-                    Y += dY;
-                    Wc += dW;
                 }
-            } else {
-                for (c = c0; c < c1; c++) {
-                    double f = 0;
-                    if (Wc > 0) {
-                        const double iw = 1 / Wc, det = adet * (iw * iw * iw);
-                        if (det >= sc->far_det)
-                            f = det * wt_prefilter_eval(&sc->filter, X * iw - pc->x0,
-                                                        Y * iw - pc->y0);
-                    }
-                    out[c - c0] = f;
-                    X += dX;
-                    Y += dY;
-                    Wc += dW;
-                }
+                out[c - c0] = f;
+                X += dX;
+                Y += dY;
+                Wc += dW;
             }
         } else {
             for (c = c0; c < c1; c++)

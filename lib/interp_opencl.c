@@ -234,10 +234,7 @@ static void scene_params(const wt_scene *sc, double p[P_COUNT])
     p[P_DTOL] = sc->params.max_depth > 0 ? sc->params.detail_tol : 0;
     p[P_EDGE] = wt_interp_edge_ratio(&sc->filter);
     /* whether the C path may shear a pixel (wt_interp_shear_choose) */
-    p[P_SHEAR] = sc->params.model == WT_MODEL_TEXEL && sc->tex.wrap != WT_WRAP_CLAMP &&
-                         sc->tex.wrap != WT_WRAP_BORDER
-                     ? sc->params.interp_shear
-                     : 0;
+    p[P_SHEAR] = wt_interp_shears_apply(sc) ? sc->params.interp_shear : 0;
 }
 
 /* ---- Device state. */

@@ -40,6 +40,12 @@ void wt_interp_shear_matrix(int idx, double M[9])
     }
 }
 
+int wt_interp_shears_apply(const wt_scene *sc)
+{
+    return sc->params.interp_shear > 0 && sc->params.model == WT_MODEL_TEXEL &&
+           sc->tex.wrap != WT_WRAP_CLAMP && sc->tex.wrap != WT_WRAP_BORDER;
+}
+
 int wt_interp_shear_allowed(const wt_scene *sc, int idx)
 {
     int transposed, s;
@@ -67,29 +73,22 @@ static double cell_area(double k, double cap, double na, double nb)
 
 int wt_interp_shear_choose(const wt_scene *sc, double x0, double y0, double *saving)
 {
-    const double *h = sc->map.h;
     const double k = sc->params.interp_alpha * wt_interp_filter_scale(&sc->filter);
     const double cap = (double)((int64_t)1 << sc->params.aniso_levels);
-    double u, v, w, x, y, a[2], b[2], aa, bb, ab, na, nb, best, area;
+    double u, v, J[4], a[2], b[2], aa, bb, ab, na, nb, best, area, plain;
     int s, t, idx = 0;
-    double plain;
     if (saving)
         *saving = 0;
-    if (sc->params.interp_shear <= 0 || sc->map.forward || sc->params.aniso_levels == 0 ||
-        sc->params.model != WT_MODEL_TEXEL || sc->tex.wrap == WT_WRAP_CLAMP ||
-        sc->tex.wrap == WT_WRAP_BORDER || !wt_interp_probe(sc, x0, y0, &u, &v))
+    if (!wt_interp_shears_apply(sc) || sc->map.forward || sc->params.aniso_levels == 0 ||
+        !wt_interp_probe(sc, x0, y0, &u, &v) ||
+        !wt_interp_homography_jacobian(sc->map.h, u, v, J))
         return 0;
     /* The Jacobian's columns at the probe (output pixels per texel along u
      * and v); sheared, they are a and s a + b (or a + t b and b). */
-    w = h[6] * u + h[7] * v + h[8];
-    if (!(w > 0))
-        return 0;
-    x = (h[0] * u + h[1] * v + h[2]) / w;
-    y = (h[3] * u + h[4] * v + h[5]) / w;
-    a[0] = (h[0] - x * h[6]) / w;
-    a[1] = (h[3] - y * h[6]) / w;
-    b[0] = (h[1] - x * h[7]) / w;
-    b[1] = (h[4] - y * h[7]) / w;
+    a[0] = J[0];
+    a[1] = J[2];
+    b[0] = J[1];
+    b[1] = J[3];
     aa = a[0] * a[0] + a[1] * a[1];
     bb = b[0] * b[0] + b[1] * b[1];
     ab = a[0] * b[0] + a[1] * b[1];
@@ -98,8 +97,8 @@ int wt_interp_shear_choose(const wt_scene *sc, double x0, double y0, double *sav
     if (!(na > 0) || !(nb > 0) || !isfinite(na * nb))
         return 0;
     /* A shear where its cell is at least twice the plain one's (the samples
-     * halve) and at least 4 texels, so that its pyramid needs no level finer
-     * than a quarter of the texture's (WT_SHEAR_FINEST_CELL). */
+     * halve) and at least WT_SHEAR_FINEST_CELL texels, the finest its
+     * pyramid is asked for. */
     plain = cell_area(k, cap, na, nb);
     best = fmax(2 * plain, WT_SHEAR_FINEST_CELL);
     s = (int)lround(fmin(fmax(-ab / aa, -WT_SHEAR_MAX), WT_SHEAR_MAX));

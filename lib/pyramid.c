@@ -380,14 +380,6 @@ void wt_pyramid_value_aniso(const wt_pyramid *p, int jx, int jy, int64_t kx, int
 
 /* ---- Sheared textures (lib/interp_shear.c says what they are for). */
 
-
-static void shear_decode(int idx, int *transposed, int *s)
-{
-    const int i = idx - 1, m = WT_SHEAR_MAX;
-    *transposed = i >= 2 * m;
-    *s = i % (2 * m) < m ? i % (2 * m) - m : i % (2 * m) - m + 1;
-}
-
 int wt_shear_index(int transposed, int s)
 {
     const int m = WT_SHEAR_MAX;
@@ -396,13 +388,14 @@ int wt_shear_index(int transposed, int s)
 
 void wt_shear_of_index(int idx, int *transposed, int *s)
 {
+    const int m = WT_SHEAR_MAX, r = (idx - 1) % (2 * m);
     if (idx <= 0 || idx >= WT_SHEAR_COUNT) {
         *transposed = *s = 0;
         return;
     }
-    shear_decode(idx, transposed, s);
+    *transposed = idx - 1 >= 2 * m;
+    *s = r < m ? r - m : r - m + 1;
 }
-
 
 /* How many periods the sheared texture's repeat spans along the sheared
  * axis: T_s(m_u, m_v + ph) = T_s(m_u + s ph, m_v), which closes after
@@ -416,7 +409,7 @@ size_t wt_shear_period_factor(int transposed, int s, size_t pw, size_t ph)
 }
 
 wt_status wt_shear_planes(int idx, const float *planes, size_t pw, size_t ph, int channels,
-                                 float **out, size_t *out_pw, size_t *out_ph)
+                          float **out, size_t *out_pw, size_t *out_ph)
 {
     int transposed, s, ch;
     size_t q, w, h, x, y;
@@ -440,9 +433,9 @@ wt_status wt_shear_planes(int idx, const float *planes, size_t pw, size_t ph, in
             for (x = 0; x < w; x++) {
                 long long su = (long long)x, sv = (long long)y;
                 if (transposed)
-                    sv = (sv + (long long)s * (long long)x) % (long long)ph;
+                    sv += (long long)s * (long long)x;
                 else
-                    su = (su + (long long)s * (long long)y) % (long long)pw;
+                    su += (long long)s * (long long)y;
                 su = (su % (long long)pw + (long long)pw) % (long long)pw;
                 sv = (sv % (long long)ph + (long long)ph) % (long long)ph;
                 dst[y * w + x] = src[(size_t)sv * pw + (size_t)su];

@@ -90,9 +90,11 @@ wt_status wt_pyramid_require(wt_pyramid *p, int jx, int jy);
 /* A sheared period longer than this many periods is not built (sizes whose
  * shear closes late: 451 x 300 with s = 1 repeats after 451 periods). */
 #define WT_SHEAR_MAX_PERIODS 8
-/* A sheared texture's pyramid holds the levels whose cell, 2^(jx + jy)
- * texels, is at least this: memory per level at most a quarter of the
- * texture's level 0. */
+/* A sheared texture's warp asks its pyramid for no level whose cell,
+ * 2^(jx + jy) texels, is below this (lib/warp.c). The isotropic levels are
+ * built one from the next, from level 0, so this spares the finest
+ * anisotropic levels only; the memory estimate of the shears' budget
+ * counts just the levels asked for. */
 #define WT_SHEAR_FINEST_CELL 4
 void wt_shear_of_index(int idx, int *transposed, int *s);   /* 0, 0 for index 0 */
 int wt_shear_index(int transposed, int s);                  /* s != 0, |s| <= MAX */

@@ -677,8 +677,7 @@ wt_status wt_texture_pyramid_bands(wt_context *ctx, const wt_texture *tex, wt_te
         if (st == WT_OK && shear != 0) {
             /* The sheared texture's period (lib/interp_shear.c): periodic. */
             float *sheared;
-            st = wt_shear_planes(shear, planes, t->pw, t->ph, t->channels, &sheared, &pw,
-                                        &ph);
+            st = wt_shear_planes(shear, planes, t->pw, t->ph, t->channels, &sheared, &pw, &ph);
             free(planes);
             planes = sheared;
         }

@@ -397,8 +397,9 @@ static wt_status scene_interp(wt_context *ctx, wt_scene *sc)
                 seen[k][lv[0]][lv[1]] = 1;
         }
     /* The texture's pyramid, then the shears' by the samples they save,
-     * where that pays for their pyramid, within the budget; a shear's pyramid has no level with a cell under
-     * WT_SHEAR_FINEST_CELL texels. */
+     * where that pays for their pyramid, within the budget; a shear's
+     * pyramid is asked for no level with a cell under WT_SHEAR_FINEST_CELL
+     * texels. */
     for (;;) {
         int best = sc->pyramid ? -1 : 0, jx, jy;
         wt_scene *vs;
