@@ -227,6 +227,10 @@ int wtio_read(const char *path, wtio_image *out, char *err, size_t errlen)
         set_err(err, errlen, "cannot read '%s': is a directory", path);
         return -1;
     }
+    if (access(path, R_OK) != 0) {
+        set_err(err, errlen, "cannot read '%s': %s", path, strerror(errno));
+        return -1;
+    }
     f = S_ISREG(st.st_mode) ? fopen(path, "rb") : NULL;
     if (S_ISREG(st.st_mode) && !f) {
         set_err(err, errlen, "cannot read '%s': %s", path, strerror(errno));
@@ -292,8 +296,8 @@ static int temp_path_for(const char *path, char *tmp, size_t cap)
                     slash ? slash + 1 : path) < (int)cap;
 }
 
-/* The checks of the module's writer (cli/image_io_oiio.cpp, write_impl),
- * with its messages: the target is a file name in an existing directory. */
+/* For every format, before either writer: the target is a file name in an
+ * existing directory. */
 static int check_target(const char *path, char *err, size_t errlen)
 {
     struct stat st;
@@ -376,19 +380,18 @@ int wtio_write(const char *path, const float *pixels, int width, int height, int
         set_err(err, errlen, "internal error: NULL path");
         return -1;
     }
-    if (!is_pfm_name(path)) {
-        if (!module_load()) {
-            set_err(err, errlen, "cannot write '%s': OpenImageIO could not be loaded: %s", path,
-                    oiio.why);
-            return -1;
-        }
-        return oiio.write(path, pixels, width, height, channels, err, errlen);
-    }
     if (width <= 0 || height <= 0 || channels <= 0 || !pixels) {
         set_err(err, errlen, "cannot write '%s': empty image", path);
         return -1;
     }
     if (check_target(path, err, errlen) != 0)
         return -1;
-    return write_pfm(path, pixels, width, height, channels, err, errlen);
+    if (is_pfm_name(path))
+        return write_pfm(path, pixels, width, height, channels, err, errlen);
+    if (!module_load()) {
+        set_err(err, errlen, "cannot write '%s': OpenImageIO could not be loaded: %s", path,
+                oiio.why);
+        return -1;
+    }
+    return oiio.write(path, pixels, width, height, channels, err, errlen);
 }

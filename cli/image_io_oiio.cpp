@@ -20,7 +20,6 @@
 #include <string>
 #include <vector>
 
-#include <sys/stat.h>
 #include <unistd.h>
 
 namespace {
@@ -148,22 +147,9 @@ bool is_8bit_extension(const std::string &ext)
     return false;
 }
 
+// The file exists, is no directory and is readable: cli/image_io.c checked.
 int read_impl(const char *path, wtio_image *out, char *err, size_t errlen)
 {
-    struct stat st;
-    if (::stat(path, &st) != 0) {
-        set_err(err, errlen, std::string("cannot read '") + path + "': " + std::strerror(errno));
-        return -1;
-    }
-    if (S_ISDIR(st.st_mode)) {
-        set_err(err, errlen, std::string("cannot read '") + path + "': is a directory");
-        return -1;
-    }
-    if (::access(path, R_OK) != 0) {
-        set_err(err, errlen, std::string("cannot read '") + path + "': " + std::strerror(errno));
-        return -1;
-    }
-
     // Alpha as stored: OpenImageIO would otherwise premultiply PNG's alpha.
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
@@ -251,33 +237,9 @@ std::string mention_target(std::string msg, const std::string &tmp, const std::s
 int write_impl(const char *path, const float *pixels, int width, int height, int channels,
                char *err, size_t errlen)
 {
+    // The image is not empty and the target is a file name in an existing
+    // directory: cli/image_io.c checked (check_target).
     const std::string target(path);
-    if (width <= 0 || height <= 0 || channels <= 0 || pixels == nullptr) {
-        set_err(err, errlen, "cannot write '" + target + "': empty image");
-        return -1;
-    }
-    const size_t slash = target.find_last_of('/');
-    if (target.empty() || slash == target.size() - 1) {
-        set_err(err, errlen, "cannot write '" + target + "': not a file name");
-        return -1;
-    }
-    struct stat st;
-    if (::stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
-        set_err(err, errlen, "cannot write '" + target + "': is a directory");
-        return -1;
-    }
-    const std::string dir = slash == std::string::npos ? std::string(".")
-                            : slash == 0                 ? std::string("/")
-                                                         : target.substr(0, slash);
-    if (::stat(dir.c_str(), &st) != 0) {
-        set_err(err, errlen, "cannot write '" + target + "': directory '" + dir + "': " +
-                std::strerror(errno));
-        return -1;
-    }
-    if (!S_ISDIR(st.st_mode)) {
-        set_err(err, errlen, "cannot write '" + target + "': '" + dir + "' is not a directory");
-        return -1;
-    }
     const wtio_kind kind = (wtio_kind)wtio_oiio_output_kind(path);
     if (kind == WTIO_KIND_UNKNOWN) {
         set_err(err, errlen, "cannot write '" + target + "': no image format for the extension '" +

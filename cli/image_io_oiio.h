@@ -3,7 +3,9 @@
  * $(PREFIX)/lib/wavetex): cli/image_io.c loads it with dlopen the first time
  * a file needs a format other than PFM, and looks these symbols up by name.
  * Each function has the contract of the wtio_ function of the same name
- * (cli/image_io.h). */
+ * (cli/image_io.h), called after cli/image_io.c's checks: the input exists,
+ * is no directory and is readable; the output image is not empty and its
+ * name a file name in an existing directory. */
 #ifndef WAVETEX_CLI_IMAGE_IO_OIIO_H
 #define WAVETEX_CLI_IMAGE_IO_OIIO_H
 
