@@ -577,6 +577,20 @@ else
     skip warp-pfm-four-channels "no oiiotool to make a 4-channel image"
 fi
 expect_failure warp-missing-input 1 - out.png "" "$BIN" warp missing.png out.png --homography $ID
+# Without its OpenImageIO module (a copy of the binary and its library
+# alone): other formats fail with a message naming the module, exit 1, and
+# PFM still works.
+mkdir -p "$TMP/nomod"
+cp "$BIN" "$TMP/nomod/wavetex"
+cp "$(dirname "$BIN")/libwavetex.so.0" "$TMP/nomod/"
+if [ -f "$WORK/image.png" ]; then
+    expect_failure warp-no-oiio-module 1 image.png out.pfm \
+        "^wavetex: warp: cannot read 'image.png': OpenImageIO could not be loaded: wavetex-oiio.so was not found" \
+        "$TMP/nomod/wavetex" warp image.png out.pfm --homography $ID --backend cpu
+fi
+expect_ok warp-no-oiio-module-pfm "$TMP/nomod/wavetex" warp gray.pfm nomod.pfm --homography $ID \
+    --backend cpu
+t_end
 expect_failure warp-nan-pixel 1 nan.pfm out.pfm "" "$BIN" warp nan.pfm out.pfm --homography $ID --method direct
 expect_failure warp-output-dir-missing 1 image.png no/such/dir/out.png "" \
     "$BIN" warp image.png no/such/dir/out.png --homography $ID --method direct --backend cpu
