@@ -38,11 +38,51 @@ enum {
     OPT_T_QUICK,
     OPT_T_NO_PEERS,
     OPT_T_PLOT,
-    OPT_T_CROPS
+    OPT_T_CROPS,
+    OPT_T_METHODS,
+    OPT_T_TOLS
 };
 
 static const char *const texture_names[] = { "photo", "checker", NULL };
 static const char *const trade_scene_names[] = { "plane", "steep", "rotation", "horizon", NULL };
+/* --methods: the library's methods and the peers, in the table's order */
+static const char *const trade_method_names[] = { "interp", "wavelet", "ewa", "trilinear",
+                                                  "bilinear", "imagemagick", "openimageio",
+                                                  NULL };
+enum {
+    TM_INTERP,
+    TM_WAVELET,
+    TM_EWA,
+    TM_TRILINEAR,
+    TM_BILINEAR,
+    TM_IMAGEMAGICK,
+    TM_OPENIMAGEIO,
+    TM_COUNT
+};
+
+/* Parses --methods' comma-separated names into a bit per trade_method_names
+ * entry: 0, or CLI_EXIT_USAGE after a message naming the bad one. */
+static int parse_methods(const char *text, unsigned *mask)
+{
+    const char *p = text;
+    *mask = 0;
+    for (;;) {
+        const char *end = strchr(p, ',');
+        const size_t len = end ? (size_t)(end - p) : strlen(p);
+        int k;
+        for (k = 0; trade_method_names[k]; k++)
+            if (strlen(trade_method_names[k]) == len && strncmp(trade_method_names[k], p, len) == 0)
+                break;
+        if (!trade_method_names[k])
+            return cli_usage_error("--methods: unknown method '%.*s' (interp, wavelet, ewa, "
+                                   "trilinear, bilinear, imagemagick, openimageio)",
+                                   (int)(len > 64 ? 64 : len), p);
+        *mask |= 1u << k;
+        if (!end)
+            return 0;
+        p = end + 1;
+    }
+}
 
 void cmd_bench_trade_help(FILE *f)
 {
@@ -53,7 +93,7 @@ void cmd_bench_trade_help(FILE *f)
             "                           [--size N] [--filter NAME] [--runs R] [--threads N]\n"
             "                           [--csv FILE] [--plot FILE] [--crops FILE]\n"
             "                           [--cache DIR | --no-cache]\n"
-            "                           [--no-peers] [--quick]\n"
+            "                           [--methods LIST] [--tols LIST] [--no-peers] [--quick]\n"
             "\n"
             "bench trade: the trade between time and error for one warp. Every method\n"
             "runs on the same scene over a sweep of its knob: interp and wavelet over\n"
@@ -65,8 +105,12 @@ void cmd_bench_trade_help(FILE *f)
             "Pareto front (no other point both faster and at least as accurate). The\n"
             "ground truth is `direct` (the texel-centre sum of the warped prefilter, the\n"
             "model of ewa and of ImageMagick) on every core, cached by its parameters.\n"
-            "Peers, when installed: ImageMagick's EWA distort (convert -distort Perspective,\n"
-            "gaussian prefilter only), timed as a process (PFM read and write included).\n"
+            "Peers (gaussian prefilter only), when installed: ImageMagick's EWA distort\n"
+            "(convert -distort Perspective), timed as a process (PFM read and write\n"
+            "included), and OpenImageIO's warp (ImageBufAlgo::warp, what oiiotool --warp\n"
+            "runs, with periodic wrap and the same gaussian), timed around the call; it\n"
+            "is left out where its footprints, which it filters whole up to the horizon,\n"
+            "would read over 2e10 texels.\n"
             "Prints the scene and a table; --csv writes the same rows as CSV, --plot\n"
             "draws them with gnuplot.\n"
             "\n"
@@ -95,6 +139,12 @@ void cmd_bench_trade_help(FILE *f)
             "                      peer), each with its difference from the ground\n"
             "                      truth times 20 below, where bilinear errs most;\n"
             "                      gnuplot, PNG or SVG as --plot\n"
+            "  --methods LIST      only these, comma-separated: interp, wavelet, ewa,\n"
+            "                      trilinear, bilinear, imagemagick, openimageio\n"
+            "                      (default: all)\n"
+            "  --tols LIST         interp's tolerances, comma-separated, 1e-12..1, at\n"
+            "                      most 16 (default 0.1,0.03,0.01,0.003,0.001,1e-4,\n"
+            "                      1e-5,1e-6; --quick 0.01,0.001,1e-5)\n"
             "  --no-peers          leave the peers out\n"
             "  --cache DIR         where the ground truth is kept (default\n"
             "                      $XDG_CACHE_HOME/wavetex, else ~/.cache/wavetex;\n"
@@ -124,7 +174,8 @@ static int crop_chosen(const trade_point *p)
     return (p->method == WT_METHOD_INTERP && p->value == 1e-3) ||
            (p->method == WT_METHOD_WAVELET && p->value == 1e-2) ||
            (p->method == WT_METHOD_EWA && p->value == 8) || p->method == WT_METHOD_TRILINEAR ||
-           p->method == WT_METHOD_BILINEAR || strcmp(p->name, "imagemagick") == 0;
+           p->method == WT_METHOD_BILINEAR || strcmp(p->name, "imagemagick") == 0 ||
+           strcmp(p->name, "openimageio") == 0;
 }
 
 static int cmp_double(const void *a, const void *b)
@@ -347,6 +398,79 @@ static int peer_imagemagick(const char *dir, const float *texels, size_t w, size
     return ok ? 0 : 1;
 }
 
+/* Texel reads of OpenImageIO's warp for the scene: per output pixel, as
+ * its filtered_sample sizes the footprint, (2 r_s + 1)(2 r_t + 1) with r_s
+ * = max(1, |ds/dx|, |ds/dy|) times the filter's radius (likewise t) at the
+ * centre's preimage through the inverse, taken as it does, without a
+ * horizon: the count that says whether it can run in reasonable time. */
+static double oiio_texel_reads(const double *hi, size_t n, double radius)
+{
+    double total = 0;
+    size_t x, y;
+    for (y = 0; y < n; y++)
+        for (x = 0; x < n; x++) {
+            const double px = (double)x + 0.5, py = (double)y + 0.5;
+            const double a = hi[0] * px + hi[1] * py + hi[2], b = hi[3] * px + hi[4] * py + hi[5];
+            const double w = hi[6] * px + hi[7] * py + hi[8];
+            double s, t, rs, rt;
+            if (w == 0)
+                continue;
+            s = a / w;
+            t = b / w;
+            rs = fmax(1, fmax(fabs((hi[0] - s * hi[6]) / w), fabs((hi[1] - s * hi[7]) / w)));
+            rt = fmax(1, fmax(fabs((hi[3] - t * hi[6]) / w), fabs((hi[4] - t * hi[7]) / w)));
+            total += (2 * rs * radius + 1) * (2 * rt * radius + 1);
+        }
+    return total;
+}
+
+/* Texel reads above which the OpenImageIO peer is left out: about a
+ * minute on this kind of machine (a few ns a read). */
+#define OIIO_MAX_READS 2e10
+
+/* OpenImageIO's warp on the same scene (ImageBufAlgo::warp, the function
+ * `oiiotool --warp` calls, through the CLI's OpenImageIO module): periodic
+ * wrap, which oiiotool's --warp does not offer (it warps with black
+ * outside), and a filter equal to the gaussian prefilter (OpenImageIO's
+ * named gaussian is cut at 2 sigma). Timed around the call, R runs. 0 and
+ * *p filled, or 1 with *why saying why it was skipped. */
+static int peer_openimageio(const float *texels, size_t w, size_t h, int channels,
+                            const wt_mapping *map, const wt_prefilter *f, size_t n, int runs,
+                            int threads, const float *ref, trade_point *p, float *keep,
+                            char *why, size_t whylen)
+{
+    const size_t values = n * n * (size_t)channels;
+    float *out = malloc(values * sizeof *out);
+    double times[99], reads;
+    char err[512];
+    int r;
+    why[0] = '\0';
+    if (!out)
+        snprintf(why, whylen, "out of memory");
+    else if (f->kind != WT_FILTER_GAUSSIAN)
+        snprintf(why, whylen, "it runs with the gaussian prefilter only");
+    else if (map->forward)
+        snprintf(why, whylen, "it runs with homographies only");
+    else if ((reads = oiio_texel_reads(map->hinv, n, f->radius)) > OIIO_MAX_READS)
+        snprintf(why, whylen,
+                 "it would read %.3g texels (its warp filters each footprint whole, up to "
+                 "the horizon and beyond)",
+                 reads);
+    for (r = 0; r < runs && !why[0]; r++)
+        if (wtio_warp_peer(texels, (int)w, (int)h, channels, map->h, 2, f->sigma, f->radius,
+                           (int)n, (int)n, threads, out, &times[r], err, sizeof err) != 0)
+            snprintf(why, whylen, "%s", err);
+    if (!why[0]) {
+        qsort(times, (size_t)runs, sizeof *times, cmp_double);
+        p->ms = runs % 2 ? times[runs / 2] : 0.5 * (times[runs / 2 - 1] + times[runs / 2]);
+        p->psnr = psnr_of(ref, out, values, &p->max_abs);
+        if (keep)
+            memcpy(keep, out, values * sizeof *out);
+    }
+    free(out);
+    return why[0] ? 1 : 0;
+}
+
 /* Runs gnuplot on SCRIPT, whose output is TMP, and moves TMP onto PATH
  * (what): CLI_EXIT_OK, or CLI_EXIT_FAILURE after a message. */
 static int gnuplot_to(const char *script, const char *tmp, const char *path, const char *what)
@@ -365,6 +489,17 @@ static int gnuplot_to(const char *script, const char *tmp, const char *path, con
     return CLI_EXIT_OK;
 }
 
+/* The terminal line of a gnuplot script writing PATH, w x h: PNG (cairo)
+ * for a name ending in .png, else SVG (its font a point larger). */
+static void gnuplot_terminal(FILE *f, const char *path, int w, int h, int font)
+{
+    const size_t len = strlen(path);
+    if (len > 4 && strcmp(path + len - 4, ".png") == 0)
+        fprintf(f, "set terminal pngcairo size %d,%d font 'sans,%d'\n", w, h, font);
+    else
+        fprintf(f, "set terminal svg size %d,%d dynamic font 'sans,%d'\n", w, h, font + 1);
+}
+
 /* The plot, with gnuplot: time (log) against PSNR, a curve per method, the
  * peers and single points as points, the Pareto front dashed; PNG when PATH
  * ends in .png, else SVG, into PATH (replaced whole). PSNRs of inf are
@@ -372,20 +507,19 @@ static int gnuplot_to(const char *script, const char *tmp, const char *path, con
 static int plot_svg(const char *dir, const char *path, const char *title, const trade_point *pt,
                     int npt)
 {
-    static const char *const names[] = { "interp", "wavelet", "ewa", "trilinear", "bilinear",
-                                         "imagemagick" };
+    const char *const *names = trade_method_names;   /* a series each, in this order */
     /* gnuplot writes next to PATH, which then replaces PATH (one file system) */
     const size_t svg_len = strlen(path) + 32;
     char *dat = path_in(dir, "trade.dat"), *gp = path_in(dir, "trade.gp"), *svg = malloc(svg_len);
     FILE *f = NULL;
-    int i, k, series = 0, front_index = -1, rc = CLI_EXIT_FAILURE, present[6] = { 0 };
+    int i, k, series = 0, front_index = -1, rc = CLI_EXIT_FAILURE, present[TM_COUNT] = { 0 };
     if (svg)
         snprintf(svg, svg_len, "%s.tmp-%ld", path, (long)getpid());
     if (!dat || !gp || !svg || !(f = fopen(dat, "w"))) {
         cli_error("cannot write the plot's data in %s", dir);
         goto done;
     }
-    for (i = 0; i < 6; i++) {
+    for (i = 0; i < TM_COUNT; i++) {
         for (k = 0; k < npt; k++)
             if (strcmp(pt[k].name, names[i]) == 0) {
                 fprintf(f, "%.6g %.6g\n", pt[k].ms, isinf(pt[k].psnr) ? 150.0 : pt[k].psnr);
@@ -423,13 +557,7 @@ static int plot_svg(const char *dir, const char *path, const char *title, const 
         cli_error("cannot write the plot's script in %s", dir);
         goto done;
     }
-    {
-        /* PNG for a name ending in .png, else SVG */
-        const size_t len = strlen(path);
-        const int png = len > 4 && strcmp(path + len - 4, ".png") == 0;
-        fprintf(f, "%s", png ? "set terminal pngcairo size 860,560 font 'sans,11'\n"
-                             : "set terminal svg size 860,560 dynamic font 'sans,12'\n");
-    }
+    gnuplot_terminal(f, path, 860, 560, 11);
     fprintf(f, "set output '%s'\n"
                "set title '%s' noenhanced\n"
                "set logscale x\n"
@@ -439,7 +567,7 @@ static int plot_svg(const char *dir, const char *path, const char *title, const 
                "set grid\n"
                "plot ",
             svg, title);
-    for (i = 0, k = 0; i < 6; i++) {
+    for (i = 0, k = 0; i < TM_COUNT; i++) {
         if (!present[i])
             continue;
         fprintf(f, "'%s' index %d using 1:2 with %s pt %d ps 1.3 title '%s', ", dat, k,
@@ -558,13 +686,7 @@ static int crops_picture(const char *dir, const char *path, const float *ref, co
         cli_error("cannot write the crops' script in %s", dir);
         goto done;
     }
-    {
-        const size_t len = strlen(path);
-        const int png = len > 4 && strcmp(path + len - 4, ".png") == 0;
-        fprintf(f, png ? "set terminal pngcairo size %d,%d font 'sans,9'\n"
-                       : "set terminal svg size %d,%d font 'sans,10'\n",
-                150 * panels, 330);
-    }
+    gnuplot_terminal(f, path, 150 * panels, 330, 9);
     fprintf(f, "set output '%s'\n"
                "set multiplot layout 2,%d title 'crop %zux%zu at (%zu, %zu); second row: "
                "|difference from direct| x %d' noenhanced\n"
@@ -585,7 +707,10 @@ static int crops_picture(const char *dir, const char *path, const float *ref, co
     for (k = 0; k < npt; k++) {
         if (!made[k])
             continue;
-        fprintf(f, "set title '%.1f dB' noenhanced\n", isinf(pt[k].psnr) ? 999.0 : pt[k].psnr);
+        if (isinf(pt[k].psnr))
+            fprintf(f, "set title 'inf dB (exact)' noenhanced\n");
+        else
+            fprintf(f, "set title '%.1f dB' noenhanced\n", pt[k].psnr);
         fprintf(f, "plot '%s/crop-%d-1.bin' binary array=(%zu,%zu) format='%%float32' flipy "
                    "with rgbimage\n",
                 dir, k + 1, c, c);
@@ -708,16 +833,21 @@ int cli_bench_trade(int argc, char **argv)
         { "no-peers", no_argument, NULL, OPT_T_NO_PEERS },
         { "plot", required_argument, NULL, OPT_T_PLOT },
         { "crops", required_argument, NULL, OPT_T_CROPS },
+        { "methods", required_argument, NULL, OPT_T_METHODS },
+        { "tols", required_argument, NULL, OPT_T_TOLS },
         { "help", no_argument, NULL, 'h' },
         { NULL, 0, NULL, 0 },
     };
-    static const double tols_full[] = { 3e-2, 1e-2, 3e-3, 1e-3, 1e-4, 1e-5, 1e-6 };
+    static const double tols_full[] = { 1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4, 1e-5, 1e-6 };
     static const double tols_quick[] = { 1e-2, 1e-3, 1e-5 };
     static const double wavelet_tols[] = { 1e-2, 1e-3 };
     static const double anisos_full[] = { 1, 2, 4, 8, 16, 32, 64 };
     static const double anisos_quick[] = { 1, 8 };
     int texture = 0, scene = 0, c, rc = CLI_EXIT_FAILURE, quick = 0, no_cache = 0;
     int have_hom = 0, have_persp = 0, no_peers = 0;
+    unsigned methods = (1u << TM_COUNT) - 1;
+    double user_tols[16];
+    int n_user_tols = 0;
     const char *scene_label;
     int have_scene = 0, channels = 3, npt = 0, i, k, nt, na;
     long size = -1, runs = -1, threads = 0;
@@ -734,7 +864,7 @@ int cli_bench_trade(int argc, char **argv)
     wt_mapping map;
     wt_prefilter filter;
     wtio_image img;
-    trade_point pt[32];
+    trade_point pt[40];
     csv_out csvf = { NULL, NULL };
     wt_status st;
 
@@ -807,6 +937,15 @@ int cli_bench_trade(int argc, char **argv)
             break;
         case OPT_T_CROPS:
             crops = optarg;
+            break;
+        case OPT_T_TOLS:
+            if (cli_parse_double_list("--tols", optarg, 1e-12, 1, NULL, user_tols, 16,
+                                      &n_user_tols) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_T_METHODS:
+            if (parse_methods(optarg, &methods) != 0)
+                return CLI_EXIT_USAGE;
             break;
         case 'h':
             cmd_bench_trade_help(stdout);
@@ -951,22 +1090,30 @@ int cli_bench_trade(int argc, char **argv)
                cache_file ? cache_file : "");
 
     /* The points. */
-    nt = quick ? (int)(sizeof tols_quick / sizeof *tols_quick)
-               : (int)(sizeof tols_full / sizeof *tols_full);
+    nt = n_user_tols ? n_user_tols
+         : quick     ? (int)(sizeof tols_quick / sizeof *tols_quick)
+                     : (int)(sizeof tols_full / sizeof *tols_full);
     na = quick ? (int)(sizeof anisos_quick / sizeof *anisos_quick)
                : (int)(sizeof anisos_full / sizeof *anisos_full);
-    for (i = 0; i < nt; i++)
-        pt[npt++] = (trade_point){ WT_METHOD_INTERP, "interp", "tol", quick ? tols_quick[i] : tols_full[i],
+    for (i = 0; i < nt && (methods & 1u << TM_INTERP); i++)
+        pt[npt++] = (trade_point){ WT_METHOD_INTERP, "interp", "tol",
+                                   n_user_tols ? user_tols[i]
+                                   : quick     ? tols_quick[i]
+                                               : tols_full[i],
                                    0, 0, 0, 0, "samples", 0, NULL };
-    for (i = 0; i < (quick ? 1 : 2); i++)
+    for (i = 0; i < (quick ? 1 : 2) && (methods & 1u << TM_WAVELET); i++)
         pt[npt++] = (trade_point){ WT_METHOD_WAVELET, "wavelet", "tol", wavelet_tols[i], 0, 0, 0, 0,
                                    "coefficients", 0, NULL };
-    for (i = 0; i < na; i++)
+    for (i = 0; i < na && (methods & 1u << TM_EWA); i++)
         pt[npt++] = (trade_point){ WT_METHOD_EWA, "ewa", "max_aniso",
                                    quick ? anisos_quick[i] : anisos_full[i], 0, 0, 0, 0,
                                    "texels", 0, NULL };
-    pt[npt++] = (trade_point){ WT_METHOD_TRILINEAR, "trilinear", "-", 0, 0, 0, 0, 0, "texels", 0, NULL };
-    pt[npt++] = (trade_point){ WT_METHOD_BILINEAR, "bilinear", "-", 0, 0, 0, 0, 0, "texels", 0, NULL };
+    if (methods & 1u << TM_TRILINEAR)
+        pt[npt++] = (trade_point){ WT_METHOD_TRILINEAR, "trilinear", "-", 0, 0, 0, 0, 0, "texels",
+                                   0, NULL };
+    if (methods & 1u << TM_BILINEAR)
+        pt[npt++] = (trade_point){ WT_METHOD_BILINEAR, "bilinear", "-", 0, 0, 0, 0, 0, "texels",
+                                   0, NULL };
 
     cli_progress_begin("trade", npt);
     for (k = 0; k < npt; k++) {
@@ -1010,7 +1157,7 @@ int cli_bench_trade(int argc, char **argv)
         cli_progress_step(k + 1);
     }
     cli_progress_end();
-    if (!no_peers) {
+    if (!no_peers && (methods & 1u << TM_IMAGEMAGICK)) {
         const char *why = NULL;
         trade_point *p = &pt[npt];
         *p = (trade_point){ WT_METHOD_DIRECT, "imagemagick", "-", 0, 0, 0, 0, 0, "-", 0, NULL };
@@ -1025,6 +1172,23 @@ int cli_bench_trade(int argc, char **argv)
             free(p->image);
             p->image = NULL;
             printf("peer imagemagick: skipped, %s\n", why);
+        }
+    }
+    if (!no_peers && (methods & 1u << TM_OPENIMAGEIO)) {
+        char why[640];
+        trade_point *p = &pt[npt];
+        *p = (trade_point){ WT_METHOD_DIRECT, "openimageio", "-", 0, 0, 0, 0, 0, "-", 0, NULL };
+        if (crops && !(p->image = malloc(values * sizeof *p->image))) {
+            cli_error("out of memory for the crops");
+            goto done;
+        }
+        if (peer_openimageio(texture == 2 ? img.pixels : texels, w, h, channels, &map, &filter, n,
+                             (int)runs, (int)threads, ref, p, p->image, why, sizeof why) == 0) {
+            npt++;
+        } else {
+            free(p->image);
+            p->image = NULL;
+            printf("peer openimageio: skipped, %s\n", why);
         }
     }
     /* The Pareto front: no other point at most as slow and strictly more

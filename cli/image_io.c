@@ -39,6 +39,8 @@ static struct {
     int (*read)(const char *, wtio_image *, char *, size_t);
     int (*output_kind)(const char *);
     int (*write)(const char *, const float *, int, int, int, char *, size_t);
+    int (*warp)(const float *, int, int, int, const double *, int, double, double, int, int, int,
+                float *, double *, char *, size_t);
     char why[PATH_MAX + 256];   /* why it could not be loaded */
 } oiio;
 
@@ -62,7 +64,9 @@ static int module_try(const char *dir, const char *rel)
     *(void **)&oiio.read = dlsym(h, "wtio_oiio_read");
     *(void **)&oiio.output_kind = dlsym(h, "wtio_oiio_output_kind");
     *(void **)&oiio.write = dlsym(h, "wtio_oiio_write");
-    if (!abi || !oiio.read || !oiio.output_kind || !oiio.write || abi() != WTIO_OIIO_ABI) {
+    *(void **)&oiio.warp = dlsym(h, "wtio_oiio_warp");
+    if (!abi || !oiio.read || !oiio.output_kind || !oiio.write || !oiio.warp ||
+        abi() != WTIO_OIIO_ABI) {
         snprintf(oiio.why, sizeof oiio.why, "%s is not the module of this wavetex (ABI %d)",
                  path, WTIO_OIIO_ABI);
         dlclose(h);
@@ -394,4 +398,16 @@ int wtio_write(const char *path, const float *pixels, int width, int height, int
         return -1;
     }
     return oiio.write(path, pixels, width, height, channels, err, errlen);
+}
+
+int wtio_warp_peer(const float *texels, int width, int height, int channels, const double h[9],
+                   int wrap, double sigma, double radius, int out_w, int out_h, int threads,
+                   float *out, double *ms, char *err, size_t errlen)
+{
+    if (!module_load()) {
+        set_err(err, errlen, "OpenImageIO's warp needs the module: %s", oiio.why);
+        return -1;
+    }
+    return oiio.warp(texels, width, height, channels, h, wrap, sigma, radius, out_w, out_h,
+                     threads, out, ms, err, errlen);
 }

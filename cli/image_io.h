@@ -54,6 +54,18 @@ const char *wtio_extension(const char *path);
  * directory (".wavetex-PID-NAME", same extension) that is renamed over
  * `path` only once complete: on failure `path` is neither created nor
  * changed, and the temporary file is removed. */
+/* OpenImageIO's warp (ImageBufAlgo::warp, what `oiiotool --warp` runs) of
+ * the texture (width x height, channels floats a texel, rows from the
+ * top) through the homography h (texture (u, v, 1) to output, row-major,
+ * wavetex's pixel-centre conventions) onto out_w x out_h floats in out,
+ * with a gaussian filter of standard deviation sigma cut at radius (in
+ * output pixels, as wavetex's prefilter), wrap 0 black, 1 clamp, 2
+ * periodic, 3 mirror, on threads threads (0: OpenImageIO's default). *ms:
+ * the call's wall time. 0, or -1 with a message in err. */
+int wtio_warp_peer(const float *texels, int width, int height, int channels, const double h[9],
+                   int wrap, double sigma, double radius, int out_w, int out_h, int threads,
+                   float *out, double *ms, char *err, size_t errlen);
+
 int wtio_write(const char *path, const float *pixels, int width, int height,
                int channels, char *err, size_t errlen);
 

@@ -5,9 +5,13 @@
 // none reaches the C code that calls it.
 #include "image_io_oiio.h"
 
+#include <OpenImageIO/filter.h>
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -315,6 +319,63 @@ int write_impl(const char *path, const float *pixels, int width, int height, int
     return 0;
 }
 
+// wavetex's gaussian prefilter as an OpenImageIO filter: the same sigma and
+// cut, in output pixels (Filter2D's width is the support's diameter).
+// OpenImageIO's own "gaussian" of width W has sigma W / 4 and is cut at
+// W / 2 = 2 sigma, so it could not be the same filter.
+class CutGaussian final : public OIIO::Filter2D {
+public:
+    CutGaussian(float sigma, float radius)
+        : Filter2D(2 * radius, 2 * radius), k_(-0.5f / (sigma * sigma)), r2_(radius * radius)
+    {
+    }
+    float operator()(float x, float y) const override
+    {
+        const float d = x * x + y * y;
+        return d < r2_ ? std::exp(k_ * d) : 0.0f;
+    }
+    OIIO::string_view name() const override { return "wavetex-gaussian"; }
+
+private:
+    float k_, r2_;
+};
+
+int warp_impl(const float *texels, int width, int height, int channels, const double h[9],
+              int wrap, double sigma, double radius, int out_w, int out_h, int threads,
+              float *out, double *ms, char *err, size_t errlen)
+{
+    static const OIIO::ImageBuf::WrapMode wraps[4] = {
+        OIIO::ImageBuf::WrapBlack, OIIO::ImageBuf::WrapClamp, OIIO::ImageBuf::WrapPeriodic,
+        OIIO::ImageBuf::WrapMirror
+    };
+    if (texels == nullptr || h == nullptr || out == nullptr || wrap < 0 || wrap > 3 ||
+        width < 1 || height < 1 || channels < 1 || out_w < 1 || out_h < 1) {
+        set_err(err, errlen, "internal error: bad arguments to OpenImageIO's warp");
+        return -1;
+    }
+    // Both images wrap the caller's memory (rows from the top, as wavetex's).
+    OIIO::ImageBuf src(OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::FLOAT),
+                       const_cast<float *>(texels));
+    OIIO::ImageBuf dst(OIIO::ImageSpec(out_w, out_h, channels, OIIO::TypeDesc::FLOAT), out);
+    // Imath's row-vector convention, (u, v, 1) M = (X, Y, W): M is h transposed.
+    float M[3][3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            M[j][i] = (float)h[3 * i + j];
+    CutGaussian filter((float)sigma, (float)radius);
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool ok = OIIO::ImageBufAlgo::warp(dst, src, M, &filter, false, wraps[wrap],
+                                             OIIO::ROI(), threads);
+    const auto t1 = std::chrono::steady_clock::now();
+    if (!ok) {
+        set_err(err, errlen, "OpenImageIO's warp: " + tidy(dst.geterror()));
+        return -1;
+    }
+    if (ms != nullptr)
+        *ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    return 0;
+}
+
 } // namespace
 
 extern "C" {
@@ -382,6 +443,21 @@ int wtio_oiio_write(const char *path, const float *pixels, int width, int height
     try {
         std::remove(temp_path_for(path).c_str());
     } catch (...) {
+    }
+    return -1;
+}
+
+int wtio_oiio_warp(const float *texels, int width, int height, int channels, const double h[9],
+                   int wrap, double sigma, double radius, int out_w, int out_h, int threads,
+                   float *out, double *ms, char *err, size_t errlen)
+{
+    try {
+        return warp_impl(texels, width, height, channels, h, wrap, sigma, radius, out_w, out_h,
+                         threads, out, ms, err, errlen);
+    } catch (const std::exception &e) {
+        set_err(err, errlen, std::string("OpenImageIO's warp: ") + e.what());
+    } catch (...) {
+        set_err(err, errlen, "OpenImageIO's warp: unknown error");
     }
     return -1;
 }

@@ -17,13 +17,17 @@ extern "C" {
 
 /* Raised with any change to the functions below; the loader refuses a
  * module that reports another value. */
-#define WTIO_OIIO_ABI 1
+#define WTIO_OIIO_ABI 2
 int wtio_oiio_abi(void);
 
 int wtio_oiio_read(const char *path, wtio_image *out, char *err, size_t errlen);
 int wtio_oiio_output_kind(const char *path);   /* a wtio_kind */
 int wtio_oiio_write(const char *path, const float *pixels, int width, int height,
                     int channels, char *err, size_t errlen);
+/* wtio_warp_peer (cli/image_io.h). */
+int wtio_oiio_warp(const float *texels, int width, int height, int channels, const double h[9],
+                   int wrap, double sigma, double radius, int out_w, int out_h, int threads,
+                   float *out, double *ms, char *err, size_t errlen);
 
 #ifdef __cplusplus
 }

@@ -418,7 +418,9 @@ typedef struct wt_warp_params {
                                 2^j <= alpha * sigma_eff * s_min (s_min: texels per
                                 pixel along the footprint's short axis; per axis
                                 with aniso_levels, docs/resampling.md); default
-                                min(1.5, (tol / 1e-3)^(1/6)), 1 at the default tol */
+                                min(2.2, (tol / 1e-3)^(1/6)), 1 at the default tol;
+                                the warp uses at most 1.5 with a signed
+                                prefilter (lanczos3, mitchell, user) */
     int aniso_levels;        /* the lattice step may differ between u and v by up
                                 to 2^aniso_levels, so that a footprint stretched
                                 along an axis samples at its own scale along each
@@ -431,7 +433,8 @@ typedef struct wt_warp_params {
                                 docs/resampling.md) */
     double detail_tol;       /* a detail d of level j is kept (and refined) where
                                 |d| 4^j exceeds this times the pixel's weight
-                                (default min(tol / 10, 1e-3)) */
+                                (default tol / 10; the warp uses at most 1e-3
+                                with a signed prefilter) */
     float *error_map;        /* optional, out_w * out_h floats: the interp method's
                                 per-pixel error estimate (0 for other methods) */
     wt_interp_device interp_device; /* interp with WT_BACKEND_OPENCL: what the device

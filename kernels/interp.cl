@@ -355,6 +355,48 @@ static real_t jac_det(const real_t *h, real_t adet, real_t u, real_t v)
     return adet / (w * w * w);
 }
 
+#ifdef WT_ACC_DOUBLE
+/* disc_row (lib/interp_filter.c): row v cut to the preimage of the
+ * gaussian's disc of radius^2 R2 around (x0, y0), an ellipse's chord where
+ * the quadratic's leading term a is large against its parts, widened by
+ * 1e-6 relative; only samples that are 0 are skipped (the same rows as the
+ * C path's, so the same samples). */
+static void disc_row(const real_t *h, real_t x0, real_t y0, real_t R2, real_t v, real_t *lo,
+                     real_t *hi)
+{
+    const real_t p1 = h[0] - x0 * h[6], q1 = (h[1] - x0 * h[7]) * v + h[2] - x0 * h[8];
+    const real_t p2 = h[3] - y0 * h[6], q2 = (h[4] - y0 * h[7]) * v + h[5] - y0 * h[8];
+    const real_t p3 = h[6], q3 = h[7] * v + h[8];
+    const real_t pp = p1 * p1 + p2 * p2, a = pp - R2 * p3 * p3;
+    const real_t b = 2 * (p1 * q1 + p2 * q2 - R2 * p3 * q3);
+    const real_t c = q1 * q1 + q2 * q2 - R2 * q3 * q3;
+    real_t d, sq, r1, r2, m;
+    if (!(a > 1e-3 * pp) || !isfinite(a) || !isfinite(b) || !isfinite(c))
+        return;
+    d = b * b - 4 * a * c;
+    if (!(d > 0)) {
+        if (d < -1e-9 * b * b) {
+            *hi = *lo - 1;
+            return;
+        }
+        d = 0;
+    }
+    sq = sqrt(d);
+    r1 = b >= 0 ? (-b - sq) / (2 * a) : 2 * c / (-b + sq);
+    r2 = b >= 0 ? (2 * c) / (-b - sq) : (-b + sq) / (2 * a);
+    if (!isfinite(r1) || !isfinite(r2))
+        return;
+    if (r1 > r2) {
+        m = r1;
+        r1 = r2;
+        r2 = m;
+    }
+    m = 1e-6 * (1 + fabs(r1) + fabs(r2)) + 1e-6 * (r2 - r1);
+    *lo = fmax(*lo, r1 - m);
+    *hi = fmin(*hi, r2 + m);
+}
+#endif
+
 /* poly_row (lib/interp_filter.c) for the quad (the near polygon of a
  * wholly near pixel: the corners' preimages, near_polygon's order). */
 static int quad_row(const real_t *q, real_t v, real_t *lo, real_t *hi)
@@ -900,6 +942,8 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
             continue;
         lo = lo - 1e-9 * (1 + fabs(lo));
         hi = hi + 1e-9 * (1 + fabs(hi));
+        if (kind == K_GAUSSIAN)
+            disc_row(h, x0, y0, R * R, v, &lo, &hi);
 #else
         if (!quad_row_wide(q, v, widen, &lo, &hi))
             continue;

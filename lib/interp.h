@@ -60,6 +60,9 @@ double wt_interp_filter_scale(const wt_prefilter *f);
  * whose edges are the details' work; user functions are unknown): only
  * those spend the rule's error budget on one axis (wt_interp_levels_at). */
 int wt_interp_filter_smooth(const wt_prefilter *f);
+/* Whether the prefilter may be negative (lanczos3, mitchell, and user
+ * functions, which are unknown). */
+int wt_interp_filter_signed(const wt_prefilter *f);
 /* The prefilter's jump at the edge of its support over its peak (1 for
  * box and disc, exp(-R^2 / 2 sigma^2) for the gaussian, 0 for the filters
  * that reach 0 continuously). */
@@ -78,6 +81,33 @@ void wt_interp_levels_at(const wt_scene *sc, double u, double v, int max_level, 
  * 0 when none of those points is near. */
 int wt_interp_levels_of_pixel(const wt_scene *sc, double x0, double y0, int max_level,
                               int level[2]);
+/* The pre-pass's view of pixel (x0, y0): 0 when none of its support is
+ * near (it has no build: level and build all 0), else 1 with level[] as
+ * wt_interp_levels_of_pixel's (zeros when it returns 0), build[4] the
+ * levels its build samples at and refines to (finest x, y, then sampled x,
+ * y; all 0 without a probe) and *has_probe, with the probe in (*u, *v). */
+int wt_interp_pixel_levels(const wt_scene *sc, double x0, double y0, int max_level,
+                           int level[2], int build[4], int *has_probe, double *u, double *v);
+
+/* A pixel's plan (wt_scene.plan): build levels of 5 bits each (at most
+ * WT_PYRAMID_MAX_LEVELS, 30), its shear index in 7, a bit that it is set. */
+static inline uint32_t wt_interp_plan_make(const int build[4], int shear)
+{
+    return (uint32_t)build[0] | (uint32_t)build[1] << 5 | (uint32_t)build[2] << 10 |
+           (uint32_t)build[3] << 15 | (uint32_t)shear << 20 | UINT32_C(1) << 31;
+}
+static inline int wt_interp_plan_shear(uint32_t plan)
+{
+    return (int)(plan >> 20 & 127);
+}
+/* fp's levels from the plan (fp from wt_interp_footprint). */
+static inline void wt_interp_plan_apply(uint32_t plan, wt_footprint *fp)
+{
+    int t;
+    for (t = 0; t < 4; t++)
+        fp->levels[t] = (int)(plan >> (5 * t) & 31);
+    fp->planned = 1;
+}
 
 /* The footprint of pixel (x0, y0) for a homography without
  * wt_footprint_of's search: the near part of the support square is the
@@ -123,6 +153,8 @@ int wt_interp_shears_apply(const wt_scene *sc);
  * model, isotropic levels). *saving (may be NULL): an estimate of the
  * samples it saves. */
 int wt_interp_shear_choose(const wt_scene *sc, double x0, double y0, double *saving);
+/* The same for the pixel whose probe (wt_interp_probe) is (u, v). */
+int wt_interp_shear_at_probe(const wt_scene *sc, double u, double v, double *saving);
 
 /* Builds the representation of pixel (x0, y0) into the work (levels capped
  * at max_level, the pyramid's). */

@@ -91,6 +91,17 @@ static inline double pow2(int n)
     return n >= 0 ? (double)((uint64_t)1 << n) : 1.0 / (double)((uint64_t)1 << -n);
 }
 
+/* min and max where neither argument is NaN (inline, unlike fmin and fmax,
+ * which the compiler calls for their NaN rules). */
+static inline double min_of(double a, double b)
+{
+    return b < a ? b : a;
+}
+static inline double max_of(double a, double b)
+{
+    return b > a ? b : a;
+}
+
 wt_interp_work *wt_interp_work_create(void)
 {
     wt_interp_work *w = calloc(1, sizeof *w);
@@ -152,6 +163,12 @@ int wt_interp_filter_smooth(const wt_prefilter *f)
     return f->kind != WT_FILTER_BOX && f->kind != WT_FILTER_DISC && f->kind != WT_FILTER_USER;
 }
 
+int wt_interp_filter_signed(const wt_prefilter *f)
+{
+    return f->kind == WT_FILTER_LANCZOS3 || f->kind == WT_FILTER_MITCHELL ||
+           f->kind == WT_FILTER_USER;
+}
+
 int wt_interp_homography_jacobian(const double h[9], double u, double v, double J[4])
 {
     double w = h[6] * u + h[7] * v + h[8], iw, x, y;
@@ -200,7 +217,7 @@ static double jacobian_norms(const wt_scene *sc, double u, double v, double *nu,
     {
         /* sigma_max^2 = (S + sqrt(S^2 - 4 det^2)) / 2, S = |J|_F^2; scaled
          * by the largest entry so that no square overflows. */
-        double m = fmax(fmax(fabs(a), fabs(b)), fmax(fabs(c), fabs(d))), S, det, disc, im;
+        double m = max_of(max_of(fabs(a), fabs(b)), max_of(fabs(c), fabs(d))), S, det, disc, im;
         if (!(m > 0) || !isfinite(m))
             return 0;
         im = 1 / m;   /* finite: m >= DBL_MIN, else the entries are 0 to 1e-308 */
@@ -298,14 +315,14 @@ void wt_interp_levels_at(const wt_scene *sc, double u, double v, int max_level, 
      * so the sum is at most 2 alpha^6, which the isotropic rule also reaches
      * (a rotation by 45 degrees has both columns at sigma_max). The offset
      * |jx - jy| is capped by refining the coarser axis. */
-    *jx = level_for(scale / fmax(nu, 1e-300), max_level);
-    *jy = level_for(scale / fmax(nv, 1e-300), max_level);
+    *jx = level_for(scale / max_of(nu, 1e-300), max_level);
+    *jy = level_for(scale / max_of(nv, 1e-300), max_level);
     if (*jx > *jy + aniso)
         *jx = *jy + aniso;
     if (*jy > *jx + aniso)
         *jy = *jx + aniso;
     if (wt_interp_filter_smooth(&sc->filter))
-        spend_budget(pow2(*jx) * fmax(nu, 1e-300) / scale, pow2(*jy) * fmax(nv, 1e-300) / scale,
+        spend_budget(pow2(*jx) * max_of(nu, 1e-300) / scale, pow2(*jy) * max_of(nv, 1e-300) / scale,
                      max_level, aniso, jx, jy);
 }
 
@@ -395,10 +412,38 @@ static void sampled_levels(const int lo[2], int hi[2])
             hi[t] = lo[t];
 }
 
+int wt_interp_pixel_levels(const wt_scene *sc, double x0, double y0, int max_level,
+                           int level[2], int build[4], int *has_probe, double *u, double *v)
+{
+    double q[2 * POLY_MAX];
+    int lo[2], t, has, whole, n = near_polygon(sc, x0, y0, q, &whole);
+    level[0] = level[1] = 0;
+    build[0] = build[1] = build[2] = build[3] = 0;
+    *has_probe = 0;
+    *u = *v = 0;
+    /* Nothing near (callbacks have n < 0): no build to plan, and no level
+     * point of levels_around can be near either, since they lie in the
+     * support square. */
+    if (n == 0)
+        return 0;
+    *has_probe = pixel_probe(sc, x0, y0, q, n, u, v);
+    has = levels_around(sc, *has_probe, *u, *v, x0, y0, max_level, lo, level);
+    sampled_levels(lo, level);
+    if (!has)
+        level[0] = level[1] = 0;
+    /* The build's levels: footprint_levels' at the same probe (that of
+     * wt_interp_footprint, from the same near polygon), then sampled_levels. */
+    for (t = 0; t < 2 && *has_probe; t++) {
+        build[t] = lo[t];
+        build[2 + t] = level[t];
+    }
+    return 1;
+}
+
 int wt_interp_levels_of_pixel(const wt_scene *sc, double x0, double y0, int max_level,
                               int level[2])
 {
-    double u = 0, v = 0, q[2 * POLY_MAX];
+    double q[2 * POLY_MAX], u = 0, v = 0;
     int lo[2], whole, n = near_polygon(sc, x0, y0, q, &whole);
     int has = pixel_probe(sc, x0, y0, q, n, &u, &v);
     has = levels_around(sc, has, u, v, x0, y0, max_level, lo, level);
@@ -409,6 +454,13 @@ int wt_interp_levels_of_pixel(const wt_scene *sc, double x0, double y0, int max_
 static void footprint_levels(const wt_scene *sc, const wt_footprint *fp, double x0, double y0,
                              int max_level, int lo[2], int hi[2])
 {
+    if (fp->planned) {
+        lo[0] = fp->levels[0];
+        lo[1] = fp->levels[1];
+        hi[0] = fp->levels[2];
+        hi[1] = fp->levels[3];
+        return;
+    }
     if (!fp->has_probe) {
         lo[0] = lo[1] = hi[0] = hi[1] = 0;
         return;
@@ -487,10 +539,10 @@ int wt_interp_footprint(const wt_scene *sc, double x0, double y0, wt_footprint *
     fp->u0 = fp->u1 = q[0];
     fp->v0 = fp->v1 = q[1];
     for (i = 1; i < n; i++) {
-        fp->u0 = fmin(fp->u0, q[2 * i]);
-        fp->u1 = fmax(fp->u1, q[2 * i]);
-        fp->v0 = fmin(fp->v0, q[2 * i + 1]);
-        fp->v1 = fmax(fp->v1, q[2 * i + 1]);
+        fp->u0 = min_of(fp->u0, q[2 * i]);
+        fp->u1 = max_of(fp->u1, q[2 * i]);
+        fp->v0 = min_of(fp->v0, q[2 * i + 1]);
+        fp->v1 = max_of(fp->v1, q[2 * i + 1]);
     }
     /* The same padding as wt_footprint_of: rows are cut to the polygon anyway. */
     fp->u0 -= WT_FP_PAD_TEXELS + WT_FP_PAD_FRAC * (fp->u1 - fp->u0);
@@ -498,6 +550,8 @@ int wt_interp_footprint(const wt_scene *sc, double x0, double y0, wt_footprint *
     fp->v0 -= WT_FP_PAD_TEXELS + WT_FP_PAD_FRAC * (fp->v1 - fp->v0);
     fp->v1 += WT_FP_PAD_TEXELS + WT_FP_PAD_FRAC * (fp->v1 - fp->v0);
     fp->has_probe = pixel_probe(sc, x0, y0, q, n, &fp->probe_u, &fp->probe_v);
+    fp->poly_n = n;   /* for sample_base */
+    memcpy(fp->poly, q, 2 * (size_t)n * sizeof *q);
     return 1;
 }
 
@@ -726,16 +780,62 @@ static int poly_row(const double *q, int n, double v, double *lo, double *hi)
         if ((v < av && v < bv) || (v > av && v > bv))
             continue;
         if (av == bv) {
-            *lo = fmin(*lo, fmin(au, bu));
-            *hi = fmax(*hi, fmax(au, bu));
+            *lo = min_of(*lo, min_of(au, bu));
+            *hi = max_of(*hi, max_of(au, bu));
         } else {
             double u = au + (bu - au) * (v - av) / (bv - av);
-            *lo = fmin(*lo, u);
-            *hi = fmax(*hi, u);
+            *lo = min_of(*lo, u);
+            *hi = max_of(*hi, u);
         }
         any = 1;
     }
     return any;
+}
+
+/* The part of row v of the texture inside the preimage of the disc of
+ * radius^2 R2 around (x0, y0) (a radial filter's support), intersected into
+ * [*lo, *hi]. With (X, Y, W) = h (u, v, 1), the disc is (X - x0 W)^2 +
+ * (Y - y0 W)^2 < R2 W^2, a quadratic a u^2 + b u + c < 0 along the row: an
+ * ellipse's chord when a > 0. The chord is widened by a margin far above
+ * its rounding, so that every point the sampling loop finds inside the disc
+ * stays in: the cut only skips samples that are 0 (bit for bit the same
+ * representation, fewer evaluations). Left alone where a is small against
+ * its terms (the preimage near the horizon, unbounded or ill-conditioned). */
+static void disc_row(const double *h, double x0, double y0, double R2, double v, double *lo,
+                     double *hi)
+{
+    const double p1 = h[0] - x0 * h[6], q1 = (h[1] - x0 * h[7]) * v + h[2] - x0 * h[8];
+    const double p2 = h[3] - y0 * h[6], q2 = (h[4] - y0 * h[7]) * v + h[5] - y0 * h[8];
+    const double p3 = h[6], q3 = h[7] * v + h[8];
+    const double pp = p1 * p1 + p2 * p2, a = pp - R2 * p3 * p3;
+    const double b = 2 * (p1 * q1 + p2 * q2 - R2 * p3 * q3);
+    const double c = q1 * q1 + q2 * q2 - R2 * q3 * q3;
+    double d, sq, r1, r2, m;
+    if (!(a > 1e-3 * pp) || !isfinite(a) || !isfinite(b) || !isfinite(c))
+        return;
+    d = b * b - 4 * a * c;
+    if (!(d > 0)) {
+        /* no chord: the row misses the disc (up to rounding, kept if close) */
+        if (d < -1e-9 * b * b) {
+            *hi = *lo - 1;
+            return;
+        }
+        d = 0;
+    }
+    sq = sqrt(d);
+    /* the two roots without cancellation */
+    r1 = b >= 0 ? (-b - sq) / (2 * a) : 2 * c / (-b + sq);
+    r2 = b >= 0 ? (2 * c) / (-b - sq) : (-b + sq) / (2 * a);
+    if (!isfinite(r1) || !isfinite(r2))
+        return;
+    if (r1 > r2) {
+        m = r1;
+        r1 = r2;
+        r2 = m;
+    }
+    m = 1e-6 * (1 + fabs(r1) + fabs(r2)) + 1e-6 * (r2 - r1);
+    *lo = max_of(*lo, r1 - m);
+    *hi = min_of(*hi, r2 + m);
 }
 
 /* Samples F on the level-C lattice inside the footprint: rows of the box,
@@ -750,18 +850,24 @@ static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
     const double R2 = sc->filter.radius * sc->filter.radius,
                  nden = -1 / (2 * sc->filter.sigma * sc->filter.sigma);
     double q[2 * POLY_MAX], bu0 = fp->u0, bu1 = fp->u1, bv0 = fp->v0, bv1 = fp->v1;
-    int whole, nq = near_polygon(sc, pc->x0, pc->y0, q, &whole), i;
+    int whole, nq, i;
     int64_t r, k0, k1;
     size_t total = 0;
+    if (fp->poly_n > 0) {   /* wt_interp_footprint's */
+        nq = fp->poly_n;
+        memcpy(q, fp->poly, 2 * (size_t)nq * sizeof *q);
+    } else {
+        nq = near_polygon(sc, pc->x0, pc->y0, q, &whole);
+    }
     if (nq > 0) {
         /* Rows only where the near polygon is. */
         double pv0 = q[1], pv1 = q[1];
         for (i = 1; i < nq; i++) {
-            pv0 = fmin(pv0, q[2 * i + 1]);
-            pv1 = fmax(pv1, q[2 * i + 1]);
+            pv0 = min_of(pv0, q[2 * i + 1]);
+            pv1 = max_of(pv1, q[2 * i + 1]);
         }
-        bv0 = fmax(bv0, pv0 - 1e-9 * (1 + fabs(pv0)));
-        bv1 = fmin(bv1, pv1 + 1e-9 * (1 + fabs(pv1)));
+        bv0 = max_of(bv0, pv0 - 1e-9 * (1 + fabs(pv0)));
+        bv1 = min_of(bv1, pv1 + 1e-9 * (1 + fabs(pv1)));
     }
     /* Lattice point k of level C is at texel centre 2^C k, u = 2^C k + 1/2
      * (per axis). */
@@ -789,9 +895,11 @@ static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
                 row->off = total;
                 continue;
             }
-            lo = fmax(lo, qlo - 1e-9 * (1 + fabs(qlo)));
-            hi = fmin(hi, qhi + 1e-9 * (1 + fabs(qhi)));
+            lo = max_of(lo, qlo - 1e-9 * (1 + fabs(qlo)));
+            hi = min_of(hi, qhi + 1e-9 * (1 + fabs(qhi)));
         }
+        if (gauss && !sc->map.forward)
+            disc_row(sc->map.h, pc->x0, pc->y0, R2, v, &lo, &hi);
         c0 = (int64_t)ceil((lo - 0.5) / step);
         c1 = (int64_t)floor((hi - 0.5) / step) + 1;
         if (c1 < c0)
@@ -1236,13 +1344,13 @@ wt_status wt_interp_build(const wt_scene *sc, wt_interp_work *w, const wt_footpr
     return WT_OK;
 }
 
-/* Entry of lattice column k + 1 from e, that of k, on a periodic axis: it
- * steps by t / stride entries modulo n (t = 2^j mod W is a multiple of
- * the stride). */
-static inline int64_t next_periodic_entry(const wt_pyr_axis *a, int64_t e)
+/* Entry of lattice column k + 1 from e, that of k, on a periodic axis of n
+ * entries: it steps by step = t / stride entries modulo n (t = 2^j mod W
+ * is a multiple of the stride; the caller divides once per row). */
+static inline int64_t next_periodic_entry(int64_t n, int64_t step, int64_t e)
 {
-    e += a->t / a->stride;
-    return e >= a->n ? e - a->n : e;
+    e += step;
+    return e >= n ? e - n : e;
 }
 
 /* One row of entries against one row of G (grow_, NULL when the row lies
@@ -1257,7 +1365,7 @@ static inline int64_t next_periodic_entry(const wt_pyr_axis *a, int64_t e)
             const int64_t k = rep->col[e];                                           \
             ex = !grow_ ? -1                                                         \
                  : ex >= 0 && k == prev + 1 && !l->x.bounded                         \
-                     ? next_periodic_entry(&l->x, ex)                                \
+                     ? next_periodic_entry(l->x.n, xstep, ex)                        \
                      : wt_pyr_entry(&l->x, k, clamp);                                \
             prev = k;                                                                \
             if (ex < 0) {                                                            \
@@ -1280,6 +1388,7 @@ void wt_interp_merge(const wt_interp_rep *rep, const wt_pyramid *pyr, double sum
         const wt_pyr_level *l = wt_pyramid_band_built(pyr, sg->level, sg->level_y);
         const int64_t ey = wt_pyr_entry(&l->y, sg->row, clamp);
         const double *grow_ = ey >= 0 ? l->g + (size_t)ey * (size_t)l->x.n * (size_t)nc : NULL;
+        const int64_t xstep = l->x.bounded ? 0 : l->x.t / l->x.stride;
         int32_t e;
         int ch;
         switch (nc) {

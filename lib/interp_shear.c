@@ -73,14 +73,24 @@ static double cell_area(double k, double cap, double na, double nb)
 
 int wt_interp_shear_choose(const wt_scene *sc, double x0, double y0, double *saving)
 {
+    double u, v;
+    if (saving)
+        *saving = 0;
+    if (!wt_interp_shears_apply(sc) || sc->map.forward || sc->params.aniso_levels == 0 ||
+        !wt_interp_probe(sc, x0, y0, &u, &v))
+        return 0;
+    return wt_interp_shear_at_probe(sc, u, v, saving);
+}
+
+int wt_interp_shear_at_probe(const wt_scene *sc, double u, double v, double *saving)
+{
     const double k = sc->params.interp_alpha * wt_interp_filter_scale(&sc->filter);
     const double cap = (double)((int64_t)1 << sc->params.aniso_levels);
-    double u, v, J[4], a[2], b[2], aa, bb, ab, na, nb, best, area, plain;
+    double J[4], a[2], b[2], aa, bb, ab, na, nb, best, area, plain;
     int s, t, idx = 0;
     if (saving)
         *saving = 0;
     if (!wt_interp_shears_apply(sc) || sc->map.forward || sc->params.aniso_levels == 0 ||
-        !wt_interp_probe(sc, x0, y0, &u, &v) ||
         !wt_interp_homography_jacobian(sc->map.h, u, v, J))
         return 0;
     /* The Jacobian's columns at the probe (output pixels per texel along u

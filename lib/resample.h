@@ -7,6 +7,8 @@
 #include "texture.h"
 #include "wavetex.h"
 
+#include <stdint.h>
+
 /* Screen-space midpoint quadrature of the support square for the sky and
  * far weights: WT_FP_QUAD x WT_FP_QUAD cells (lib/footprint.c). */
 #define WT_FP_QUAD 48
@@ -55,6 +57,11 @@ typedef struct wt_scene {
      * frees them. */
     struct wt_scene *shear[1 + 4 * 16];   /* WT_SHEAR_COUNT (lib/pyramid.h) */
     const struct wt_scene *base;
+    /* interp, homographies: each output pixel's plan from the pre-pass (row
+     * by row, out_w * out_h entries, wt_interp_plan_*): its shear and its
+     * levels in the texture, which the pre-pass finds anyway, so that its
+     * build need not find them again. NULL in a shear's scene. */
+    uint32_t *plan;
     /* trilinear and ewa: the texture's MIP pyramid (lib/mip.h); ewa: the
      * prefilter's profile h(R sqrt((i + 1/2) / N), 0) at the normalised
      * squared radii of the ellipse (lib/baseline.c). */
@@ -87,6 +94,12 @@ typedef struct wt_footprint {
     int has_probe;             /* a near sample exists: */
     double probe_u, probe_v;   /* the preimage of the near sample nearest the pixel
                                   centre (the centre itself when it is near) */
+    int poly_n;                /* interp, homographies: the near polygon of */
+    double poly[16];           /* wt_interp_footprint, poly_n (u, v) vertices (at most
+                                  8; 0: none kept, the build finds it again) */
+    int planned;               /* interp: levels[] holds the pixel's levels from the
+                                  warp's pre-pass (wt_scene.plan): */
+    int levels[4];             /* finest x, y, then sampled x, y (wt_interp_build) */
 } wt_footprint;
 
 wt_status wt_footprint_of(const wt_scene *sc, double x0, double y0, wt_footprint *fp);
@@ -200,6 +213,15 @@ void wt_warp_pixel_value(const wt_scene *sc, size_t x, size_t y, const wt_pixel_
 /* Every pixel in tiles on worker threads, the merge on the host or the
  * device; fills stats except total_seconds. Messages go on ctx. */
 wt_status wt_warp_run(wt_context *ctx, const wt_scene *sc, float *out, wt_warp_stats *stats);
+/* Worker threads for params.threads (0: every online core, at most
+ * WT_WARP_MAX_THREADS). */
+int wt_warp_thread_count(int requested);
+/* fn(arg, worker, i) for every i in 0 .. count - 1, on nworkers threads (the
+ * caller's among them), worker in 0 .. nworkers - 1; fn writes only its
+ * item's or its worker's data. WT_ERR_OUT_OF_MEMORY when no lock could be
+ * made (nothing ran). */
+wt_status wt_parallel_for(int nworkers, size_t count, void (*fn)(void *arg, int worker, size_t i),
+                          void *arg);
 
 /* ---- D6 scaling function at arbitrary points (lib/phi_table.c): phi(t),
  * exact at dyadic points of step 2^-WT_PHI_TABLE_BITS, linear between. */

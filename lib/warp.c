@@ -43,14 +43,12 @@ void wt_warp_params_set_tol(wt_warp_params *params, double tol)
     /* interp: the interpolation error of a smooth filter falls like h^6 in
      * the lattice step h, so the step for a tolerance goes like tol^(1/6);
      * one filter scale at 1e-3, where the worst scene measured reaches 63 dB
-     * against `direct` (docs/performance.md); at most 1.5 (tol 0.0114 and
-     * above), beyond which a lattice no longer follows a filter's lobes and
-     * the interpolant can leave the data's range. Details are kept an order
-     * below the tolerance, and at 1e-3 at most: coarser, the details dropped
-     * along a horizon cut make a signed filter's sliver of near weight swing
-     * the pixel beyond the data's range. */
-    params->interp_alpha = fmin(1.5, pow(tol * 1e3, 1.0 / 6.0));
-    params->detail_tol = fmin(tol / 10, 1e-3);
+     * against `direct` (docs/performance.md); at most 2.2 (tol 0.113 and
+     * above: about 45 dB on the scenes of docs/trade.md). Details are kept
+     * an order below the tolerance. A signed prefilter holds both tighter
+     * (wt_scene_init). */
+    params->interp_alpha = fmin(2.2, pow(tol * 1e3, 1.0 / 6.0));
+    params->detail_tol = tol / 10;
 }
 
 double wt_seconds_now(void)
@@ -227,11 +225,12 @@ wt_status wt_warp_pixel(const wt_scene *sc, wt_wavelet_work *work, wt_interp_wor
     const wt_scene *base = sc;
     wt_status st;
     int c;
+    const uint32_t plan = sc->plan ? sc->plan[y * sc->out_w + x] : 0;
     memset(ps, 0, sizeof *ps);
     if (sc->params.method == WT_METHOD_INTERP) {
         /* A footprint along a diagonal: the same sum in a sheared texture,
          * merged here (the device holds the texture's pyramid only). */
-        const int k = wt_interp_shear_choose(sc, x0, y0, NULL);
+        const int k = plan ? wt_interp_plan_shear(plan) : wt_interp_shear_choose(sc, x0, y0, NULL);
         if (k > 0 && sc->shear[k]) {
             sc = sc->shear[k];
             merge_here = 1;
@@ -245,6 +244,8 @@ wt_status wt_warp_pixel(const wt_scene *sc, wt_wavelet_work *work, wt_interp_wor
         st = wt_footprint_of(sc, x0, y0, fp);
         if (st != WT_OK)
             return st;
+    } else if (plan && sc == base) {
+        wt_interp_plan_apply(plan, fp);
     }
     if (fp->has_near) {
         if (sc->params.method == WT_METHOD_WAVELET) {
@@ -260,9 +261,12 @@ wt_status wt_warp_pixel(const wt_scene *sc, wt_wavelet_work *work, wt_interp_wor
                 sc = base;
                 ps->sheared = 0;
                 memset(fp, 0, sizeof *fp);
-                if (!wt_interp_footprint(sc, x0, y0, fp) &&
-                    (st = wt_footprint_of(sc, x0, y0, fp)) != WT_OK)
-                    return st;
+                if (!wt_interp_footprint(sc, x0, y0, fp)) {
+                    if ((st = wt_footprint_of(sc, x0, y0, fp)) != WT_OK)
+                        return st;
+                } else if (plan) {
+                    wt_interp_plan_apply(plan, fp);
+                }
                 memset(sum, 0, sizeof sum);
                 wn = 0;
                 st = fp->has_near ? interp_near(sc, base, iwork, merge_here, fp, x0, y0, sum,
@@ -321,6 +325,7 @@ static wt_scene *shear_scene(const wt_scene *sc, int k)
     *v = *sc;
     memset(v->shear, 0, sizeof v->shear);
     v->base = sc;
+    v->plan = NULL;
     v->pyramid = NULL;
     memset(v->band, 0, sizeof v->band);
     if (wt_mapping_homography(NULL, h, &v->map) != WT_OK) {
@@ -367,50 +372,108 @@ static double levels_bytes(const unsigned char (*want)[WT_PYRAMID_MAX_LEVELS + 1
  * its texture (the pyramid's build reads each texel a few times per level). */
 #define SHEAR_MIN_GAIN 4.0
 
+/* The pre-pass of an interp warp, shared by its workers. */
+typedef unsigned char level_set[WT_PYRAMID_MAX_LEVELS + 1][WT_PYRAMID_MAX_LEVELS + 1];
+typedef struct prepass {
+    wt_scene *sc;
+    level_set *seen;      /* per worker, WT_SHEAR_COUNT sets: the levels asked */
+    double *row_saved;    /* per row, WT_SHEAR_COUNT sums: the samples saved */
+} prepass;
+
+/* Row y of the pre-pass: each pixel's levels in the texture (every pixel: a
+ * sheared one falls back to it where its details reach finer levels than
+ * the shear's pyramid holds), its shear (lib/interp_shear.c) and its levels
+ * there; its plan. */
+static void prepass_row(void *arg, int worker, size_t y)
+{
+    const prepass *pp = arg;
+    const wt_scene *sc = pp->sc;
+    level_set *seen = pp->seen + (size_t)worker * WT_SHEAR_COUNT;
+    double *saved = pp->row_saved + y * WT_SHEAR_COUNT;
+    size_t x;
+    for (x = 0; x < sc->out_w; x++) {
+        const double x0 = (double)x + 0.5, y0 = (double)y + 0.5;
+        double saving = 0, u, v;
+        int lv[2], build[4], k = 0, probe;
+        if (wt_interp_pixel_levels(sc, x0, y0, WT_PYRAMID_MAX_LEVELS, lv, build, &probe, &u, &v)) {
+            seen[0][lv[0]][lv[1]] = 1;
+            if (probe)   /* wt_interp_shear_choose at the same probe */
+                k = wt_interp_shear_at_probe(sc, u, v, &saving);
+        }
+        if (sc->plan)
+            sc->plan[y * sc->out_w + x] = wt_interp_plan_make(build, k > 0 ? k : 0);
+        if (k <= 0 || !sc->shear[k])
+            continue;   /* none, or its mapping was refused: wt_warp_pixel finds no scene */
+        saved[k] += saving;
+        if (wt_interp_levels_of_pixel(sc->shear[k], x0, y0, WT_PYRAMID_MAX_LEVELS, lv))
+            seen[k][lv[0]][lv[1]] = 1;
+    }
+}
+
 /* The interp method's part of the scene: the levels the pixels ask for
  * (each pixel's sampled pair and the steps of its refinement towards
  * (0, 0)), in the texture and in the shears its pixels choose, the
  * pyramids with just those, and the texture's range. */
 static wt_status scene_interp(wt_context *ctx, wt_scene *sc)
 {
-    typedef unsigned char level_set[WT_PYRAMID_MAX_LEVELS + 1][WT_PYRAMID_MAX_LEVELS + 1];
     const wt_texture_view *tv = &sc->tex;
     const size_t n = tv->width * tv->height;
-    level_set *seen = calloc(WT_SHEAR_COUNT, sizeof *seen), want;
+    const int nworkers = wt_warp_thread_count(sc->params.threads);
+    level_set *seen = calloc((size_t)nworkers * WT_SHEAR_COUNT, sizeof *seen), want;
+    double *row_saved = calloc(sc->out_h * WT_SHEAR_COUNT, sizeof *row_saved);
     double saved[WT_SHEAR_COUNT];   /* per shear: the samples its pixels save */
     double budget = fmax(SHEAR_BUDGET_BYTES,
                          (double)tv->pw * (double)tv->ph * tv->channels * sizeof(double));
-    int c, k;
-    size_t x, y, i;
+    prepass pp;
+    int c, k, wk, jx, jy;
+    size_t i, y;
     wt_status st = WT_OK;
-    if (!seen)
+    /* The plan: only for homographies, whose footprints wt_interp_footprint
+     * gives (the build's levels are those of its probe). */
+    if (!sc->map.forward)
+        sc->plan = malloc(sc->out_w * sc->out_h * sizeof *sc->plan);
+    if (!seen || !row_saved || (!sc->map.forward && !sc->plan)) {
+        free(seen);
+        free(row_saved);
         return wt_fail(ctx, WT_ERR_OUT_OF_MEMORY, "warp: out of memory for the pre-pass");
+    }
+    /* Every shear a pixel may choose, before the workers look them up. */
+    if (wt_interp_shears_apply(sc) && !sc->map.forward)
+        for (k = 1; k < WT_SHEAR_COUNT; k++)
+            if (wt_interp_shear_allowed(sc, k))
+                sc->shear[k] = shear_scene(sc, k);
+    pp.sc = sc;
+    pp.seen = seen;
+    pp.row_saved = row_saved;
+    if ((st = wt_parallel_for(nworkers, sc->out_h, prepass_row, &pp)) != WT_OK) {
+        free(seen);
+        free(row_saved);
+        return wt_fail(ctx, st, "warp: no lock for the pre-pass's threads");
+    }
+    /* The workers' sets into the first's; the rows' savings in row order,
+     * so that the shears admitted do not depend on the thread count. */
+    for (wk = 1; wk < nworkers; wk++)
+        for (k = 0; k < WT_SHEAR_COUNT; k++)
+            for (jx = 0; jx <= WT_PYRAMID_MAX_LEVELS; jx++)
+                for (jy = 0; jy <= WT_PYRAMID_MAX_LEVELS; jy++)
+                    seen[k][jx][jy] |= seen[(size_t)wk * WT_SHEAR_COUNT + (size_t)k][jx][jy];
     memset(saved, 0, sizeof saved);
-    /* Each pixel's levels in the texture (every pixel: a sheared one falls
-     * back to it where its details reach finer levels than the shear's
-     * pyramid holds), its shear (lib/interp_shear.c) and its levels there. */
     for (y = 0; y < sc->out_h; y++)
-        for (x = 0; x < sc->out_w; x++) {
-            const double x0 = (double)x + 0.5, y0 = (double)y + 0.5;
-            int lv[2];
-            if (wt_interp_levels_of_pixel(sc, x0, y0, WT_PYRAMID_MAX_LEVELS, lv))
-                seen[0][lv[0]][lv[1]] = 1;
-            double saving;
-            k = wt_interp_shear_choose(sc, x0, y0, &saving);
-            if (k <= 0)
-                continue;
-            if (!sc->shear[k] && !(sc->shear[k] = shear_scene(sc, k)))
-                continue;   /* its mapping was refused: wt_warp_pixel finds no scene */
-            saved[k] += saving;
-            if (wt_interp_levels_of_pixel(sc->shear[k], x0, y0, WT_PYRAMID_MAX_LEVELS, lv))
-                seen[k][lv[0]][lv[1]] = 1;
+        for (k = 1; k < WT_SHEAR_COUNT; k++)
+            saved[k] += row_saved[y * WT_SHEAR_COUNT + (size_t)k];
+    free(row_saved);
+    /* The shears no pixel chose. */
+    for (k = 1; k < WT_SHEAR_COUNT; k++)
+        if (sc->shear[k] && !(saved[k] > 0)) {
+            free(sc->shear[k]);
+            sc->shear[k] = NULL;
         }
     /* The texture's pyramid, then the shears' by the samples they save,
      * where that pays for their pyramid, within the budget; a shear's
      * pyramid is asked for no level with a cell under WT_SHEAR_FINEST_CELL
      * texels. */
     for (;;) {
-        int best = sc->pyramid ? -1 : 0, jx, jy;
+        int best = sc->pyramid ? -1 : 0;
         wt_scene *vs;
         for (k = 1; k < WT_SHEAR_COUNT && best != 0; k++)
             if (sc->shear[k] && !sc->shear[k]->pyramid && (best < 0 || saved[k] > saved[best]))
@@ -489,6 +552,8 @@ void wt_scene_release(wt_scene *sc)
         free(sc->shear[k]);
         sc->shear[k] = NULL;
     }
+    free(sc->plan);
+    sc->plan = NULL;
 }
 
 wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
@@ -515,6 +580,16 @@ wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping
         (st = check_params(ctx, &sc->params)) != WT_OK ||
         (st = scene_mapping(ctx, map, &sc->map)) != WT_OK)
         return st;
+    /* interp, a prefilter with negative lobes (or an unknown one): a lattice
+     * at most 1.5 filter scales (coarser, it no longer follows the lobes
+     * and the interpolant can leave the data's range), and details kept to
+     * 1e-3 at most (coarser, the details dropped along a horizon cut make
+     * its sliver of near weight swing the pixel beyond the data's range). A
+     * non-negative filter's weights cannot. */
+    if (wt_interp_filter_signed(filter)) {
+        sc->params.interp_alpha = fmin(sc->params.interp_alpha, 1.5);
+        sc->params.detail_tol = fmin(sc->params.detail_tol, 1e-3);
+    }
     if (sc->params.backend == WT_BACKEND_OPENCL && !ctx)
         return WT_ERR_NULL;   /* the OpenCL backend needs a context (and none to say it on) */
 

@@ -110,19 +110,23 @@ read_off() {
                 if (p[i] >= 45 && m[i] != "interp") ok = 0
             }
         printf "Pareto front: %s. Goal, interp on the front at every accuracy of 45 dB and above: %s.\n", front, ok ? "**yes**" : "**no**"
+        peer("imagemagick", "ImageMagick", "a process")
+        peer("openimageio", "OpenImageIO", "the call")
+    }
+    function peer(name, title, timed,    im, i, best) {
         im = 0
-        for (i = 1; i <= n; i++) if (m[i] == "imagemagick") im = i
-        if (im) {
-            best = 0
-            for (i = 1; i <= n; i++)
-                if (m[i] == "interp" && p[i] >= p[im] && (best == 0 || t[i] < t[best])) best = i
-            if (best)
-                printf "ImageMagick: %s dB in %.0f ms (a process); interp at equal or better PSNR: %s, %s dB in %.1f ms, **%.1fx** faster.\n", db(im), t[im], label(best), db(best), t[best], t[im] / t[best]
-            else
-                printf "ImageMagick: %s dB in %.0f ms; no interp point reaches it.\n", db(im), t[im]
-        } else {
-            print "ImageMagick did not run (see the table)."
+        for (i = 1; i <= n; i++) if (m[i] == name) im = i
+        if (!im) {
+            printf "%s did not run (see the table).\n", title
+            return
         }
+        best = 0
+        for (i = 1; i <= n; i++)
+            if (m[i] == "interp" && p[i] >= p[im] && (best == 0 || t[i] < t[best])) best = i
+        if (best)
+            printf "%s: %s dB in %.0f ms (%s); interp at equal or better PSNR: %s, %s dB in %.1f ms, **%.1fx** faster.\n", title, db(im), t[im], timed, label(best), db(best), t[best], t[im] / t[best]
+        else
+            printf "%s: %s dB in %.0f ms; no interp point reaches it.\n", title, db(im), t[im]
     }' "$1"
 }
 
@@ -138,10 +142,12 @@ read_off() {
     echo "prefilter (sigma 0.5, radius 2), every method over its knob on every core,"
     echo "the median of three runs per point (the wavelet method: one), PSNR and"
     echo "largest error against \`direct\`. The library's methods are timed around"
-    echo "\`wt_warp\`; ImageMagick's EWA distort (the peer) as a process, PFM reading"
-    echo "and writing included. Times on this machine move by 10 to 20 % between"
-    echo "runs; a point on the front (\`*\`) has no other point that is at most as"
-    echo "slow and more accurate."
+    echo "\`wt_warp\`; the peers are ImageMagick's EWA distort, timed as a process"
+    echo "(PFM reading and writing included), and OpenImageIO's warp"
+    echo "(\`ImageBufAlgo::warp\`, what \`oiiotool --warp\` runs, with periodic wrap"
+    echo "and the same gaussian), timed around the call. Times on this machine move"
+    echo "by 10 to 20 % between runs; a point on the front (\`*\`) has no other point"
+    echo "that is at most as slow and more accurate."
     for n in $SCENES photo-plane photo-steep; do
         echo
         case $n in
@@ -172,6 +178,11 @@ read_off() {
         sed -n '/^method /,$p' "$OUT/trade/$n.txt" | grep -v '^wrote: '
         echo '```'
         echo
+        # a peer left out, and why (printed before the table)
+        if grep -q '^peer ' "$OUT/trade/$n.txt"; then
+            grep '^peer ' "$OUT/trade/$n.txt" | sed 's/^peer \([a-z]*\): skipped, /The \1 peer was left out: /; s/$/./'
+            echo
+        fi
         read_off "$OUT/trade/$n.csv"
     done
 } >"$TMP/trade.md"

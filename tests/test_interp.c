@@ -1088,7 +1088,7 @@ START_TEST(level_rule)
      * wt_warp_params_set_tol: alpha follows tol^(1/6) at and below the
      * default tol (the ratio between two tols, 1e-12 relative; its constant
      * and its cap for coarse tols are being tuned, so they are not fixed
-     * here), grows with tol above it, and detail_tol = min(tol / 10, 1e-3); the
+     * here), grows with tol above it, and detail_tol = tol / 10; the
      * defaults are interp, texel model, tol 1e-3. */
     static const struct { double s, alpha; int level; } cases[] = {
         { 8, 1.5, 2 }, { 16, 1.5, 3 }, { 12, 1.5, 3 }, { 16, 7, 5 }, { 1, 1.5, 0 },
@@ -1136,10 +1136,63 @@ START_TEST(level_rule)
     q = p;
     wt_warp_params_set_tol(&q, 0.1);
     ck_assert(isfinite(q.interp_alpha) && q.interp_alpha >= p.interp_alpha);
-    /* detail_tol stops at 1e-3 above tol 1e-2: coarser, the details dropped
-     * at a horizon cut let a signed filter's sliver of near weight swing
-     * the pixel beyond the data's range (extremes_stay_finite). */
-    ck_assert_double_eq_tol(q.detail_tol, 1e-3, 1e-18);
+    /* tol / 10 for every filter here; the warp holds a signed one at 1e-3
+     * (signed_filters_keep_lattice_and_details). */
+    ck_assert_double_eq_tol(q.detail_tol, 1e-2, 1e-17);
+    wt_texture_free(t);
+}
+END_TEST
+
+START_TEST(signed_filters_keep_lattice_and_details)
+{
+    /* A horizon cut (map_horizon; 16 x 16 output, the horizon at row 4):
+     * the details dropped at the cut let a signed filter's sliver of near
+     * weight swing a pixel beyond the data's range, so the warp keeps a
+     * signed filter's details to 1e-3 and its lattice to alpha 1.5 (coarser
+     * it no longer follows the lobes) whatever the parameters say: lanczos3
+     * and mitchell at detail_tol 1e-2 and alpha 2.2 give the image of 1e-3
+     * and 1.5 bit for bit.
+     * A non-negative filter (the gaussian) follows detail_tol: fewer
+     * details at 1e-2, so a different image and fewer samples (this scene
+     * refines along the cut at 1e-3), and every value within the range of
+     * the texture and the sky's background, [0, 0.9] (a convex combination,
+     * to float rounding: 1e-6). */
+    static const wt_filter_kind kinds[3] = { WT_FILTER_LANCZOS3, WT_FILTER_MITCHELL,
+                                             WT_FILTER_GAUSSIAN };
+    enum { N = 16 };
+    float px[32 * 32];
+    wt_texture *t;
+    wt_mapping m;
+    int k;
+    size_t i;
+    img_checker(px, 32, 32, 1, 4, 0.1f, 0.9f);
+    t = tex_new(px, 32, 32, 1, WT_WRAP_PERIODIC);
+    map_horizon(&m, 4, 16, 8, 4, 40);
+    for (k = 0; k < 3; k++) {
+        wt_prefilter pf;
+        wt_warp_params p;
+        wt_warp_stats s1, s2;
+        float *fine, *coarse;
+        wt_prefilter_defaults(&pf, kinds[k]);
+        params_method(&p, WT_METHOD_INTERP, 1e-3);
+        p.detail_tol = 1e-3;
+        p.interp_alpha = 1.5;
+        fine = warp_run(t, &m, &pf, N, N, &p, &s1);
+        p.detail_tol = 1e-2;
+        if (kinds[k] != WT_FILTER_GAUSSIAN)
+            p.interp_alpha = 2.2;
+        coarse = warp_run(t, &m, &pf, N, N, &p, &s2);
+        if (kinds[k] != WT_FILTER_GAUSSIAN) {
+            ck_assert_mem_eq(fine, coarse, N * N * sizeof *fine);
+        } else {
+            ck_assert(memcmp(fine, coarse, N * N * sizeof *fine) != 0);
+            ck_assert_double_lt(s2.samples_mean, s1.samples_mean);
+            for (i = 0; i < N * N; i++)
+                ck_assert(coarse[i] >= -1e-6f && coarse[i] <= 0.9f + 1e-6f);
+        }
+        free(fine);
+        free(coarse);
+    }
     wt_texture_free(t);
 }
 END_TEST
@@ -2364,6 +2417,7 @@ Suite *suite_interp(void)
     tcase_add_test(tc, d6_model_under_magnification);
     tcase_add_test(tc, every_filter_kind_against_direct);
     tcase_add_test(tc, level_rule);
+    tcase_add_test(tc, signed_filters_keep_lattice_and_details);
     tcase_add_test(tc, level_rule_spends_the_budget_on_one_axis);
     tcase_add_test(tc, magnification_equals_direct);
     tcase_add_test(tc, constant_comes_back_everywhere);

@@ -632,8 +632,9 @@ expect_failure bench-trade-missing-texture 1 - - "^wavetex: bench: .*nothere\.pf
 rm -rf "$WORK/trade-cache"
 # (the peer and the plot where scripts/setup.sh installed ImageMagick and gnuplot)
 rm -f "$WORK/trade.svg" "$WORK/crops.svg"
-trade_peer=imagemagick trade_rows=10 trade_plot="--plot trade.svg --crops crops.svg"
-convert -version 2>/dev/null | grep -q ImageMagick || { trade_peer= trade_rows=9; }
+# (OpenImageIO's warp runs through the module that make builds beside the tool)
+trade_peer="imagemagick openimageio" trade_rows=11 trade_plot="--plot trade.svg --crops crops.svg"
+convert -version 2>/dev/null | grep -q ImageMagick || { trade_peer=openimageio trade_rows=10; }
 command -v gnuplot >/dev/null 2>&1 || trade_plot=
 # shellcheck disable=SC2086
 expect_ok bench-trade-quick "$BIN" bench trade --texture gray.pfm --scene rotation --size 16 --quick \
@@ -656,8 +657,20 @@ t_end
 expect_ok bench-trade-cached "$BIN" bench trade --texture gray.pfm --scene rotation --size 16 --quick \
     --cache trade-cache --no-peers
 grep -q '^ground truth: direct, from the cache' "$RES/bench-trade-cached.out" || t_why "the cached ground truth was not used"
-grep -q '^imagemagick' "$RES/bench-trade-cached.out" && t_why "--no-peers ran a peer"
+grep -Eq '^(imagemagick|openimageio)' "$RES/bench-trade-cached.out" && t_why "--no-peers ran a peer"
 t_end
+# --methods and --tols: only the rows asked for, interp at the tolerances given.
+expect_ok bench-trade-methods "$BIN" bench trade --texture gray.pfm --scene rotation --size 16 --quick \
+    --cache trade-cache --methods interp,openimageio --tols 0.02,0.002
+[ "$(grep -Ec '^interp +tol +0\.0(2|02) ' "$RES/bench-trade-methods.out")" = 2 ] ||
+    t_why "not the two interp rows at tol 0.02 and 0.002"
+grep -Eq '^(wavelet|ewa|trilinear|bilinear|imagemagick) ' "$RES/bench-trade-methods.out" &&
+    t_why "a method left out of --methods ran"
+grep -q '^openimageio ' "$RES/bench-trade-methods.out" || t_why "no openimageio row"
+t_end
+expect_failure bench-trade-methods-bad 2 - - "^wavetex: bench: --methods: unknown method 'cubic' " \
+    "$BIN" bench trade --methods interp,cubic
+expect_failure bench-trade-tols-bad 2 - - "^wavetex: bench: --tols \(value 2\): 2 is out of range" "$BIN" bench trade --tols 0.01,2
 expect_failure bench-trade-csv-no-dir 1 - nodir/trade.csv "^wavetex: bench: cannot write 'nodir/trade\.csv\.tmp-[0-9]*'" \
     "$BIN" bench trade --texture gray.pfm --scene rotation --size 16 --quick --no-cache --csv nodir/trade.csv
 
