@@ -117,7 +117,7 @@ read_off() {
         im = 0
         for (i = 1; i <= n; i++) if (m[i] == name) im = i
         if (!im) {
-            printf "%s did not run (see the table).\n", title
+            printf "%s did not run (the line above says why).\n", title
             return
         }
         best = 0
