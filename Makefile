@@ -62,7 +62,7 @@ TESTBIN   := $(BUILD)/check_wavetex
 MERGEBENCH := $(BUILD)/merge_bench
 PCFILE    := $(BUILD)/wavetex.pc
 
-.PHONY: all check check-unit check-cli check-pywt check-oclgrind sanitize tsan bench trade demo install clean
+.PHONY: all check check-unit check-cli check-pywt check-oclgrind sanitize tsan bench bench-sizes trade recipes demo install clean
 all: $(SHLIB) $(STLIB) $(CLI) $(OIIO_MOD) $(PCFILE) $(MERGEBENCH)
 
 $(BUILD)/obj/lib/%.o: lib/%.c include/wavetex.h $(wildcard lib/*.h lib/*.inc)
@@ -147,6 +147,7 @@ check-unit: $(TESTBIN)
 
 check-cli: $(CLI) $(OIIO_MOD)
 	sh tests/cli/run.sh $(CLI)
+	sh tests/cli/examples.sh $(CLI)
 
 check-pywt: $(SHLIB) $(CLI) $(OIIO_MOD)
 	$(PYTHON) tests/pywt_compare.py --lib $(SHLIB) --cli $(CLI)
@@ -180,12 +181,21 @@ bench: $(CLI) $(OIIO_MOD) $(MERGEBENCH)
 	sh scripts/bench.sh $(CLI)
 	$(MERGEBENCH)
 	sh scripts/bench_interp.sh $(CLI)
+	sh scripts/bench_sizes.sh $(CLI)
+
+# Cost per pixel against the texture's size (odd and prime sides; about 1 minute).
+bench-sizes: $(CLI) $(OIIO_MOD)
+	sh scripts/bench_sizes.sh $(CLI)
 
 # docs/trade.md and docs/trade/: `wavetex bench trade` on every built-in
 # scene and a photograph (about 15 minutes; TRADE_QUICK=1 checks the script
 # into /tmp).
 trade: $(CLI)
 	sh scripts/trade.sh $(CLI)
+
+# docs/recipes/: the pictures of docs/cli.md's recipes (about a minute).
+recipes: $(CLI) $(OIIO_MOD)
+	sh scripts/recipes.sh $(CLI)
 
 demo: $(CLI) $(OIIO_MOD)
 	$(CLI) demo --out demo-out

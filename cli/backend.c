@@ -47,6 +47,10 @@ void cli_backend_describe(const cli_backend *b, char *buf, size_t cap)
     if (b->backend == WT_BACKEND_OPENCL && b->have_device)
         snprintf(buf, cap, "opencl, device [%d] %s (%s)", b->device.index,
                  b->device.device_name, b->device.platform_name);
+    else if (b->chose_host)
+        snprintf(buf, cap, "cpu (default: the OpenCL device [%d] %s is this machine's CPU, "
+                 "where the C path is as fast; --backend opencl uses it)",
+                 b->device.index, b->device.device_name);
     else if (b->device_failed)
         snprintf(buf, cap, "cpu (the OpenCL device failed; --fallback-cpu)");
     else
@@ -90,6 +94,7 @@ wt_status cli_backend_choose(cli_backend *b, wt_context *ctx, int needs_fp64,
     wt_status st;
     *why_cpu = WT_OK;
     b->have_device = 0;
+    b->chose_host = 0;
     b->backend = WT_BACKEND_CPU;
     if (b->requested == WT_BACKEND_CPU)
         return WT_OK;
@@ -101,6 +106,12 @@ wt_status cli_backend_choose(cli_backend *b, wt_context *ctx, int needs_fp64,
         /* Unasked, a device without fp64 is no reason to fail work in double. */
         if (b->requested < 0 && needs_fp64 && !b->device.has_fp64) {
             *why_cpu = WT_ERR_NO_FP64;
+            return WT_OK;
+        }
+        /* A CPU device runs on the host's own cores; where the command
+         * measured its C path as fast (warp), the C path is the default. */
+        if (b->requested < 0 && b->host_over_cpu_device && strcmp(b->device.type, "CPU") == 0) {
+            b->chose_host = 1;
             return WT_OK;
         }
         b->backend = WT_BACKEND_OPENCL;

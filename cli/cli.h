@@ -70,6 +70,10 @@ typedef struct cli_backend {
     wt_backend backend;     /* where the work runs (after cli_backend_resolve) */
     int have_device;        /* the device was opened: `device` is valid */
     int device_failed;      /* cli_backend_retry moved the work to the CPU */
+    int host_over_cpu_device; /* set by the command: unasked, a CPU device is left
+                                 for the C path (warp: measured as fast or faster
+                                 on the same cores, docs/cli.md) */
+    int chose_host;         /* the rule above sent the work to the C path */
     wt_device_info device;
 } cli_backend;
 
@@ -131,12 +135,77 @@ int cli_check_output_format(const char *out);
 /* A usage error when --levels exceeds what the decomposed period allows: the
  * w x h image, or its 2w x 2h extension for the mirror wrap. */
 int cli_check_texture_levels(size_t w, size_t h, int wrap, long levels_opt);
+/* 1 when the level rule gives the w x h texture (its period for the wrap)
+ * fewer decomposition levels than a size of the same extent whose sides
+ * halve evenly: *full receives that count and why the side that stops
+ * first ("451 is odd", "300 = 75 x 2^2"). The wavelet method then works on
+ * finer coefficients and its cost per pixel grows with the footprint. */
+int cli_texture_level_shortfall(size_t w, size_t h, int wrap, int *full, char *why, size_t cap);
 /* Usage error when OUT's format cannot hold `channels` (PFM: 1 or 3). */
 int cli_check_output_channels(const char *out, int channels);
 int cli_write_image(const char *path, const float *pixels, int width, int height,
                     int channels);
 /* mkdir -p. */
 int cli_make_dirs(const char *path);
+
+/* ---- Pixels as files hold them (cli/pixels.c). The library filters numbers;
+ * the warp command first turns a file's values into linear light with
+ * premultiplied (associated) alpha, so that the filter averages light and
+ * a transparent texel's colour weighs nothing, and turns the result back
+ * into the output format's convention. */
+typedef enum cli_colorspace {
+    CLI_CS_AUTO = 0,   /* sRGB for 8/16-bit files tagged sRGB or untagged; float: linear */
+    CLI_CS_LINEAR = 1, /* the values as they are */
+    CLI_CS_SRGB = 2    /* sRGB-encoded, whatever the file says */
+} cli_colorspace;
+
+typedef struct cli_pixel_opts {
+    int premultiply;            /* 0 with --no-premultiply */
+    cli_colorspace colorspace;  /* --colorspace */
+    wtio_type type;             /* --type; AUTO: the input's, where the format holds it */
+} cli_pixel_opts;
+
+/* What decoding did, so that the output is encoded back the same way. */
+typedef struct cli_pixel_state {
+    int decoded;                /* colour channels were turned into linear light */
+    double gamma;               /* > 0: by v^gamma (a "GammaCorrected" file); else sRGB */
+    char space[64];             /* the input's space as reported ("sRGB", "linear", ...) */
+    int alpha_channel;          /* -1: none */
+    int premultiplied;          /* colour holds alpha times colour while filtering */
+    int associated_on_read;     /* the file's alpha was unassociated and was associated */
+    wtio_type in_type;
+} cli_pixel_state;
+
+#define CLI_OPT_NO_PREMULTIPLY 1010
+#define CLI_OPT_COLORSPACE 1011
+#define CLI_OPT_TYPE 1012
+#define CLI_PIXEL_LONGOPTS                                              \
+    { "no-premultiply", no_argument, NULL, CLI_OPT_NO_PREMULTIPLY },    \
+    { "colorspace", required_argument, NULL, CLI_OPT_COLORSPACE },      \
+    { "type", required_argument, NULL, CLI_OPT_TYPE }
+
+void cli_pixel_opts_init(cli_pixel_opts *o);
+/* One of CLI_OPT_NO_PREMULTIPLY, _COLORSPACE, _TYPE; -1 after a usage message. */
+int cli_pixel_option(cli_pixel_opts *o, int opt, const char *arg);
+/* Usage error when --type names a type OUT's format does not hold. */
+int cli_pixels_check_output(const char *out, const cli_pixel_opts *o);
+/* Into linear light and premultiplied alpha, in place; an exit status (1
+ * with a message naming a colour space wavetex does not convert). */
+int cli_pixels_decode(const char *path, wtio_image *img, const cli_pixel_opts *o,
+                      cli_pixel_state *s);
+/* Encodes `pixels` (changed in place) into OUT's convention and writes it
+ * with the input's metadata and `description`; an exit status. */
+int cli_pixels_write(const char *out, float *pixels, int width, int height, int channels,
+                     const wtio_image *in, const cli_pixel_opts *o, const cli_pixel_state *s,
+                     const char *description);
+/* The output type and a line for the report: "colour sRGB, filtered in linear
+ * light; alpha channel 3, premultiplied; written uint8". */
+wtio_type cli_pixels_output_type(const char *out, const cli_pixel_opts *o,
+                                 const cli_pixel_state *s);
+void cli_pixels_describe(const char *out, const cli_pixel_opts *o, const cli_pixel_state *s,
+                         char *buf, size_t cap);
+/* The three options' lines of a command's --help. */
+void cli_pixel_help(FILE *f);
 
 /* ---- Levels: the rule, for messages. */
 #define CLI_LEVEL_RULE \
@@ -176,9 +245,80 @@ void cli_warp_progress(void *user, double fraction);
  * `indent`: quadtree patches, filter coefficients, merge pairs and the
  * build/merge split for the wavelet method, texels for the direct ones. */
 void cli_print_warp_stats(const char *indent, wt_method method, const wt_warp_stats *s);
-/* --perspective's "u,v x,y" pairs (four) into src[8] and dst[8]; -1 after a
- * usage message. */
+/* --perspective's "u,v x,y" pairs (four), or ImageMagick's 16 comma-separated
+ * numbers "u1,v1,x1,y1,...", into src[8] and dst[8]; -1 after a usage message. */
 int cli_parse_perspective(const char *text, double src[8], double dst[8]);
+
+/* ---- warp's common transforms (cli/transform.c). Parsed during option
+ * parsing, so that their syntax is checked before IN is read; composed into
+ * the homography once the input and output sizes are known. */
+typedef enum cli_transform_kind {
+    CLI_TRANSFORM_ROTATE,    /* --rotate DEG: clockwise on screen (y points down) */
+    CLI_TRANSFORM_SCALE,     /* --scale S | SXxSY: S > 1 magnifies */
+    CLI_TRANSFORM_TRANSLATE, /* --translate X,Y: output pixels */
+    CLI_TRANSFORM_AFFINE     /* --affine a,b,c,d,e,f: X = a u + b v + c, Y = d u + e v + f */
+} cli_transform_kind;
+#define CLI_MAX_TRANSFORMS 64
+typedef struct cli_transform {
+    cli_transform_kind kind;
+    const char *text; /* the argument as given (argv's storage), for messages */
+    double m[6];      /* the affine map's two rows */
+} cli_transform;
+typedef struct cli_transforms {
+    int count;
+    cli_transform op[CLI_MAX_TRANSFORMS];
+} cli_transforms;
+/* Parses one option's argument and appends it; -1 after a usage message. */
+int cli_transform_add(cli_transforms *t, cli_transform_kind kind, const char *text);
+/* The homography of the list: M = A_n ... A_1 (the first given acts first);
+ * about the centres H = T(out_w/2, out_h/2) M T(-w/2, -h/2), or with
+ * origin_corner H = M. */
+void cli_transform_homography(const cli_transforms *t, int origin_corner, size_t w, size_t h,
+                              size_t out_w, size_t out_h, double hom[9]);
+/* "--rotate 30 --translate 5,0": the list as given, for messages. */
+void cli_transform_describe(const cli_transforms *t, char *buf, size_t cap);
+const char *cli_transform_option(cli_transform_kind kind); /* "--rotate", ... */
+
+/* ---- warp's resolved-warp summary, for --verbose and --dry-run
+ * (cli/warp_summary.c): what will run, before it runs. */
+typedef struct cli_warp_plan {
+    const char *in;           /* IN, as given */
+    size_t in_w, in_h, out_w, out_h;
+    int channels, levels;     /* levels: as the input line of the report */
+    const char *wrap;         /* its name */
+    const char *mapping;      /* how H was given: "--homography", the transforms, ... */
+    const char *origin;       /* the transforms' --origin; NULL without them */
+    const wt_mapping *map;
+    const wt_prefilter *filter;
+    const wt_warp_params *params; /* with the run's method and backend */
+    const char *backend;      /* cli_backend_describe's text */
+} cli_warp_plan;
+/* The footprint range over a grid of at most 64x64 pixel centres: the
+ * singular values of the inverse mapping's Jacobian (texels per output pixel)
+ * where W > 0; `beyond` counts the sampled centres beyond the horizon. */
+typedef struct cli_footprint {
+    size_t grid_w, grid_h, beyond;
+    double s_min, s_max; /* smallest and largest singular value (0 when none) */
+} cli_footprint;
+void cli_footprint_range(const wt_mapping *map, size_t out_w, size_t out_h, cli_footprint *fp);
+/* Times the warp on up to 4 crops of 16x16 output pixels at spread positions
+ * (each its own wt_warp through T(-x0, -y0) H, so it sees the same pixels),
+ * after one untimed pass over them (what the warp caches: the texture's
+ * pyramid levels, device programs). A warp of N pixels is then estimated at
+ * call_ms + N pixel_ms. */
+typedef struct cli_pilot {
+    int crops, threads; /* threads: what the warp used */
+    size_t pixels;      /* pixels timed */
+    double call_ms;     /* a call's own cost: a 1x1 warp at each crop's corner */
+    double pixel_ms;    /* the crops' time beyond it, per pixel */
+} cli_pilot;
+wt_status cli_warp_pilot(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
+                         const wt_prefilter *filter, size_t out_w, size_t out_h,
+                         const wt_warp_params *params, cli_pilot *pilot);
+/* Prints the summary to f, the pilot included: a first line
+ * "wavetex: warp: resolved warp:", then lines indented by two spaces. */
+void cli_print_warp_plan(FILE *f, wt_context *ctx, const wt_texture *tex,
+                         const cli_warp_plan *plan);
 
 /* bench trade (cli/cmd_bench_trade.c): argv[0] is "trade". */
 int cli_bench_trade(int argc, char **argv);

@@ -79,7 +79,7 @@ int cmd_compress(int argc, char **argv)
     int have_keep = 0, have_threshold = 0, wrap = WT_WRAP_PERIODIC;
     long levels_opt = -1;
     const char *in, *out;
-    wtio_image img = { 0, 0, 0, NULL };
+    wtio_image img;
     wt_context *ctx = NULL;
     wt_texture *tex = NULL;
     wt_texture_params tp;
@@ -95,6 +95,7 @@ int cmd_compress(int argc, char **argv)
 
     cli_backend_init(&be);
     opterr = 0;
+    wtio_image_init(&img);
     while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
         switch (c) {
         case OPT_KEEP:

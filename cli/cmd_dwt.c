@@ -105,7 +105,7 @@ int cmd_dwt(int argc, char **argv)
     cli_backend be;
     char backend_text[400];
     const char *in, *out;
-    wtio_image img = { 0, 0, 0, NULL };
+    wtio_image img;
     wt_context *ctx = NULL;
     void *plane = NULL;
     int c, max_levels, levels, rc;
@@ -114,6 +114,7 @@ int cmd_dwt(int argc, char **argv)
 
     cli_backend_init(&be);
     opterr = 0;
+    wtio_image_init(&img);
     while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
         switch (c) {
         case OPT_LEVELS:

@@ -27,7 +27,9 @@ void cmd_warp_help(FILE *f)
     }
     wt_prefilter_defaults(&g, WT_FILTER_GAUSSIAN);
     fprintf(f,
-            "Usage: wavetex warp IN OUT (--homography H | --perspective POINTS)\n"
+            "Usage: wavetex warp IN OUT (--homography H | --perspective POINTS |\n"
+            "                            TRANSFORM... [--origin center|corner])\n"
+            "                    [--verbose] [--dry-run]\n"
             "                    [--size WxH] [--filter NAME] [--sigma S] [--radius R]\n"
             "                    [--method interp|wavelet|direct|direct-d6|bilinear|\n"
             "                              trilinear|ewa] [--tol T] [--max-aniso A]\n"
@@ -42,6 +44,8 @@ void cmd_warp_help(FILE *f)
             "                    [--filter-threshold T] [--max-depth N]\n"
             "                    [--backend cpu|opencl] [--fallback-cpu] [--threads N]\n"
             "                    [--tile N] [--merge-precision double|float]\n"
+            "                    [--colorspace auto|linear|srgb] [--no-premultiply]\n"
+            "                    [--type uint8|uint16|half|float]\n"
             "\n"
             "Resamples the texture IN (1 to 4 channels) through a perspective mapping and\n"
             "writes OUT with the same channels (any format: 8-bit formats such as PNG get\n"
@@ -64,7 +68,25 @@ void cmd_warp_help(FILE *f)
             "  --perspective P     four pairs 'u,v x,y', a texture point then the output\n"
             "                      point it goes to, as ImageMagick's -distort\n"
             "                      Perspective (source, then destination), e.g.\n"
-            "                      '0,0 16,8  64,0 48,8  64,64 64,64  0,64 0,64'\n"
+            "                      '0,0 16,8  64,0 48,8  64,64 64,64  0,64 0,64'; or\n"
+            "                      ImageMagick's form, 16 comma-separated numbers\n"
+            "                      u1,v1,x1,y1,...,u4,v4,x4,y4, e.g.\n"
+            "                      0,0,16,8,64,0,48,8,64,64,64,64,0,64,0,64\n");
+    fprintf(f,
+            "  TRANSFORM...        one or more of the next four, each as often as wanted;\n"
+            "                      they compose in the order given, the first given\n"
+            "                      acting on the texture first (M = A_n ... A_1):\n"
+            "  --rotate DEG        rotate by DEG degrees, clockwise on screen (rows count\n"
+            "                      down; as ImageMagick's -rotate): [cos -sin; sin cos]\n"
+            "  --scale S|SXxSY     scale by S, or by SX along x and SY along y; S > 1\n"
+            "                      magnifies; each in (0, 1e6]\n"
+            "  --translate X,Y     move by (X, Y) output pixels\n"
+            "  --affine a,b,c,d,e,f  X = a u + b v + c, Y = d u + e v + f (the first two\n"
+            "                      rows of a homography)\n"
+            "  --origin O          where the transforms act: center (default), about the\n"
+            "                      images' centres, H = T(ow/2, oh/2) M T(-w/2, -h/2)\n"
+            "                      (IN w x h, OUT ow x oh, T a translation); corner,\n"
+            "                      about their top-left corners, H = M\n"
             "\n");
     fprintf(f,
             "Options:\n"
@@ -156,7 +178,13 @@ void cmd_warp_help(FILE *f)
             "                      build and in merge (on\n"
             "                      OpenCL also packing and transfers); the threads used\n"
             "                      and where the merge ran, in what precision\n");
+    cli_pixel_help(f);
     cli_backend_help(f);
+    fprintf(f,
+            "                      (warp: without --backend, an OpenCL device that is\n"
+            "                      this machine's CPU, such as PoCL's, is left for the\n"
+            "                      C path, which is as fast on the same cores; a GPU is\n"
+            "                      used)\n");
     fprintf(f,
             "  --threads N         host worker threads, 0 (default: every core) to %d\n"
             "  --tile N            output pixels per tile, 0 (default: %d) to %d\n"
@@ -166,6 +194,10 @@ void cmd_warp_help(FILE *f)
             "                      the filter of every pixel that needs no details, the\n"
             "                      host does the others) or merge (the host builds every\n"
             "                      filter, the device merges); the same image either way\n"
+            "  --verbose           print the resolved warp (below) on stderr before the\n"
+            "                      work starts\n"
+            "  --dry-run           read IN, resolve the warp and print it on stdout, then\n"
+            "                      exit 0 without writing OUT or the error map\n"
             "  -h, --help          show this help and exit\n"
             "\n"
             "OpenCL runs the interp method (see --interp-device), the texture's\n"
@@ -177,14 +209,33 @@ void cmd_warp_help(FILE *f)
             CLI_MAX_THREADS, CLI_DEFAULT_TILE, CLI_MAX_TILE);
     fprintf(f,
             "A colour C is one number for all channels or one per channel, comma-separated.\n"
-            "Input pixels must be finite. A progress bar is drawn on stderr when stderr is\n"
-            "a terminal.\n"
+            "Input pixels must be finite. A progress bar, with the elapsed time and an\n"
+            "estimate of the time left, is drawn on stderr when stderr is a terminal.\n"
+            "\n"
+            "The resolved warp (--verbose, --dry-run) is a line 'wavetex: warp: resolved\n"
+            "warp:' and lines indented by two spaces: mapping (how it was given; the\n"
+            "transforms and their origin), homography (as --homography takes it), input,\n"
+            "filter, output (size, method, tol), footprint (the smallest and largest\n"
+            "singular value of the inverse mapping's Jacobian, in texels per output\n"
+            "pixel, at up to 64x64 pixel centres where W > 0, and how many of those\n"
+            "centres lie beyond the horizon), backend, and estimate: the time of the\n"
+            "warp (not of --compare) from a pilot warp of up to 4 crops of 16x16 output\n"
+            "pixels, as the time of a 1x1 call plus the time per pixel beyond it\n"
+            "(one-time work such as building the texture's pyramid is done before the\n"
+            "timing and not counted).\n"
             "\n"
             "Exit status: 0 ok; 1 I/O, bad image data, a failure of the resampler or of\n"
             "the OpenCL device (none with --backend opencl, WAVETEX_DEVICE matching\n"
             "nothing, a build or run failure) without --fallback-cpu;\n"
             "2 usage error (bad option or number, singular homography, degenerate\n"
-            "perspective points, colour count not matching the channels).\n");
+            "perspective points, colour count not matching the channels).\n"
+            "\n"
+            "Examples (docs/cli.md has more, with pictures):\n"
+            "  wavetex warp photo.png plane.png --size 512x384 --perspective '0,0 192,240  512,0 320,240  512,512 512,384  0,512 0,384'\n"
+            "  wavetex warp photo.png turned.png --rotate 30 --scale 0.4 --size 256x256\n"
+            "  wavetex warp photo.png thumb.png --scale 0.0625 --size 32x32 --compare direct\n"
+            "  wavetex warp sprite.png sprite-turned.png --rotate 20 --scale 0.375 --size 48x48\n"
+            "  wavetex warp tex.exr small.exr --homography 0.25,0,0,0,0.25,0,0,0,1 --size 128x128\n");
 }
 
 enum {
@@ -218,7 +269,14 @@ enum {
     OPT_INTERP_DEVICE,
     OPT_ANISO_LEVELS,
     OPT_SHEAR,
-    OPT_MAX_ANISO
+    OPT_MAX_ANISO,
+    OPT_ROTATE,
+    OPT_SCALE,
+    OPT_TRANSLATE,
+    OPT_AFFINE,
+    OPT_ORIGIN,
+    OPT_VERBOSE,
+    OPT_DRY_RUN
 };
 
 static const char *const wrap_names[] = { "periodic", "mirror", "clamp", "border", NULL };
@@ -306,14 +364,72 @@ static void filter_list(char *buf, size_t cap)
     }
 }
 
+/* ImageMagick's "u1,v1,x1,y1,...,u4,v4,x4,y4" (what convert -distort
+ * Perspective takes): 16 numbers, each texture point then its output point. */
+static int parse_perspective_commas(const char *word, size_t len, double src[8],
+                                    double dst[8])
+{
+    static const char *const names[16] = { "u1", "v1", "x1", "y1", "u2", "v2", "x2", "y2",
+                                            "u3", "v3", "x3", "y3", "u4", "v4", "x4", "y4" };
+    double v[16];
+    char *buf;
+    size_t i;
+    int n = 1, k, bad;
+    for (i = 0; i < len; ++i)
+        n += word[i] == ',';
+    if (n != 16) {
+        cli_usage_error("--perspective: expected 16 comma-separated numbers "
+                        "u1,v1,x1,y1,...,u4,v4,x4,y4 (each texture point, then the output "
+                        "point it goes to) or 4 pairs 'u,v x,y'; got %d values",
+                        n);
+        return -1;
+    }
+    if ((buf = malloc(len + 1)) == NULL) {
+        cli_error("out of memory");
+        return -1;
+    }
+    memcpy(buf, word, len);
+    buf[len] = '\0';
+    bad = cli_parse_double_list("--perspective", buf, -HUGE_VAL, HUGE_VAL, names, v, 16, &n);
+    free(buf);
+    if (bad != 0)
+        return -1;
+    for (k = 0; k < 4; ++k) {
+        src[2 * k] = v[4 * k];
+        src[2 * k + 1] = v[4 * k + 1];
+        dst[2 * k] = v[4 * k + 2];
+        dst[2 * k + 1] = v[4 * k + 3];
+    }
+    return 0;
+}
+
 /* "u,v x,y  u,v x,y  u,v x,y  u,v x,y" -> src[8], dst[8]: 8 points, each two
- * comma-separated numbers, separated by white space. */
+ * comma-separated numbers, separated by white space; or, one word with more
+ * than one comma, ImageMagick's all-comma form. */
 int cli_parse_perspective(const char *text, double src[8], double dst[8])
 {
     static const char *const coords[2][2] = { { "u", "v" }, { "x", "y" } };
     const char *p = text;
     char token[128], label[96];
     int points = 0, k;
+    {
+        /* One word (white space around it aside) with two commas or more. */
+        const char *word = text, *end;
+        size_t i, len, commas = 0;
+        int space = 0;
+        while (isspace((unsigned char)*word))
+            ++word;
+        end = word + strlen(word);
+        while (end > word && isspace((unsigned char)end[-1]))
+            --end;
+        len = (size_t)(end - word);
+        for (i = 0; i < len; ++i) {
+            space |= isspace((unsigned char)word[i]);
+            commas += word[i] == ',';
+        }
+        if (!space && commas >= 2)
+            return parse_perspective_commas(word, len, src, dst);
+    }
     while (*p != '\0') {
         const char *start;
         char *comma;
@@ -454,7 +570,15 @@ int cmd_warp(int argc, char **argv)
         { "detail-tol", required_argument, NULL, OPT_DETAIL_TOL },
         { "model", required_argument, NULL, OPT_MODEL },
         { "error-map", required_argument, NULL, OPT_ERROR_MAP },
+        { "rotate", required_argument, NULL, OPT_ROTATE },
+        { "scale", required_argument, NULL, OPT_SCALE },
+        { "translate", required_argument, NULL, OPT_TRANSLATE },
+        { "affine", required_argument, NULL, OPT_AFFINE },
+        { "origin", required_argument, NULL, OPT_ORIGIN },
+        { "verbose", no_argument, NULL, OPT_VERBOSE },
+        { "dry-run", no_argument, NULL, OPT_DRY_RUN },
         CLI_BACKEND_LONGOPTS,
+        CLI_PIXEL_LONGOPTS,
         { "help", no_argument, NULL, 'h' },
         { NULL, 0, NULL, 0 },
     };
@@ -479,7 +603,12 @@ int cmd_warp(int argc, char **argv)
     colour_opt background = { 0, 0, { 0, 0, 0, 0 } }, border = { 0, 0, { 0, 0, 0, 0 } };
     const char *in, *out;
     char names[160];
-    wtio_image img = { 0, 0, 0, NULL };
+    wtio_image img;
+    cli_pixel_opts pixel_opts;
+    cli_pixel_state pixel_state;
+    char history[1024];
+    char level_why[64] = "";
+    int full_levels = 0;
     wt_context *ctx = NULL;
     wt_texture *tex = NULL;
     wt_texture_params tp;
@@ -495,9 +624,20 @@ int cmd_warp(int argc, char **argv)
     char backend_text[400];
     int c, rc;
     wt_status st;
+    /* The common transforms, composed once the sizes are known. */
+    cli_transforms xforms;
+    int origin_corner = 0, have_origin = 0, verbose = 0, dry_run = 0;
+    char mapping_text[512];
 
+    xforms.count = 0;
     cli_backend_init(&be);
+    /* On a CPU device (PoCL) the interp warp measured no faster than the C
+     * path on the same cores (docs/cli.md, "Defaults"), so unasked it runs
+     * there. */
+    be.host_over_cpu_device = 1;
     opterr = 0;
+    wtio_image_init(&img);
+    cli_pixel_opts_init(&pixel_opts);
     while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
         switch (c) {
         case OPT_HOMOGRAPHY:
@@ -659,6 +799,33 @@ int cmd_warp(int argc, char **argv)
             if (cli_backend_option(&be, c, optarg) != 0)
                 return CLI_EXIT_USAGE;
             break;
+        case CLI_OPT_NO_PREMULTIPLY:
+        case CLI_OPT_COLORSPACE:
+        case CLI_OPT_TYPE:
+            if (cli_pixel_option(&pixel_opts, c, optarg) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_ROTATE:
+        case OPT_SCALE:
+        case OPT_TRANSLATE:
+        case OPT_AFFINE:
+            /* in cli_transform_kind's order */
+            if (cli_transform_add(&xforms, (cli_transform_kind)(c - OPT_ROTATE), optarg) != 0)
+                return CLI_EXIT_USAGE;
+            break;
+        case OPT_ORIGIN: {
+            static const char *const origin_names[] = { "center", "corner", NULL };
+            if (cli_parse_choice("--origin", optarg, origin_names, &origin_corner) != 0)
+                return CLI_EXIT_USAGE;
+            have_origin = 1;
+            break;
+        }
+        case OPT_VERBOSE:
+            verbose = 1;
+            break;
+        case OPT_DRY_RUN:
+            dry_run = 1;
+            break;
         case 'h':
             cmd_warp_help(stdout);
             return CLI_EXIT_OK;
@@ -668,8 +835,17 @@ int cmd_warp(int argc, char **argv)
     }
     if ((rc = cli_take_in_out(argc, argv, &in, &out)) != CLI_EXIT_OK)
         return rc;
-    if (have_hom + have_persp != 1)
-        return cli_usage_error("give exactly one of --homography H and --perspective POINTS");
+    if (xforms.count > 0 && (have_hom || have_persp))
+        return cli_usage_error("%s cannot be combined with %s (the transforms compose with "
+                               "each other, not with a homography)",
+                               cli_transform_option(xforms.op[0].kind),
+                               have_hom ? "--homography" : "--perspective");
+    if (have_hom + have_persp + (xforms.count > 0) != 1)
+        return cli_usage_error("give exactly one of --homography H, --perspective POINTS and "
+                               "transforms (--rotate, --scale, --translate, --affine)");
+    if (have_origin && xforms.count == 0)
+        return cli_usage_error("--origin applies only to the transforms (--rotate, --scale, "
+                               "--translate, --affine)");
     if (wt_prefilter_by_name(filter_name, &filter) != WT_OK)
         return cli_usage_error("--filter: unknown filter '%s'", filter_name);
     if (have_sigma && filter.kind != WT_FILTER_GAUSSIAN)
@@ -690,13 +866,17 @@ int cmd_warp(int argc, char **argv)
     }
     if ((rc = cli_check_output_format(out)) != CLI_EXIT_OK)
         return rc;
+    if ((rc = cli_pixels_check_output(out, &pixel_opts)) != CLI_EXIT_OK)
+        return rc;
     if ((rc = cli_check_distinct(in, out)) != CLI_EXIT_OK)
         return rc;
 
     if ((st = wt_context_create(&ctx)) != WT_OK)
         return cli_status_error(NULL, st, "creating a context");
-    st = have_hom ? wt_mapping_homography(ctx, hom, &map)
-                  : wt_mapping_perspective(ctx, src, dst, &map);
+    /* The transforms need the input's size: their mapping comes after the read. */
+    st = xforms.count > 0 ? WT_OK
+         : have_hom       ? wt_mapping_homography(ctx, hom, &map)
+                          : wt_mapping_perspective(ctx, src, dst, &map);
     if (st != WT_OK) {
         rc = mapping_error(ctx, st, have_hom ? "--homography" : "--perspective");
         wt_context_free(ctx);
@@ -713,6 +893,14 @@ int cmd_warp(int argc, char **argv)
     if (!have_size) {
         out_w = w;
         out_h = h;
+    }
+    if (xforms.count > 0) {
+        cli_transform_homography(&xforms, origin_corner, w, h, out_w, out_h, hom);
+        cli_transform_describe(&xforms, mapping_text, sizeof mapping_text);
+        if ((st = wt_mapping_homography(ctx, hom, &map)) != WT_OK) {
+            rc = mapping_error(ctx, st, mapping_text);
+            goto done;
+        }
     }
     if ((rc = cli_check_texture_levels(w, h, wrap, levels_opt)) != CLI_EXIT_OK)
         goto done;
@@ -749,6 +937,8 @@ int cmd_warp(int argc, char **argv)
         (rc = check_colour("--border", &border, img.channels, params.border)) != CLI_EXIT_OK)
         goto done;
     if ((rc = cli_check_finite(in, &img)) != CLI_EXIT_OK)
+        goto done;
+    if ((rc = cli_pixels_decode(in, &img, &pixel_opts, &pixel_state)) != CLI_EXIT_OK)
         goto done;
 
     /* The merge runs in float where the device has no fp64, so an OpenCL
@@ -788,6 +978,46 @@ int cmd_warp(int argc, char **argv)
      * would build the decomposition that interp and direct never use. */
     tex_levels = levels_opt >= 0 ? (int)levels_opt
                                  : wt_texture_levels_max(w, h, (wt_wrap)wrap, NULL, NULL);
+    /* A size whose sides do not halve evenly limits the wavelet method's
+     * levels and so its cost: said, not silent (interp's pyramid and the
+     * other methods take any size). */
+    if (levels_opt < 0 &&
+        cli_texture_level_shortfall(w, h, wrap, &full_levels, level_why, sizeof level_why) &&
+        method == WT_METHOD_WAVELET)
+        cli_error("note: the %zux%zu texture allows %d decomposition level%s where one "
+                  "whose sides halve evenly would allow %d (%s); the wavelet method's cost "
+                  "per pixel then grows with the footprint's area; --method interp (the "
+                  "default) takes any size at a bounded cost",
+                  w, h, tex_levels, tex_levels == 1 ? "" : "s", full_levels, level_why);
+    if (verbose || dry_run) {
+        /* The summary; --dry-run stops after it, with nothing written. */
+        cli_warp_plan plan;
+        wt_warp_params pp = params;
+        pp.method = (wt_method)method;
+        pp.backend = be.backend;
+        plan.in = in;
+        plan.in_w = w;
+        plan.in_h = h;
+        plan.out_w = out_w;
+        plan.out_h = out_h;
+        plan.channels = img.channels;
+        plan.levels = tex_levels;
+        plan.wrap = wrap_names[wrap];
+        plan.mapping = xforms.count > 0 ? mapping_text
+                       : have_hom       ? "--homography"
+                                        : "--perspective";
+        plan.origin = xforms.count == 0 ? NULL : origin_corner ? "corner" : "center";
+        plan.map = &map;
+        plan.filter = &filter;
+        plan.params = &pp;
+        cli_backend_describe(&be, backend_text, sizeof backend_text);
+        plan.backend = backend_text;
+        cli_print_warp_plan(dry_run ? stdout : stderr, ctx, tex, &plan);
+        if (dry_run) {
+            rc = CLI_EXIT_OK;
+            goto done;
+        }
+    }
     count = out_w * out_h * (size_t)img.channels;
     result = malloc(count * sizeof *result);
     if (compare >= 0)
@@ -833,8 +1063,13 @@ int cmd_warp(int argc, char **argv)
                 max_err = d;
         }
     }
-    if ((rc = cli_write_image(out, result, (int)out_w, (int)out_h, img.channels)) !=
-        CLI_EXIT_OK)
+    snprintf(history, sizeof history,
+             "wavetex warp: method %s, filter %s, homography "
+             "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g",
+             cli_method_names[method], wt_prefilter_name(filter.kind), map.h[0], map.h[1],
+             map.h[2], map.h[3], map.h[4], map.h[5], map.h[6], map.h[7], map.h[8]);
+    if ((rc = cli_pixels_write(out, result, (int)out_w, (int)out_h, img.channels, &img,
+                               &pixel_opts, &pixel_state, history)) != CLI_EXIT_OK)
         goto done;
     if (error_map &&
         (rc = cli_write_image(error_map, error_values, (int)out_w, (int)out_h, 1)) != CLI_EXIT_OK)
@@ -849,6 +1084,16 @@ int cmd_warp(int argc, char **argv)
     if (have_keep)
         printf("; kept %zu of %zu positions", report.kept, report.coefficients);
     printf("\n");
+    /* Only where the file's values were converted (a PFM, linear and
+     * without alpha, is filtered as stored). */
+    if (pixel_state.decoded || pixel_state.alpha_channel >= 0 || img.orientation != 1) {
+        char pixels_text[256];
+        cli_pixels_describe(out, &pixel_opts, &pixel_state, pixels_text, sizeof pixels_text);
+        printf("pixels: %s", pixels_text);
+        if (img.orientation != 1)
+            printf("; Exif orientation %d applied", img.orientation);
+        printf("\n");
+    }
     printf("homography: %.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", map.h[0], map.h[1],
            map.h[2], map.h[3], map.h[4], map.h[5], map.h[6], map.h[7], map.h[8]);
     printf("filter: %s", wt_prefilter_name(filter.kind));
@@ -888,6 +1133,13 @@ int cmd_warp(int argc, char **argv)
     if (stats_opt) {
         printf("stats %s: %zu pixels\n", cli_method_names[method], stats.pixels);
         cli_print_warp_stats("  ", (wt_method)method, &stats);
+        if (method == WT_METHOD_WAVELET) {
+            if (levels_opt < 0 && level_why[0])
+                printf("  decomposition levels: %d of the %d of an evenly halving size (%s)\n",
+                       tex_levels, full_levels, level_why);
+            else
+                printf("  decomposition levels: %d\n", tex_levels);
+        }
         if (compare >= 0) {
             printf("stats %s: %zu pixels\n", cli_method_names[compare], ref_stats.pixels);
             cli_print_warp_stats("  ", (wt_method)compare, &ref_stats);

@@ -38,7 +38,9 @@ static struct {
     int tried, ok;
     int (*read)(const char *, wtio_image *, char *, size_t);
     int (*output_kind)(const char *);
-    int (*write)(const char *, const float *, int, int, int, char *, size_t);
+    int (*write)(const char *, const float *, int, int, int, const wtio_write_opts *, char *,
+                 size_t);
+    void (*meta_free)(void *);
     int (*warp)(const float *, int, int, int, const double *, int, double, double, int, int, int,
                 float *, double *, char *, size_t);
     char why[PATH_MAX + 256];   /* why it could not be loaded */
@@ -65,7 +67,8 @@ static int module_try(const char *dir, const char *rel)
     *(void **)&oiio.output_kind = dlsym(h, "wtio_oiio_output_kind");
     *(void **)&oiio.write = dlsym(h, "wtio_oiio_write");
     *(void **)&oiio.warp = dlsym(h, "wtio_oiio_warp");
-    if (!abi || !oiio.read || !oiio.output_kind || !oiio.write || !oiio.warp ||
+    *(void **)&oiio.meta_free = dlsym(h, "wtio_oiio_meta_free");
+    if (!abi || !oiio.read || !oiio.output_kind || !oiio.write || !oiio.warp || !oiio.meta_free ||
         abi() != WTIO_OIIO_ABI) {
         snprintf(oiio.why, sizeof oiio.why, "%s is not the module of this wavetex (ABI %d)",
                  path, WTIO_OIIO_ABI);
@@ -221,8 +224,7 @@ int wtio_read(const char *path, wtio_image *out, char *err, size_t errlen)
         set_err(err, errlen, "internal error: NULL argument");
         return -1;
     }
-    out->width = out->height = out->channels = 0;
-    out->pixels = NULL;
+    wtio_image_init(out);
     if (stat(path, &st) != 0) {
         set_err(err, errlen, "cannot read '%s': %s", path, strerror(errno));
         return -1;
@@ -255,13 +257,24 @@ int wtio_read(const char *path, wtio_image *out, char *err, size_t errlen)
     return oiio.read(path, out, err, errlen);
 }
 
+void wtio_image_init(wtio_image *img)
+{
+    memset(img, 0, sizeof *img);
+    img->type = WTIO_TYPE_FLOAT;
+    img->alpha_channel = -1;
+    img->alpha_associated = 1;
+    img->orientation = 1;
+}
+
 void wtio_image_free(wtio_image *img)
 {
     if (!img)
         return;
     free(img->pixels);
-    img->pixels = NULL;
-    img->width = img->height = img->channels = 0;
+    /* meta is only ever made by the module, so it is loaded when set. */
+    if (img->meta && oiio.ok)
+        oiio.meta_free(img->meta);
+    wtio_image_init(img);
 }
 
 const char *wtio_extension(const char *path)
@@ -377,9 +390,98 @@ static int write_pfm(const char *path, const float *pixels, int width, int heigh
     return 0;
 }
 
+const char *wtio_type_name(wtio_type t)
+{
+    static const char *const names[] = { "auto", "uint8", "uint16", "half", "float", "other" };
+    return t >= WTIO_TYPE_AUTO && t <= WTIO_TYPE_OTHER ? names[t] : "other";
+}
+
+/* Extension in lower case into buf ("" when none or too long). */
+static void lower_extension(const char *path, char *buf, size_t cap)
+{
+    const char *e = wtio_extension(path);
+    size_t i;
+    buf[0] = '\0';
+    if (strlen(e) >= cap)
+        return;
+    for (i = 0; e[i]; ++i)
+        buf[i] = (char)tolower((unsigned char)e[i]);
+    buf[i] = '\0';
+}
+
+static int ext_in(const char *ext, const char *const *list)
+{
+    for (; *list; ++list)
+        if (strcmp(ext, *list) == 0)
+            return 1;
+    return 0;
+}
+
+/* Formats whose writers store 8 bits only; their alpha, where they have
+ * one, is unassociated. */
+static const char *const eight_bit[] = { ".jpg", ".jpeg", ".bmp", ".gif", ".ico", ".webp",
+                                         ".tga", NULL };
+
+int wtio_output_types(const char *path)
+{
+    static const char *const to_16[] = { ".png", ".ppm", ".pgm", ".pnm", NULL };
+    const int u8 = WTIO_TYPE_BIT(WTIO_TYPE_UINT8), u16 = WTIO_TYPE_BIT(WTIO_TYPE_UINT16);
+    const int hf = WTIO_TYPE_BIT(WTIO_TYPE_HALF), fl = WTIO_TYPE_BIT(WTIO_TYPE_FLOAT);
+    char ext[16];
+    lower_extension(path, ext, sizeof ext);
+    if (strcmp(ext, ".pfm") == 0)
+        return fl;
+    if (strcmp(ext, ".exr") == 0)
+        return hf | fl;
+    if (strcmp(ext, ".tif") == 0 || strcmp(ext, ".tiff") == 0)
+        return u8 | u16 | hf | fl;
+    if (ext_in(ext, to_16))
+        return u8 | u16;
+    if (ext_in(ext, eight_bit))
+        return u8;
+    /* Any other writer (.hdr ...) is handed float32 and stores what it can. */
+    return wtio_output_kind(path) == WTIO_KIND_UNKNOWN ? 0 : fl;
+}
+
+wtio_type wtio_output_type_for(const char *path, wtio_type in)
+{
+    /* The input's type, else the nearest that holds at least its precision,
+     * else the most precise the format has. */
+    static const wtio_type order[6][4] = {
+        { WTIO_TYPE_FLOAT, WTIO_TYPE_HALF, WTIO_TYPE_UINT16, WTIO_TYPE_UINT8 }, /* auto */
+        { WTIO_TYPE_UINT8, WTIO_TYPE_UINT16, WTIO_TYPE_HALF, WTIO_TYPE_FLOAT },
+        { WTIO_TYPE_UINT16, WTIO_TYPE_FLOAT, WTIO_TYPE_HALF, WTIO_TYPE_UINT8 },
+        { WTIO_TYPE_HALF, WTIO_TYPE_FLOAT, WTIO_TYPE_UINT16, WTIO_TYPE_UINT8 },
+        { WTIO_TYPE_FLOAT, WTIO_TYPE_HALF, WTIO_TYPE_UINT16, WTIO_TYPE_UINT8 },
+        { WTIO_TYPE_FLOAT, WTIO_TYPE_HALF, WTIO_TYPE_UINT16, WTIO_TYPE_UINT8 }, /* other */
+    };
+    const int mask = wtio_output_types(path);
+    int i;
+    if (in < WTIO_TYPE_AUTO || in > WTIO_TYPE_OTHER)
+        in = WTIO_TYPE_FLOAT;
+    for (i = 0; i < 4; ++i)
+        if (mask & WTIO_TYPE_BIT(order[in][i]))
+            return order[in][i];
+    return WTIO_TYPE_FLOAT;
+}
+
+int wtio_output_alpha_unassociated(const char *path)
+{
+    char ext[16];
+    lower_extension(path, ext, sizeof ext);
+    return strcmp(ext, ".png") == 0 || ext_in(ext, eight_bit);
+}
+
 int wtio_write(const char *path, const float *pixels, int width, int height, int channels,
                char *err, size_t errlen)
 {
+    return wtio_write_ex(path, pixels, width, height, channels, NULL, err, errlen);
+}
+
+int wtio_write_ex(const char *path, const float *pixels, int width, int height, int channels,
+                  const wtio_write_opts *opts, char *err, size_t errlen)
+{
+    wtio_write_opts o;
     if (!path) {
         set_err(err, errlen, "internal error: NULL path");
         return -1;
@@ -390,6 +492,12 @@ int wtio_write(const char *path, const float *pixels, int width, int height, int
     }
     if (check_target(path, err, errlen) != 0)
         return -1;
+    if (opts && opts->type != WTIO_TYPE_AUTO &&
+        !(wtio_output_types(path) & WTIO_TYPE_BIT(opts->type))) {
+        set_err(err, errlen, "cannot write '%s': its format does not hold %s pixels", path,
+                wtio_type_name(opts->type));
+        return -1;
+    }
     if (is_pfm_name(path))
         return write_pfm(path, pixels, width, height, channels, err, errlen);
     if (!module_load()) {
@@ -397,7 +505,20 @@ int wtio_write(const char *path, const float *pixels, int width, int height, int
                 oiio.why);
         return -1;
     }
-    return oiio.write(path, pixels, width, height, channels, err, errlen);
+    if (opts) {
+        o = *opts;
+    } else {
+        /* wtio_write: 8 bits for the 8-bit formats, float32 for the others,
+         * alpha as given. */
+        memset(&o, 0, sizeof o);
+        o.alpha_channel = -1;
+        o.alpha_associated = 0;
+    }
+    if (o.type == WTIO_TYPE_AUTO)
+        o.type = opts ? wtio_output_type_for(path, WTIO_TYPE_AUTO)
+                      : (wtio_output_kind(path) == WTIO_KIND_INTEGER ? WTIO_TYPE_UINT8
+                                                                    : WTIO_TYPE_FLOAT);
+    return oiio.write(path, pixels, width, height, channels, &o, err, errlen);
 }
 
 int wtio_warp_peer(const float *texels, int width, int height, int channels, const double h[9],

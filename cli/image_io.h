@@ -15,19 +15,43 @@
 extern "C" {
 #endif
 
+/* A file's data type, as stored (wtio_image.type) or asked for on output. */
+typedef enum wtio_type {
+    WTIO_TYPE_AUTO = 0,   /* output: the input's type where the format holds it */
+    WTIO_TYPE_UINT8 = 1,
+    WTIO_TYPE_UINT16 = 2,
+    WTIO_TYPE_HALF = 3,
+    WTIO_TYPE_FLOAT = 4,
+    WTIO_TYPE_OTHER = 5   /* input only: another type (int32, double, ...), read as float */
+} wtio_type;
+#define WTIO_TYPE_BIT(t) (1 << (t))
+
 typedef struct wtio_image {
     int width;
     int height;
     int channels;   /* every channel of the file, whatever the count */
     float *pixels;  /* width * height * channels floats; free with wtio_image_free */
+    /* What the file says of its pixels, for cli/pixels.c and the output's
+     * metadata. */
+    wtio_type type;           /* stored data type (PFM: float) */
+    int alpha_channel;        /* the channel OpenImageIO names alpha, -1 none */
+    int alpha_associated;     /* 1: stored colour is premultiplied by alpha (EXR) */
+    char colorspace[64];      /* oiio:ColorSpace as read ("" when none said) */
+    double gamma;             /* oiio:Gamma when the space is "GammaCorrected", else 0 */
+    int orientation;          /* the file's Exif orientation 1..8, already applied */
+    void *meta;               /* the module's copy of the file's metadata; NULL (PFM) */
 } wtio_image;
 
 /* Reads subimage 0, MIP level 0, all channels, converted to float (8/16-bit
- * integer files map to [0, 1]; alpha is returned as stored, never
- * premultiplied). The file is only read. */
+ * integer files map to [0, 1]; alpha and colour are returned as stored, never
+ * premultiplied or linearised; cli/pixels.c does that). A file whose Exif
+ * orientation is not 1 is returned as displayed (rotated or flipped), with
+ * `orientation` saying which it was. A decoder that reports a short or
+ * damaged file is an error. The file is only read. */
 int wtio_read(const char *path, wtio_image *out, char *err, size_t errlen);
 
-void wtio_image_free(wtio_image *img); /* accepts NULL; clears the struct */
+void wtio_image_free(wtio_image *img); /* accepts NULL; clears the struct, frees meta */
+void wtio_image_init(wtio_image *img);  /* an empty image: no pixels, no alpha */
 
 /* What the extension of `path` selects when writing. */
 typedef enum wtio_kind {
@@ -68,6 +92,37 @@ int wtio_warp_peer(const float *texels, int width, int height, int channels, con
 
 int wtio_write(const char *path, const float *pixels, int width, int height,
                int channels, char *err, size_t errlen);
+
+/* How wtio_write_ex stores the pixels and what it says of them. */
+typedef struct wtio_write_opts {
+    wtio_type type;           /* AUTO: as wtio_write; else one of wtio_output_types */
+    int alpha_channel;        /* -1: none */
+    int alpha_associated;     /* how the given pixels hold alpha (tags the file) */
+    const char *colorspace;   /* oiio:ColorSpace to record, NULL: none */
+    double gamma;             /* > 0: oiio:Gamma to record with it */
+    const void *meta;         /* an input's wtio_image.meta to carry over, or NULL */
+    const char *software;     /* "Software", or NULL */
+    const char *description;  /* what was done, added to Exif:ImageHistory, or NULL */
+} wtio_write_opts;
+
+/* wtio_write with opts (NULL: exactly wtio_write). Integer types are
+ * rounded to nearest after clamping to [0, 1]; half and float are not
+ * clamped. Carried metadata: resolution, copyright, artist, description,
+ * date, Exif and IPTC fields, less what describes the pixels' layout
+ * (sizes, orientation, compression, which the written file states anew). */
+int wtio_write_ex(const char *path, const float *pixels, int width, int height, int channels,
+                  const wtio_write_opts *opts, char *err, size_t errlen);
+
+/* The data types the writer of path's extension holds (WTIO_TYPE_BIT of
+ * each), 0 when none is known; and the type `AUTO` resolves to for an input
+ * of type `in`. */
+int wtio_output_types(const char *path);
+wtio_type wtio_output_type_for(const char *path, wtio_type in);
+/* "uint8", "uint16", "half", "float", "other" ("auto" for AUTO). */
+const char *wtio_type_name(wtio_type t);
+/* 1 when path's format stores alpha unassociated (PNG, TGA, GIF, WebP, ICO,
+ * BMP), 0 when associated (EXR, TIFF) or it has no alpha (PFM, HDR, JPEG). */
+int wtio_output_alpha_unassociated(const char *path);
 
 #ifdef __cplusplus
 }

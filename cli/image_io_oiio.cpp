@@ -151,6 +151,49 @@ bool is_8bit_extension(const std::string &ext)
     return false;
 }
 
+wtio_type type_of(OIIO::TypeDesc t)
+{
+    switch (t.basetype) {
+    case OIIO::TypeDesc::UINT8: return WTIO_TYPE_UINT8;
+    case OIIO::TypeDesc::UINT16: return WTIO_TYPE_UINT16;
+    case OIIO::TypeDesc::HALF: return WTIO_TYPE_HALF;
+    case OIIO::TypeDesc::FLOAT: return WTIO_TYPE_FLOAT;
+    default: return WTIO_TYPE_OTHER;
+    }
+}
+
+// The stored w x h image as displayed under Exif orientation o (2..8): the
+// displayed pixel (x, y) is stored at (sx, sy); for o >= 5 the displayed
+// image is h wide and w high. Rows (0th row, 0th column) after the Exif
+// table: 2 top/right, 3 bottom/right, 4 bottom/left, 5 left/top,
+// 6 right/top, 7 right/bottom, 8 left/bottom.
+template <class P> bool reorient(P &pixels, size_t w, size_t h, size_t c, int o)
+{
+    float *src = pixels.get();
+    std::unique_ptr<float, void (*)(void *)> dst((float *)std::malloc(w * h * c * sizeof(float)),
+                                                 std::free);
+    if (!dst)
+        return false;
+    const size_t dw = o >= 5 ? h : w, dh = o >= 5 ? w : h;
+    for (size_t y = 0; y < dh; ++y)
+        for (size_t x = 0; x < dw; ++x) {
+            size_t sx = x, sy = y;
+            switch (o) {
+            case 2: sx = w - 1 - x; break;
+            case 3: sx = w - 1 - x; sy = h - 1 - y; break;
+            case 4: sy = h - 1 - y; break;
+            case 5: sx = y; sy = x; break;
+            case 6: sx = y; sy = h - 1 - x; break;
+            case 7: sx = w - 1 - y; sy = h - 1 - x; break;
+            case 8: sx = w - 1 - y; sy = x; break;
+            default: break;
+            }
+            std::memcpy(dst.get() + (y * dw + x) * c, src + (sy * w + sx) * c, c * sizeof(float));
+        }
+    pixels.reset(dst.release());
+    return true;
+}
+
 // The file exists, is no directory and is readable: cli/image_io.c checked.
 int read_impl(const char *path, wtio_image *out, char *err, size_t errlen)
 {
@@ -204,10 +247,33 @@ int read_impl(const char *path, wtio_image *out, char *err, size_t errlen)
     }
     in.reset();
     replay(capture.release());
-    out->width = spec.width;
-    out->height = spec.height;
+    int orientation = spec.get_int_attribute("Orientation", 1);
+    if (orientation < 1 || orientation > 8)
+        orientation = 1; // not a valid Exif value: taken as stored
+    std::unique_ptr<OIIO::ImageSpec> meta(new OIIO::ImageSpec(spec));
+    if (orientation != 1) {
+        if (!reorient(pixels, w, h, c, orientation)) {
+            set_err(err, errlen, std::string("cannot read '") + path + "': out of memory");
+            return -1;
+        }
+    }
+    const bool swap = orientation >= 5;
+    out->width = swap ? spec.height : spec.width;
+    out->height = swap ? spec.width : spec.height;
     out->channels = spec.nchannels;
+    out->type = type_of(spec.format);
+    out->alpha_channel = spec.alpha_channel >= 0 && spec.alpha_channel < spec.nchannels
+                             ? spec.alpha_channel
+                             : -1;
+    // With the hint above, OpenImageIO says 1 where it returned the file's
+    // unassociated alpha as stored (PNG, TGA, TIFF marked so).
+    out->alpha_associated = spec.get_int_attribute("oiio:UnassociatedAlpha", 0) == 0;
+    std::snprintf(out->colorspace, sizeof out->colorspace, "%s",
+                  spec.get_string_attribute("oiio:ColorSpace").c_str());
+    out->gamma = spec.get_float_attribute("oiio:Gamma", 0.0f);
+    out->orientation = orientation;
     out->pixels = pixels.release();
+    out->meta = meta.release();
     return 0;
 }
 
@@ -238,11 +304,46 @@ std::string mention_target(std::string msg, const std::string &tmp, const std::s
     return msg;
 }
 
-int write_impl(const char *path, const float *pixels, int width, int height, int channels,
-               char *err, size_t errlen)
+// Whether an attribute of the input describes the picture (carried over)
+// rather than the stored layout, which the new file states anew.
+bool carried(const std::string &name)
 {
-    // The image is not empty and the target is a file name in an existing
-    // directory: cli/image_io.c checked (check_target).
+    static const char *const keep_prefix[] = { "Exif:", "IPTC:", "GPS:", "XMP:" };
+    static const char *const keep[] = { "XResolution", "YResolution", "ResolutionUnit",
+                                        "PixelAspectRatio", "Copyright", "Artist",
+                                        "ImageDescription", "DateTime", "DocumentName",
+                                        "HostComputer", "Keywords", "ICCProfile" };
+    // Exif fields of the layout, wrong once the size changed.
+    static const char *const drop[] = { "Exif:PixelXDimension", "Exif:PixelYDimension",
+                                        "Exif:ColorSpace" };
+    for (const char *d : drop)
+        if (name == d)
+            return false;
+    for (const char *k : keep)
+        if (name == k)
+            return true;
+    for (const char *p : keep_prefix)
+        if (name.compare(0, std::strlen(p), p) == 0)
+            return true;
+    return false;
+}
+
+OIIO::TypeDesc desc_of(wtio_type t)
+{
+    switch (t) {
+    case WTIO_TYPE_UINT8: return OIIO::TypeDesc::UINT8;
+    case WTIO_TYPE_UINT16: return OIIO::TypeDesc::UINT16;
+    case WTIO_TYPE_HALF: return OIIO::TypeDesc::HALF;
+    default: return OIIO::TypeDesc::FLOAT;
+    }
+}
+
+int write_impl(const char *path, const float *pixels, int width, int height, int channels,
+               const wtio_write_opts *opts, char *err, size_t errlen)
+{
+    // The image is not empty, the target is a file name in an existing
+    // directory and opts->type is one the format holds: cli/image_io.c
+    // checked (check_target, wtio_write_ex).
     const std::string target(path);
     const wtio_kind kind = (wtio_kind)wtio_oiio_output_kind(path);
     if (kind == WTIO_KIND_UNKNOWN) {
@@ -260,28 +361,66 @@ int write_impl(const char *path, const float *pixels, int width, int height, int
     }
 
     const size_t n = (size_t)width * (size_t)height * (size_t)channels;
-    OIIO::ImageSpec spec;
+    const wtio_type type = opts->type;
+    OIIO::ImageSpec spec(width, height, channels, desc_of(type));
     std::vector<unsigned char> bytes;
+    std::vector<unsigned short> words;
     const void *data = pixels;
     OIIO::TypeDesc data_type = OIIO::TypeDesc::FLOAT;
-    if (kind != WTIO_KIND_INTEGER) {
-        spec = OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::FLOAT);
-    } else {
-        spec = OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::UINT8);
-        bytes.resize(n);
+    // Integer types: clamped to [0, 1] and rounded to nearest here, so the
+    // rule is ours, not the writer's; half and float go as float (the
+    // writer rounds float to half to nearest).
+    if (type == WTIO_TYPE_UINT8 || type == WTIO_TYPE_UINT16) {
+        const float top = type == WTIO_TYPE_UINT8 ? 255.0f : 65535.0f;
+        if (type == WTIO_TYPE_UINT8)
+            bytes.resize(n);
+        else
+            words.resize(n);
         for (size_t i = 0; i < n; ++i) {
             float v = pixels[i];
             if (!(v > 0.0f)) // also maps NaN to 0
                 v = 0.0f;
             if (v > 1.0f)
                 v = 1.0f;
-            bytes[i] = (unsigned char)std::lround(v * 255.0f);
+            const long q = std::lround(v * top);
+            if (type == WTIO_TYPE_UINT8)
+                bytes[i] = (unsigned char)q;
+            else
+                words[i] = (unsigned short)q;
         }
-        data = bytes.data();
-        data_type = OIIO::TypeDesc::UINT8;
+        data = type == WTIO_TYPE_UINT8 ? (const void *)bytes.data() : (const void *)words.data();
+        data_type = desc_of(type);
     }
-    // Write alpha as given, without un-premultiplying it.
-    spec.attribute("oiio:UnassociatedAlpha", 1);
+    if (opts->meta != nullptr) {
+        const OIIO::ImageSpec *in = static_cast<const OIIO::ImageSpec *>(opts->meta);
+        for (const auto &p : in->extra_attribs)
+            if (carried(p.name().string()))
+                spec.attribute(p.name().string(), p.type(), p.data());
+    }
+    if (opts->alpha_channel >= 0 && opts->alpha_channel < channels) {
+        spec.alpha_channel = opts->alpha_channel;
+        spec.channelnames[(size_t)opts->alpha_channel] = "A";
+    }
+    // The pixels go as given: 1 tells OpenImageIO not to un-premultiply them
+    // itself (cli/pixels.c did what the format's convention asks).
+    spec.attribute("oiio:UnassociatedAlpha", opts->alpha_associated ? 0 : 1);
+    if (opts->colorspace != nullptr)
+        spec.attribute("oiio:ColorSpace", opts->colorspace);
+    if (opts->gamma > 0)
+        spec.attribute("oiio:Gamma", (float)opts->gamma);
+    if (opts->software != nullptr)
+        spec.attribute("Software", opts->software);
+    // What was done, after what the input's history says (as oiiotool
+    // records its commands).
+    if (opts->description != nullptr) {
+        std::string history = spec.get_string_attribute("Exif:ImageHistory");
+        history += (history.empty() ? "" : "\n") + std::string(opts->description);
+        spec.attribute("Exif:ImageHistory", history);
+        // TIFF keeps no Exif history; its description says it where the
+        // input gave none.
+        if (spec.get_string_attribute("ImageDescription").empty())
+            spec.attribute("ImageDescription", opts->description);
+    }
 
     StderrCapture capture;
     bool ok = out->open(tmp, spec);
@@ -425,15 +564,20 @@ int wtio_oiio_output_kind(const char *path)
     }
 }
 
+void wtio_oiio_meta_free(void *meta)
+{
+    delete static_cast<OIIO::ImageSpec *>(meta);
+}
+
 int wtio_oiio_write(const char *path, const float *pixels, int width, int height, int channels,
-                    char *err, size_t errlen)
+                    const wtio_write_opts *opts, char *err, size_t errlen)
 {
     if (path == nullptr) {
         set_err(err, errlen, "internal error: NULL path");
         return -1;
     }
     try {
-        return write_impl(path, pixels, width, height, channels, err, errlen);
+        return write_impl(path, pixels, width, height, channels, opts, err, errlen);
     } catch (const std::exception &e) {
         set_err(err, errlen, std::string("cannot write '") + path + "': " + e.what());
     } catch (...) {

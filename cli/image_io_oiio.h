@@ -17,13 +17,16 @@ extern "C" {
 
 /* Raised with any change to the functions below; the loader refuses a
  * module that reports another value. */
-#define WTIO_OIIO_ABI 2
+#define WTIO_OIIO_ABI 3
 int wtio_oiio_abi(void);
 
 int wtio_oiio_read(const char *path, wtio_image *out, char *err, size_t errlen);
 int wtio_oiio_output_kind(const char *path);   /* a wtio_kind */
+/* wtio_write_ex, opts never NULL and opts->type resolved (not AUTO). */
 int wtio_oiio_write(const char *path, const float *pixels, int width, int height,
-                    int channels, char *err, size_t errlen);
+                    int channels, const wtio_write_opts *opts, char *err, size_t errlen);
+/* Frees a wtio_image.meta that wtio_oiio_read made (NULL accepted). */
+void wtio_oiio_meta_free(void *meta);
 /* wtio_warp_peer (cli/image_io.h). */
 int wtio_oiio_warp(const float *texels, int width, int height, int channels, const double h[9],
                    int wrap, double sigma, double radius, int out_w, int out_h, int threads,

@@ -67,13 +67,10 @@ done
 # The photograph (see the head of this file).
 PHOTO_SCENES="plane steep"
 photo=
-if (cd "$TMP" && apt-get download python3-skimage >/dev/null 2>&1) &&
-    dpkg-deb --fsys-tarfile "$TMP"/python3-skimage_*.deb |
-    tar -x -C "$TMP" ./usr/lib/python3/dist-packages/skimage/data/astronaut.png 2>/dev/null &&
-    convert "$TMP/usr/lib/python3/dist-packages/skimage/data/astronaut.png" \
-        -strip -crop 256x256+128+16 +repage "$TMP/astronaut-256.pfm" 2>/dev/null; then
+if sh "$(dirname "$0")/fetch_photo.sh" "$TMP" &&
+    convert "$TMP/astronaut.png" -strip -crop 256x256+128+16 +repage "$TMP/astronaut-256.pfm" 2>/dev/null; then
     photo=$TMP/astronaut-256.pfm
-    PHOTO_VERSION=$(dpkg-deb -f "$TMP"/python3-skimage_*.deb Version)
+    PHOTO_VERSION=$(cat "$TMP/astronaut.version")
 fi
 for s in $PHOTO_SCENES; do
     if [ -n "$photo" ]; then

@@ -833,6 +833,171 @@ for scene in minify horizon; do
     t_end
 done
 
+# ---------------------------------------------------------------- warp transforms
+HORIZON_COMMAS=0,0,0,16,32,0,16,16,32,24,12,10,0,24,4,10
+# --rotate, --scale, --translate and --affine compose into a homography, about
+# the images' centres unless --origin corner. The direct method with the box
+# filter of radius 1/2 returns the texel under each pixel centre (see
+# warp_identity), so a quarter turn is the texels permuted, exactly.
+if "$PY" -c 'import numpy' >/dev/null 2>&1; then
+    # pfm_rot90_diff A B K: max |rot90(A, K) - B| by numpy (K = -1: clockwise).
+    pfm_rot90_diff() {
+        "$PY" - "$WORK/$1" "$WORK/$2" "$3" <<'EOF'
+import sys
+import numpy as np
+def read(path):
+    data = open(path, "rb").read()
+    head = data.split(maxsplit=4)
+    ch = {b"Pf": 1, b"PF": 3}[head[0]]
+    w, h, scale = int(head[1]), int(head[2]), float(head[3])
+    vals = np.frombuffer(data[len(data) - 4 * w * h * ch:], "<f4" if scale < 0 else ">f4")
+    return vals.reshape(h, w, ch)[::-1]  # PFM stores the bottom row first
+a, b = read(sys.argv[1]), read(sys.argv[2])
+r = np.rot90(a, int(sys.argv[3]))
+print("shape" if r.shape != b.shape else "%.9g" % np.abs(r - b).max())
+EOF
+    }
+    # NAME:DEG:K:SIZE (the 33x17 IN turned a quarter is 17x33)
+    for t in "90:90:-1:17x33" "minus-90:-90:1:17x33" "180:180:2:33x17" "450:450:-1:17x33"; do
+        name=${t%%:*} t=${t#*:}
+        deg=${t%%:*} t=${t#*:}
+        k=${t%%:*} size=${t#*:}
+        rm -f "$WORK/rot.pfm"
+        expect_ok "warp-rotate-$name" "$BIN" warp odd.pfm rot.pfm --rotate "$deg" --size "$size" \
+            --method direct --filter box --backend cpu
+        d=$(pfm_rot90_diff odd.pfm rot.pfm "$k")
+        [ "$d" = 0 ] || t_why "differs from numpy's rot90(IN, $k): $d"
+        t_end
+    done
+else
+    skip warp-rotate-90 "no numpy for the rotated reference"
+fi
+
+# --scale 0.5 on the 64x48 gray.pfm: T(32, 24) S T(-32, -24), bit for bit.
+rm -f "$WORK/scale.pfm" "$WORK/scale-h.pfm"
+expect_ok warp-scale-is-homography "$BIN" warp gray.pfm scale.pfm --scale 0.5 --backend cpu
+run warp-scale-is-homography.h "$BIN" warp gray.pfm scale-h.pfm --homography 0.5,0,16,0,0.5,12,0,0,1 --backend cpu
+[ "$RC" = 0 ] || t_why "the --homography run exited $RC"
+cmp -s "$WORK/scale.pfm" "$WORK/scale-h.pfm" || t_why "--scale 0.5 differs from its homography"
+grep -q '^homography: 0.5,0,16,0,0.5,12,0,0,1$' "$RES/warp-scale-is-homography.out" ||
+    t_why "homography line: $(grep '^homography' "$RES/warp-scale-is-homography.out")"
+t_end
+
+# SXxSY and --affine, read off the resolved homography of --dry-run
+# (NAME:OPTIONS:H; gray.pfm is 64x48, its centre (32, 24)).
+for t in "scale-xy:--scale 2x0.5:2,0,-32,0,0.5,12,0,0,1" \
+    "affine:--affine 1,0.5,2,0,1,-3:1,0.5,-10,0,1,-3,0,0,1" \
+    "affine-corner:--affine 1,0.5,2,0,1,-3 --origin corner:1,0.5,2,0,1,-3,0,0,1" \
+    "scale-size:--scale 2 --size 32x32:2,0,-48,0,2,-32,0,0,1"; do
+    name=${t%%:*} t=${t#*:}
+    # shellcheck disable=SC2086
+    expect_ok "warp-transform-$name" "$BIN" warp gray.pfm none.pfm ${t%%:*} --dry-run --backend cpu
+    grep -q "^  homography: ${t#*:}\$" "$RES/$T.out" ||
+        t_why "homography line: $(grep 'homography' "$RES/$T.out")"
+    t_end
+done
+
+# The order matters: --rotate 30 --translate 5,0 is T(5,0) R (turn, then move
+# along x); --translate 5,0 --rotate 30 is R T(5,0) (move along the texture's
+# u, then turn). Each is the image of its explicit homography (to float
+# rounding of the matrix), and the two differ.
+for order in "rotate-first:--rotate 30 --translate 5,0" "translate-first:--translate 5,0 --rotate 30"; do
+    name=${order%%:*}
+    hom=$("$PY" - "$name" <<'EOF'
+import math, sys
+c, s = math.cos(math.radians(30)), math.sin(math.radians(30))
+def mul(a, b):
+    return [[sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+def t(x, y):
+    return [[1, 0, x], [0, 1, y], [0, 0, 1]]
+r = [[c, -s, 0], [s, c, 0], [0, 0, 1]]
+m = mul(t(5, 0), r) if sys.argv[1] == "rotate-first" else mul(r, t(5, 0))
+h = mul(t(32, 24), mul(m, t(-32, -24)))
+print(",".join("%.17g" % v for row in h for v in row))
+EOF
+)
+    rm -f "$WORK/order-$name.pfm" "$WORK/order-$name-h.pfm"
+    # shellcheck disable=SC2086
+    expect_ok "warp-compose-$name" "$BIN" warp gray.pfm "order-$name.pfm" ${order#*:} --method direct --backend cpu
+    run "warp-compose-$name.h" "$BIN" warp gray.pfm "order-$name-h.pfm" --homography "$hom" --method direct --backend cpu
+    [ "$RC" = 0 ] || t_why "the --homography run exited $RC"
+    d=$(pfm_max_diff "order-$name.pfm" "order-$name-h.pfm")
+    { [ "$d" != shape ] && lt "$d" 1e-5; } || t_why "differs from --homography $hom: $d"
+    t_end
+done
+t_begin warp-compose-order-matters
+d=$(pfm_max_diff order-rotate-first.pfm order-translate-first.pfm)
+{ [ "$d" != shape ] && lt 0.1 "$d"; } || t_why "the two orders gave images within $d"
+t_end
+
+# --origin corner: the matrices as written, H = M.
+rm -f "$WORK/corner.pfm" "$WORK/corner-h.pfm"
+expect_ok warp-origin-corner "$BIN" warp gray.pfm corner.pfm --origin corner --scale 2 --translate 3,2 --backend cpu
+run warp-origin-corner.h "$BIN" warp gray.pfm corner-h.pfm --homography 2,0,3,0,2,2,0,0,1 --backend cpu
+[ "$RC" = 0 ] || t_why "the --homography run exited $RC"
+cmp -s "$WORK/corner.pfm" "$WORK/corner-h.pfm" || t_why "differs from --homography 2,0,3,0,2,2,0,0,1"
+t_end
+
+# ImageMagick's all-comma --perspective is the same mapping as the pairs.
+rm -f "$WORK/persp-pairs.pfm" "$WORK/persp-commas.pfm"
+expect_ok warp-perspective-commas "$BIN" warp checker.pfm persp-commas.pfm --size 16x16 --backend cpu \
+    --perspective "$HORIZON_COMMAS"
+run warp-perspective-pairs "$BIN" warp checker.pfm persp-pairs.pfm --size 16x16 --backend cpu --perspective "$HORIZON"
+[ "$RC" = 0 ] || t_why "the pairs run exited $RC"
+cmp -s "$WORK/persp-pairs.pfm" "$WORK/persp-commas.pfm" || t_why "differs from the pair form"
+t_end
+
+# --dry-run: the summary on stdout (its golden without the estimate's line,
+# which holds times), exit 0, neither OUT nor the error map written.
+ESTIMATE='^  estimate: ([0-9.e+]+ (ms|s)|[0-9]+ min [0-9]+ s) for [0-9]+ pixels? \([0-9.e+-]+ ms per call and [0-9.e+-]+ ms per pixel, from [0-9]+ pilot pixels? in [0-9]+ crops?\)$'
+rm -f "$WORK/dry.pfm" "$WORK/dry-err.pfm"
+expect_ok warp-dry-run "$BIN" warp gray.pfm dry.pfm --rotate 30 --translate 5,0 --error-map dry-err.pfm \
+    --dry-run --threads 2 --backend cpu
+[ -e "$WORK/dry.pfm" ] && t_why "OUT was written"
+[ -e "$WORK/dry-err.pfm" ] && t_why "the error map was written"
+grep -Eq "$ESTIMATE" "$RES/warp-dry-run.out" || t_why "estimate line: $(grep estimate "$RES/warp-dry-run.out")"
+grep -v '^  estimate: ' "$RES/warp-dry-run.out" >"$RES/warp-dry-run-stable.out"
+golden_stream warp-dry-run-stable warp-dry-run out
+t_end
+
+# --verbose: the same summary on stderr, and the same image and report as
+# without it (but for the time).
+rm -f "$WORK/verbose.pfm" "$WORK/quiet.pfm"
+t_begin warp-verbose
+run warp-verbose-quiet "$BIN" warp checker.pfm quiet.pfm --perspective "$HORIZON" --size 16x16 --threads 2 --backend cpu
+[ "$RC" = 0 ] || t_why "without --verbose: exit $RC"
+run warp-verbose "$BIN" warp checker.pfm verbose.pfm --perspective "$HORIZON" --size 16x16 --threads 2 --backend cpu --verbose
+[ "$RC" = 0 ] || t_why "exit $RC: $(head -n 2 "$RES/warp-verbose.err" | tr '\n' ' ')"
+cmp -s "$WORK/quiet.pfm" "$WORK/verbose.pfm" || t_why "--verbose changed the image"
+grep -Eq "$ESTIMATE" "$RES/warp-verbose.err" || t_why "estimate line: $(grep estimate "$RES/warp-verbose.err")"
+grep -v '^  estimate: ' "$RES/warp-verbose.err" >"$RES/warp-verbose-stable.err"
+golden_stream warp-verbose-stable warp-verbose err
+[ "$(grep -v '^time \|^wrote: ' "$RES/warp-verbose.out")" = "$(grep -v '^time \|^wrote: ' "$RES/warp-verbose-quiet.out")" ] ||
+    t_why "--verbose changed the report on stdout"
+[ -s "$RES/warp-verbose-quiet.err" ] && t_why "stderr without --verbose: $(head -n 1 "$RES/warp-verbose-quiet.err")"
+t_end
+
+# Bad values: exit 2, nothing written, each with its message.
+for t in "rotate-abc:--rotate abc" "rotate-nan:--rotate nan" "rotate-empty:--rotate=" \
+    "scale-zero:--scale 0" "scale-negative:--scale -2" "scale-too-large:--scale 2e6" \
+    "scale-inf:--scale inf" "scale-no-y:--scale 2x" "scale-y-zero:--scale 2x0" \
+    "translate-one:--translate 5" "translate-three:--translate 1,2,3" "translate-abc:--translate 1,abc" \
+    "affine-five:--affine 1,0,0,0,1" "affine-seven:--affine 1,0,0,0,1,0,0" "affine-nan:--affine 1,0,0,0,nan,0" \
+    "origin-bad:--origin middle --rotate 10" "origin-without-transforms:--homography $ID --origin corner" \
+    "rotate-with-homography:--rotate 30 --homography $ID" "scale-with-perspective:--perspective $HORIZON_COMMAS --scale 2" \
+    "perspective-commas-15:--perspective 0,0,0,16,32,0,16,16,32,24,12,10,0,24,4" \
+    "perspective-commas-17:--perspective 0,0,0,16,32,0,16,16,32,24,12,10,0,24,4,10,1" \
+    "perspective-commas-abc:--perspective 0,0,0,16,32,0,16,16,32,24,12,10,0,24,4,abc"; do
+    # shellcheck disable=SC2086
+    expect_failure "warp-${t%%:*}" 2 image.png out.png "" "$BIN" warp image.png out.png ${t#*:} --backend cpu
+done
+expect_failure warp-affine-singular 2 image.png out.png \
+    "^wavetex: warp: --affine 0,0,0,0,0,0: invalid argument \(ERR_INVALID_ARGUMENT\)" \
+    "$BIN" warp image.png out.png --affine 0,0,0,0,0,0 --backend cpu
+expect_failure warp-scale-singular 2 image.png out.png \
+    "^wavetex: warp: --scale 1e-300 --rotate 5 --scale 1e-300: invalid argument \(ERR_INVALID_ARGUMENT\)" \
+    "$BIN" warp image.png out.png --scale 1e-300 --rotate 5 --scale 1e-300 --backend cpu
+
 # ---------------------------------------------------------------- warp, wavelet method
 expect_ok warp-wavelet-tiny "$BIN" warp tiny.pfm tiny-out.pfm --homography $ID --method wavelet --backend cpu
 [ "$(pfm_info tiny-out.pfm)" = 4x4x1 ] || t_why "OUT is $(pfm_info tiny-out.pfm), expected 4x4x1"
@@ -918,6 +1083,189 @@ t_end
 expect_ok bench-warp-aniso-axes "$BIN" bench warp --method direct --scale 2 --aniso 4 --size 4 --texture 32 --backend cpu
 grep -q '^homography: 0.5,0,0,0,0.125,0,0,0,1$' "$RES/bench-warp-aniso-axes.out" ||
     t_why "homography line: $(grep '^homography' "$RES/bench-warp-aniso-axes.out")"
+t_end
+
+# ---------------------------------------------------------------- warp pixels: alpha, colour, types
+# png_write KIND FILE: an 8-bit PNG written byte for byte (Python's zlib), so
+# the stored values are exactly the ones named here. redgreen: 64x64 RGBA, a
+# 32x32 opaque red square on fully transparent green (unassociated, as PNG
+# stores it); checker: 64x64 RGB, 1-texel black and white squares (sRGB
+# codes 0 and 255).
+png_write() {
+    "$PY" - "$1" "$WORK/$2" <<'EOF'
+import struct, sys, zlib
+kind, path = sys.argv[1], sys.argv[2]
+n = 64
+if kind == "redgreen":
+    ctype = 6
+    rows = [[v for x in range(n) for v in ((255, 0, 0, 255) if 16 <= x < 48 and 16 <= y < 48
+                                            else (0, 255, 0, 0))] for y in range(n)]
+else:
+    ctype = 2
+    rows = [[255 * ((x + y) % 2) for x in range(n) for _ in range(3)] for y in range(n)]
+raw = b"".join(b"\0" + bytes(r) for r in rows)
+def chunk(t, d):
+    return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
+open(path, "wb").write(b"\x89PNG\r\n\x1a\n" +
+                       chunk(b"IHDR", struct.pack(">IIBBBBB", n, n, 8, ctype, 0, 0, 0)) +
+                       chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+EOF
+}
+
+# png_values FILE: the stored integer values of each pixel, one pixel a line
+# ("R G B A"), read by oiiotool without converting alpha.
+png_values() {
+    "$OIIOTOOL" --iconfig oiio:UnassociatedAlpha 1 --dumpdata "$WORK/$1" |
+        sed -n 's/^ *Pixel ([0-9]*, [0-9]*): \([0-9 ]*\)(.*/\1/p'
+}
+
+if [ -z "$OIIOTOOL" ]; then
+    skip warp-pixels "oiiotool (openimageio-tools) is not installed"
+else
+    png_write redgreen redgreen.png
+    png_write checker checker8.png
+    # An output pixel with any alpha shows only red: the transparent green
+    # texels weigh alpha = 0 in the premultiplied average. Exact, not within
+    # a tolerance: the green channel of a premultiplied average of texels
+    # whose green times alpha is 0 is 0 before rounding.
+    expect_ok warp-alpha-premultiplied "$BIN" warp redgreen.png redgreen-out.png --backend cpu \
+        --homography 0.8,0,6.4,0,0.8,6.4,0,0,1
+    png_values redgreen-out.png >"$RES/rg.values"
+    awk '$4 > 0 && ($2 != 0 || $3 != 0) { bad++ } $4 > 0 && $4 < 255 { edge++ }
+         END { exit !(NR == 4096 && bad == 0 && edge > 0) }' "$RES/rg.values" ||
+        t_why "a pixel with alpha > 0 has green or blue, or no edge pixels: $(awk '$4 > 0 && $2 > 0' "$RES/rg.values" | head -n 1)"
+    grep -q '^pixels: colour sRGB, filtered in linear light, written re-encoded; alpha channel 3, filtered premultiplied; output uint8$' \
+        "$RES/warp-alpha-premultiplied.out" || t_why "pixels line: $(grep '^pixels' "$RES/warp-alpha-premultiplied.out")"
+    t_end
+    # The control: filtered as stored, the green bleeds into the edge, so
+    # the test above can fail.
+    expect_ok warp-alpha-no-premultiply "$BIN" warp redgreen.png redgreen-raw.png --backend cpu \
+        --homography 0.8,0,6.4,0,0.8,6.4,0,0,1 --no-premultiply
+    png_values redgreen-raw.png | awk '$4 > 0 && $2 > 0 { g++ } END { exit !(g > 0) }' ||
+        t_why "no green at the edges without premultiplying"
+    t_end
+
+    # A 1-texel black and white checker minified 8x: the linear-light mean
+    # 0.5, encoded back to sRGB, is 0.7354 = 187.5/255. Within one code (the
+    # rounding of 187.5 and the filter's residual at the checker's frequency,
+    # below 1e-6).
+    expect_ok warp-srgb-mean "$BIN" warp checker8.png checker8-out.png --backend cpu \
+        --homography 0.125,0,0,0,0.125,0,0,0,1 --size 8x8
+    png_values checker8-out.png | awk '{ for (i = 1; i <= NF; i++) if ($i < 187 || $i > 188) bad++ }
+         END { exit !(NR == 64 && bad == 0) }' ||
+        t_why "not every value 187 or 188: $(png_values checker8-out.png | sort | uniq -c | head -n 3 | tr '\n' ' ')"
+    t_end
+    # The same as linear values: the encoded mean 127.5, within one code.
+    expect_ok warp-srgb-as-linear "$BIN" warp checker8.png checker8-lin.png --backend cpu \
+        --homography 0.125,0,0,0,0.125,0,0,0,1 --size 8x8 --colorspace linear
+    png_values checker8-lin.png | awk '{ for (i = 1; i <= NF; i++) if ($i < 127 || $i > 128) bad++ }
+         END { exit !(NR == 64 && bad == 0) }' ||
+        t_why "not every value 127 or 128: $(png_values checker8-lin.png | sort | uniq -c | head -n 3 | tr '\n' ' ')"
+    t_end
+    # A float output holds the linear light itself: 0.5, within half's
+    # precision (2^-11 relative) and the filter's residual.
+    expect_ok warp-srgb-to-float "$BIN" warp checker8.png checker8-out.exr --backend cpu \
+        --homography 0.125,0,0,0,0.125,0,0,0,1 --size 8x8
+    "$OIIOTOOL" --info -v "$WORK/checker8-out.exr" >"$RES/exr.info"
+    grep -q 'half openexr' "$RES/exr.info" || t_why "EXR is not half (the input is 8-bit; EXR holds half and float)"
+    grep -q 'oiio:ColorSpace: "Linear"' "$RES/exr.info" || t_why "EXR not tagged Linear"
+    "$OIIOTOOL" --dumpdata "$WORK/checker8-out.exr" | sed -n 's/^ *Pixel ([0-9]*, [0-9]*): //p' |
+        awk '{ for (i = 1; i <= NF; i++) if ($i < 0.4995 || $i > 0.5005) bad++ } END { exit !(NR == 64 && bad == 0) }' ||
+        t_why "EXR values not 0.5"
+    t_end
+    # --type uint16: the same mean at 16 bits, 0.735357 * 65535 = 48192.6,
+    # within 2 codes.
+    expect_ok warp-type-uint16 "$BIN" warp checker8.png checker8-16.png --backend cpu \
+        --homography 0.125,0,0,0,0.125,0,0,0,1 --size 8x8 --type uint16
+    "$OIIOTOOL" --info "$WORK/checker8-16.png" | grep -q 'uint16 png' || t_why "not a 16-bit PNG"
+    png_values checker8-16.png | awk '{ for (i = 1; i <= NF; i++) if ($i < 48190 || $i > 48195) bad++ }
+         END { exit !(NR == 64 && bad == 0) }' || t_why "16-bit values not 48192.6 +- 2"
+    t_end
+
+    # Metadata: the input's copyright and resolution carried, wavetex named,
+    # an Exif orientation applied (the same image as the file turned upright
+    # by oiiotool --reorient, bit for bit).
+    "$OIIOTOOL" --pattern checker:width=4:height=4:color1=0.2,0.4,0.6:color2=1,0.5,0 24x16 3 -d float \
+        --attrib Orientation 6 --attrib Copyright "wavetex test" --attrib:type=float XResolution 300 --attrib ResolutionUnit in \
+        -o "$WORK/oriented.tif" >/dev/null 2>&1
+    "$OIIOTOOL" "$WORK/oriented.tif" --reorient -o "$WORK/upright.tif" >/dev/null 2>&1
+    expect_ok warp-orientation "$BIN" warp oriented.tif oriented-out.pfm --backend cpu \
+        --homography 0.5,0,0,0,0.5,0,0,0,1
+    grep -q '^input: oriented.tif, 16x24, 3 channels' "$RES/warp-orientation.out" || t_why "not read upright (16x24)"
+    grep -q 'Exif orientation 6 applied$' "$RES/warp-orientation.out" || t_why "orientation not reported"
+    run warp-upright "$BIN" warp upright.tif upright-out.pfm --backend cpu --homography 0.5,0,0,0,0.5,0,0,0,1
+    [ "$(pfm_max_diff oriented-out.pfm upright-out.pfm)" = 0 ] || t_why "differs from the upright file's warp"
+    t_end
+    expect_ok warp-metadata "$BIN" warp oriented.tif meta-out.tif --backend cpu --homography 1,0,0,0,1,0,0,0,1
+    "$OIIOTOOL" --info -v "$WORK/meta-out.tif" >"$RES/meta.info"
+    grep -q 'Copyright: "wavetex test"' "$RES/meta.info" || t_why "copyright not carried"
+    grep -q 'XResolution: 300' "$RES/meta.info" || t_why "resolution not carried"
+    grep -q 'Orientation: 1' "$RES/meta.info" || t_why "orientation not reset to 1"
+    grep -q 'Software: "wavetex ' "$RES/meta.info" || t_why "Software not wavetex"
+    grep -q 'ImageDescription: "wavetex warp: method interp' "$RES/meta.info" || t_why "no ImageDescription"
+    grep -q 'float tiff' "$RES/meta.info" || t_why "float input not written float"
+    t_end
+
+    "$OIIOTOOL" --pattern constant:color=0.5,0.5,0.5 8x8 3 -d uint8 --attrib oiio:ColorSpace AdobeRGB \
+        -o "$WORK/adobe.png" >/dev/null 2>&1
+    expect_failure warp-colorspace-unsupported 1 adobe.png adobe-out.png "" \
+        "$BIN" warp adobe.png adobe-out.png --backend cpu --homography 1,0,0,0,1,0,0,0,1
+    expect_ok warp-colorspace-override "$BIN" warp adobe.png adobe-out.png --backend cpu \
+        --homography 1,0,0,0,1,0,0,0,1 --colorspace linear
+    [ -f "$WORK/adobe-out.png" ] || t_why "OUT not written"
+    t_end
+fi
+expect_failure warp-type-bad 2 tiny.pfm out.pfm "" "$BIN" warp tiny.pfm out.pfm --homography "$ID" --type int8
+expect_failure warp-type-format 2 tiny.pfm out.jpg "" "$BIN" warp tiny.pfm out.jpg --homography "$ID" --type uint16
+expect_failure warp-type-pfm 2 tiny.pfm out.pfm "" "$BIN" warp tiny.pfm out.pfm --homography "$ID" --type half
+expect_failure warp-colorspace-bad 2 tiny.pfm out.pfm "" "$BIN" warp tiny.pfm out.pfm --homography "$ID" --colorspace rec709
+
+# Any size with every method: odd, prime, 1 x N. interp against direct (the
+# same texel model) to 100 dB: they agree to rounding (inf on these); the
+# wavelet method against direct-d6 (its model) to 45 dB: it gives 52 to 67
+# dB at the default tol on this texture, a broken level rule gives 20.
+"$PY" - "$WORK" <<'PYEOF'
+import struct, sys
+for (w, h) in [(1, 7), (7, 1), (13, 1), (31, 17), (1, 1)]:
+    vals = [(i * 37 % 11) / 10 for i in range(w * h)]
+    open(sys.argv[1] + "/size-%dx%d.pfm" % (w, h), "wb").write(
+        b"Pf\n%d %d\n-1.0\n" % (w, h) + struct.pack("<%df" % len(vals), *vals))
+PYEOF
+for size in 1x7 7x1 13x1 31x17 1x1; do
+    t_begin "warp-size-$size"
+    for m in interp:direct wavelet:direct-d6 ewa:direct trilinear:direct bilinear:direct direct-d6:direct; do
+        run "warp-size-$size-${m%%:*}" "$BIN" warp "size-$size.pfm" size-out.pfm --backend cpu \
+            --homography 0.3,0.1,0,-0.1,0.3,0,0,0,1 --size 8x8 --method "${m%%:*}" --compare "${m#*:}"
+        [ "$RC" = 0 ] || t_why "${m%%:*}: exit $RC: $(head -n 1 "$RES/warp-size-$size-${m%%:*}.err")"
+        psnr=$(sed -n 's/^PSNR: \([^ ]*\) dB .*/\1/p' "$RES/warp-size-$size-${m%%:*}.out")
+        case ${m%%:*}:$psnr in
+        *:) t_why "${m%%:*}: no PSNR line" ;;
+        *:inf | ewa:* | trilinear:* | bilinear:* | direct-d6:*) ;;
+        interp:*) lt 100 "$psnr" || t_why "interp: $psnr dB against direct, expected > 100" ;;
+        wavelet:*) lt 45 "$psnr" || t_why "wavelet: $psnr dB against direct-d6, expected > 45" ;;
+        esac
+    done
+    t_end
+done
+
+# The values --help gives as examples, read from the help itself: both forms
+# of its --perspective example give the same image, and its homographies run.
+t_begin warp-help-option-examples
+"$BIN" warp --help >"$RES/help-examples.txt"
+p1=$(grep -o "'0,0 16,8 [^']*'" "$RES/help-examples.txt" | tr -d "'")
+p2=$(grep -oE '^ +0,0,16,8[0-9,]*$' "$RES/help-examples.txt" | tr -d ' ')
+[ -n "$p1" ] && [ -n "$p2" ] || t_why "the --perspective examples were not found in the help"
+run help-p1 "$BIN" warp checker.pfm help-p1.pfm --backend cpu --perspective "$p1" --size 64x64
+[ "$RC" = 0 ] || t_why "pair form: exit $RC"
+run help-p2 "$BIN" warp checker.pfm help-p2.pfm --backend cpu --perspective "$p2" --size 64x64
+[ "$RC" = 0 ] || t_why "comma form: exit $RC"
+[ "$(pfm_max_diff help-p1.pfm help-p2.pfm)" = 0 ] || t_why "the two forms differ"
+for hom in $(sed -n 's/.*(identity:$//p; s/^ *\([0-9.,]*\); minify by 4: \([0-9.,]*\))$/\1 \2/p' "$RES/help-examples.txt"); do
+    run help-hom "$BIN" warp checker.pfm help-hom.pfm --backend cpu --homography "$hom"
+    [ "$RC" = 0 ] || t_why "--homography $hom: exit $RC"
+done
+grep -q '^ *1,0,0,0,1,0,0,0,1; minify by 4: 0.25,0,0,0,0.25,0,0,0,1)$' "$RES/help-examples.txt" ||
+    t_why "the --homography examples were not found in the help"
 t_end
 
 # ---------------------------------------------------------------- bench, demo
@@ -1117,6 +1465,17 @@ if [ "$have_opencl" = yes ]; then
         rm -f "$WORK/$out"
     done
 
+    # warp's default leaves a CPU device for the C path (measured as fast on
+    # the same cores); a GPU would be used. --backend opencl still uses it.
+    sel=$("$BIN" info | sed -n 's/^selected: \[\([0-9]*\)\].*/\1/p')
+    if [ -n "$sel" ] && "$BIN" info | grep -q "^  \[$sel\] CPU "; then
+        expect_ok warp-default-cpu-device "$BIN" warp checker.pfm out.pfm --homography "$ID" --size 8x8
+        grep -Eq '^backend: cpu \(default: the OpenCL device \[[0-9]+\] .* is this machine.s CPU, where the C path is as fast; --backend opencl uses it\); threads [0-9]+$' \
+            "$RES/warp-default-cpu-device.out" || t_why "backend line: $(grep '^backend' "$RES/warp-default-cpu-device.out")"
+        t_end
+        rm -f "$WORK/out.pfm"
+    fi
+
     # The default is OpenCL; the two backends compute the same transform.
     # Device names vary between machines: golden without them.
     rm -f "$WORK/ocl.pfm" "$WORK/back.pfm"
@@ -1263,11 +1622,12 @@ if [ "$have_opencl" = yes ]; then
         expect_failure compress-device-fails 1 rgb.pfm out.pfm "^wavetex: compress: decomposing 'rgb.pfm': $FAILED" \
             env "$BADBUILD" "$BIN" compress rgb.pfm out.pfm --keep 0.2
         expect_failure warp-device-fails 1 checker.pfm out.pfm "^wavetex: warp: decomposing 'checker.pfm': $FAILED" \
-            env "$BADBUILD" "$BIN" warp checker.pfm out.pfm --perspective "$HORIZON" --size 16x16 --method wavelet
+            env "$BADBUILD" "$BIN" warp checker.pfm out.pfm --perspective "$HORIZON" --size 16x16 --method wavelet \
+            --backend opencl
         rm -f "$WORK/redo.pfm"
         t_begin warp-device-fails-fallback
         run warp-device-fails-fallback env "$BADBUILD" "$BIN" warp checker.pfm redo.pfm \
-            --perspective "$HORIZON" --size 16x16 --fallback-cpu --method wavelet
+            --perspective "$HORIZON" --size 16x16 --fallback-cpu --method wavelet --backend opencl
         [ "$RC" = 0 ] || t_why "exit $RC, expected 0"
         grep -Eq "^wavetex: warp: $REDO$FAILED" "$RES/warp-device-fails-fallback.err" ||
             t_why "stderr: $(head -n 1 "$RES/warp-device-fails-fallback.err")"
@@ -1281,7 +1641,8 @@ if [ "$have_opencl" = yes ]; then
 
         # The merge alone failing: a 33x17 texture has 0 levels, so its
         # decomposition does no device work and the merge's build comes first.
-        ODDWARP="--homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8 --method wavelet"
+        # (warp leaves a CPU device for the C path unless --backend opencl.)
+        ODDWARP="--homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8 --method wavelet --backend opencl"
         # shellcheck disable=SC2086
         expect_failure warp-merge-fails 1 odd.pfm out.pfm "^wavetex: warp: warping \(wavelet method\): $FAILED" \
             env "$BADBUILD" "$BIN" warp odd.pfm out.pfm $ODDWARP
@@ -1295,7 +1656,7 @@ if [ "$have_opencl" = yes ]; then
         grep -q '^  execution: .*, merge on cpu in double$' "$RES/warp-merge-fails-fallback.out" ||
             t_why "the merge was not redone on the CPU"
         # shellcheck disable=SC2086
-        run warp-merge-cpu "$BIN" warp odd.pfm odd-cpu.pfm $ODDWARP --backend cpu
+        run warp-merge-cpu "$BIN" warp odd.pfm odd-cpu.pfm ${ODDWARP% --backend opencl} --backend cpu
         d=$(pfm_max_diff odd-cpu.pfm redo.pfm)
         [ "$d" = 0 ] || t_why "differs from --backend cpu: $d"
         t_end

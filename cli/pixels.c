@@ -1,0 +1,310 @@
+/* Pixels as files hold them (cli/cli.h): colour encoding and alpha.
+ *
+ * A resampling filter averages its inputs, and an average means something
+ * only for linear light with associated alpha: averaging sRGB-encoded
+ * values darkens a fine black and white pattern (its mean 0.5 encodes to
+ * 0.735, not 0.5), and averaging unassociated colour lets the colour of
+ * fully transparent texels bleed into the edges of opaque ones. So the
+ * warp decodes what it reads into that form and encodes its result back
+ * into the convention of the output format, as OpenImageIO's own
+ * conversions (oiio:ColorSpace, oiio:UnassociatedAlpha) describe them. */
+#include "cli.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const colorspace_names[] = { "auto", "linear", "srgb", NULL };
+/* In wtio_type's order from WTIO_TYPE_UINT8. */
+static const char *const type_names[] = { "uint8", "uint16", "half", "float", NULL };
+
+void cli_pixel_opts_init(cli_pixel_opts *o)
+{
+    o->premultiply = 1;
+    o->colorspace = CLI_CS_AUTO;
+    o->type = WTIO_TYPE_AUTO;
+}
+
+int cli_pixel_option(cli_pixel_opts *o, int opt, const char *arg)
+{
+    int k;
+    switch (opt) {
+    case CLI_OPT_NO_PREMULTIPLY:
+        o->premultiply = 0;
+        return 0;
+    case CLI_OPT_COLORSPACE:
+        if (cli_parse_choice("--colorspace", arg, colorspace_names, &k) != 0)
+            return -1;
+        o->colorspace = (cli_colorspace)k;
+        return 0;
+    case CLI_OPT_TYPE:
+        if (cli_parse_choice("--type", arg, type_names, &k) != 0)
+            return -1;
+        o->type = (wtio_type)(WTIO_TYPE_UINT8 + k);
+        return 0;
+    default:
+        return -1;
+    }
+}
+
+/* "uint8, uint16" for a mask of wtio_output_types. */
+static void type_list(int mask, char *buf, size_t cap)
+{
+    size_t used = 0;
+    int t;
+    buf[0] = '\0';
+    for (t = WTIO_TYPE_UINT8; t <= WTIO_TYPE_FLOAT; ++t) {
+        int n;
+        if (!(mask & WTIO_TYPE_BIT(t)))
+            continue;
+        n = snprintf(buf + used, cap - used, "%s%s", used ? ", " : "",
+                     wtio_type_name((wtio_type)t));
+        if (n < 0 || (size_t)n >= cap - used)
+            break;
+        used += (size_t)n;
+    }
+}
+
+int cli_pixels_check_output(const char *out, const cli_pixel_opts *o)
+{
+    const int mask = wtio_output_types(out);
+    char list[64];
+    if (o->type == WTIO_TYPE_AUTO || (mask & WTIO_TYPE_BIT(o->type)))
+        return CLI_EXIT_OK;
+    type_list(mask, list, sizeof list);
+    return cli_usage_error("--type %s: the format of '%s' does not hold %s pixels (it holds %s)",
+                           wtio_type_name(o->type), out, wtio_type_name(o->type),
+                           list[0] ? list : "none wavetex knows");
+}
+
+/* The sRGB transfer functions (IEC 61966-2-1), extended to values outside
+ * [0, 1] by their own formulas, so a float file forced to sRGB keeps its
+ * negatives linear and its highlights on the power curve. */
+static double srgb_to_linear(double v)
+{
+    return v <= 0.04045 ? v / 12.92 : pow((v + 0.055) / 1.055, 2.4);
+}
+
+static double linear_to_srgb(double v)
+{
+    return v <= 0.0031308 ? v * 12.92 : 1.055 * pow(v, 1.0 / 2.4) - 0.055;
+}
+
+static double gamma_to_linear(double v, double g)
+{
+    return v > 0 ? pow(v, g) : v;
+}
+
+static double linear_to_gamma(double v, double g)
+{
+    return v > 0 ? pow(v, 1.0 / g) : v;
+}
+
+/* Lower-case copy of s into buf. */
+static void lower_copy(const char *s, char *buf, size_t cap)
+{
+    size_t i;
+    for (i = 0; s[i] && i + 1 < cap; ++i)
+        buf[i] = (char)tolower((unsigned char)s[i]);
+    buf[i] = '\0';
+}
+
+/* What the file's colour-space name means: 1 sRGB, 0 linear, 2 a pure
+ * gamma (*gamma set), -1 a space wavetex does not convert. */
+static int classify_space(const char *name, double file_gamma, double *gamma)
+{
+    char cs[64];
+    lower_copy(name, cs, sizeof cs);
+    *gamma = 0;
+    if (strstr(cs, "lin") != NULL || strcmp(cs, "raw") == 0 || strcmp(cs, "scene_linear") == 0)
+        return 0;
+    if (strstr(cs, "srgb") != NULL)
+        return 1;
+    if (strncmp(cs, "gamma", 5) == 0) {
+        double g = file_gamma;
+        if (!(g > 0)) {
+            char *end;
+            g = strtod(cs + 5, &end);
+        }
+        if (!(g > 0.1 && g < 10))
+            return -1;
+        *gamma = g;
+        return fabs(g - 1.0) < 1e-6 ? 0 : 2;
+    }
+    return -1;
+}
+
+int cli_pixels_decode(const char *path, wtio_image *img, const cli_pixel_opts *o,
+                      cli_pixel_state *s)
+{
+    const size_t c = (size_t)img->channels;
+    const size_t n = (size_t)img->width * (size_t)img->height;
+    const int a = img->alpha_channel >= 0 && img->alpha_channel < img->channels
+                      ? img->alpha_channel
+                      : -1;
+    const int integer = img->type == WTIO_TYPE_UINT8 || img->type == WTIO_TYPE_UINT16;
+    size_t i, k;
+    int kind;
+    memset(s, 0, sizeof *s);
+    s->alpha_channel = a;
+    s->in_type = img->type;
+    if (o->colorspace == CLI_CS_SRGB) {
+        kind = 1;
+    } else if (o->colorspace == CLI_CS_LINEAR) {
+        kind = 0;
+    } else if (img->colorspace[0] == '\0') {
+        kind = integer; /* what 8- and 16-bit pictures without a tag are */
+    } else {
+        kind = classify_space(img->colorspace, img->gamma, &s->gamma);
+        if (kind < 0) {
+            cli_error("'%s' says its colour space is '%s', which wavetex does not convert; "
+                      "give --colorspace linear (filter the values as they are) or "
+                      "--colorspace srgb",
+                      path, img->colorspace);
+            return CLI_EXIT_FAILURE;
+        }
+        /* A float file tagged sRGB is taken at its word; so is an integer
+         * file tagged linear. */
+    }
+    s->decoded = kind != 0;
+    snprintf(s->space, sizeof s->space, "%s",
+             kind == 1 ? "sRGB" : kind == 2 ? img->colorspace : "linear");
+    s->premultiplied = a >= 0 && o->premultiply;
+    s->associated_on_read = s->premultiplied && !img->alpha_associated;
+    if (!s->decoded && !s->associated_on_read)
+        return CLI_EXIT_OK;
+    for (i = 0; i < n; ++i) {
+        float *px = img->pixels + i * c;
+        const double alpha = a >= 0 ? px[a] : 1.0;
+        /* Stored associated colour is decoded as colour: divided by alpha
+         * first (where it is not 0), multiplied again after. */
+        const int undo = s->decoded && a >= 0 && img->alpha_associated && alpha > 0;
+        for (k = 0; k < c; ++k) {
+            double v;
+            if ((int)k == a)
+                continue;
+            v = px[k];
+            if (undo)
+                v /= alpha;
+            if (s->decoded)
+                v = kind == 2 ? gamma_to_linear(v, s->gamma) : srgb_to_linear(v);
+            if (undo || (s->premultiplied && !img->alpha_associated))
+                v *= alpha;
+            px[k] = (float)v;
+        }
+    }
+    return CLI_EXIT_OK;
+}
+
+wtio_type cli_pixels_output_type(const char *out, const cli_pixel_opts *o,
+                                 const cli_pixel_state *s)
+{
+    return o->type != WTIO_TYPE_AUTO ? o->type : wtio_output_type_for(out, s->in_type);
+}
+
+/* Whether the output's colour is encoded back (integer types keep the
+ * input's encoding; half and float files hold linear light). */
+static int encodes(wtio_type t, const cli_pixel_state *s)
+{
+    return s->decoded && (t == WTIO_TYPE_UINT8 || t == WTIO_TYPE_UINT16);
+}
+
+int cli_pixels_write(const char *out, float *pixels, int width, int height, int channels,
+                     const wtio_image *in, const cli_pixel_opts *o, const cli_pixel_state *s,
+                     const char *description)
+{
+    const size_t c = (size_t)channels;
+    const size_t n = (size_t)width * (size_t)height;
+    const int a = s->alpha_channel < channels ? s->alpha_channel : -1;
+    const wtio_type type = cli_pixels_output_type(out, o, s);
+    const int encode = encodes(type, s);
+    /* Premultiplied while filtering: unassociated again for formats whose
+     * convention it is (PNG ...), kept for EXR and TIFF. */
+    const int unassociate = s->premultiplied && a >= 0 && wtio_output_alpha_unassociated(out);
+    const int associated_out = a >= 0 && (s->premultiplied ? !unassociate : in->alpha_associated);
+    char software[64], err[1024];
+    wtio_write_opts wo;
+    size_t i, k;
+    if (encode || unassociate) {
+        for (i = 0; i < n; ++i) {
+            float *px = pixels + i * c;
+            const double alpha = a >= 0 ? px[a] : 1.0;
+            /* Colour is encoded unassociated, then associated again where
+             * the output keeps associated alpha. A pixel of alpha 0 has no
+             * colour: 0. */
+            const int divide = s->premultiplied && a >= 0;
+            for (k = 0; k < c; ++k) {
+                double v;
+                if ((int)k == a)
+                    continue;
+                v = px[k];
+                if (divide)
+                    v = alpha > 0 ? v / alpha : 0.0;
+                if (encode)
+                    v = s->gamma > 0 ? linear_to_gamma(v, s->gamma) : linear_to_srgb(v);
+                if (divide && !unassociate)
+                    v *= alpha;
+                px[k] = (float)v;
+            }
+        }
+    }
+    memset(&wo, 0, sizeof wo);
+    wo.type = type;
+    wo.alpha_channel = a;
+    wo.alpha_associated = associated_out;
+    if (encode) {
+        wo.colorspace = s->gamma > 0 ? in->colorspace : "sRGB";
+        wo.gamma = s->gamma;
+    } else {
+        wo.colorspace = s->decoded ? "Linear" : (in->colorspace[0] ? in->colorspace : NULL);
+    }
+    wo.meta = in->meta;
+    snprintf(software, sizeof software, "wavetex %s", wt_version_string());
+    wo.software = software;
+    wo.description = description;
+    if (wtio_write_ex(out, pixels, width, height, channels, &wo, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        return CLI_EXIT_FAILURE;
+    }
+    return CLI_EXIT_OK;
+}
+
+void cli_pixels_describe(const char *out, const cli_pixel_opts *o, const cli_pixel_state *s,
+                         char *buf, size_t cap)
+{
+    const wtio_type type = cli_pixels_output_type(out, o, s);
+    int n;
+    if (s->decoded)
+        n = snprintf(buf, cap, "colour %s, filtered in linear light, written %s", s->space,
+                     encodes(type, s) ? "re-encoded" : "linear");
+    else
+        n = snprintf(buf, cap, "colour %s, filtered as stored", s->space);
+    if (n < 0 || (size_t)n >= cap)
+        return;
+    if (s->alpha_channel >= 0)
+        n += snprintf(buf + n, cap - (size_t)n, "; alpha channel %d, %s", s->alpha_channel,
+                      s->premultiplied ? "filtered premultiplied" : "filtered as stored");
+    if (n < 0 || (size_t)n >= cap)
+        return;
+    snprintf(buf + n, cap - (size_t)n, "; output %s", wtio_type_name(type));
+}
+
+void cli_pixel_help(FILE *f)
+{
+    fprintf(f,
+            "  --colorspace C      how IN's values encode light: auto (default: sRGB for\n"
+            "                      8- and 16-bit files tagged sRGB or untagged, linear for\n"
+            "                      half and float files and files tagged linear), srgb\n"
+            "                      (decoded to linear light before filtering, encoded back\n"
+            "                      for 8- and 16-bit outputs) or linear (filtered as\n"
+            "                      they are)\n"
+            "  --no-premultiply    filter an alpha channel like any other; by default an\n"
+            "                      image with alpha is filtered premultiplied (colour times\n"
+            "                      alpha) and written in OUT's convention (PNG, TGA, GIF,\n"
+            "                      WebP: unassociated; EXR, TIFF: associated)\n"
+            "  --type T            OUT's data type: uint8, uint16, half or float (default:\n"
+            "                      IN's, where OUT's format holds it, else the nearest it\n"
+            "                      holds); integer types are clamped to [0, 1] and rounded\n");
+}
