@@ -9,8 +9,18 @@ CC      ?= cc
 CXX     ?= c++
 PYTHON  ?= /usr/bin/python3
 
-VERSION_MAJOR := 0
-VERSION       := 0.1.0
+# The version is set in one place, include/wavetex.h (WT_VERSION_MAJOR,
+# _MINOR, _PATCH): wt_version_string() and `wavetex --version` compile it in,
+# the soname's number and the pkg-config file's Version are read from it here
+# (make examples-check checks that all four agree).
+wt_header_version = $(shell sed -n 's/^.define WT_VERSION_$(1)  *\([0-9][0-9]*\)[[:space:]]*$$/\1/p' include/wavetex.h)
+VERSION_MAJOR := $(call wt_header_version,MAJOR)
+VERSION_MINOR := $(call wt_header_version,MINOR)
+VERSION_PATCH := $(call wt_header_version,PATCH)
+ifneq ($(words $(VERSION_MAJOR) $(VERSION_MINOR) $(VERSION_PATCH)),3)
+$(error cannot read WT_VERSION_MAJOR/MINOR/PATCH from include/wavetex.h)
+endif
+VERSION       := $(VERSION_MAJOR).$(VERSION_MINOR).$(VERSION_PATCH)
 SONAME        := libwavetex.so.$(VERSION_MAJOR)
 
 ifeq ($(V),1)
@@ -132,7 +142,7 @@ $(PORTBIN): $(PORT_SRC) $(STLIB) include/wavetex.h $(wildcard lib/*.h tests/*.h 
 	@$(if $(Q),echo "  CCLD    $@")
 	$(Q)$(CC) $(CFLAGS_ALL) -Itests -o $@ $(PORT_SRC) $(STLIB) $(LDFLAGS_ALL) $(CL_LIBS) -lm
 
-$(PCFILE): Makefile
+$(PCFILE): Makefile include/wavetex.h
 	@mkdir -p $(BUILD)
 	$(Q)printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: wavetex\nDescription: Wavelet based space-variant texture resampling\nVersion: %s\nRequires.private: OpenCL\nLibs: -L$${libdir} -lwavetex\nLibs.private: -lm\nCflags: -I$${includedir}\n' '$(PREFIX)' '$(VERSION)' > $@
 
@@ -210,6 +220,40 @@ install: all
 	install -m 755 $(CLI) $(DESTDIR)$(PREFIX)/bin/
 	install -d $(DESTDIR)$(PREFIX)/lib/wavetex
 	install -m 755 $(OIIO_MOD) $(DESTDIR)$(PREFIX)/lib/wavetex/
+
+# ---- The library as a product (examples/README.md, docs/abi.md)
+# examples/ built with `pkg-config wavetex` against a staged `make install`
+# and run (the C program, and the Python one through ctypes with its struct
+# layouts checked against the header); the version numbers must agree.
+EX_STAGE  := $(abspath $(BUILD)/stage)
+EX_PREFIX := /usr/local
+.PHONY: examples-check
+examples-check: all
+	rm -rf $(EX_STAGE)
+	$(MAKE) --no-print-directory install DESTDIR=$(EX_STAGE) PREFIX=$(EX_PREFIX)
+	CC='$(CC)' PYTHON='$(PYTHON)' sh scripts/examples_check.sh $(EX_STAGE) $(EX_PREFIX) \
+	    $(BUILD)/examples
+
+# The exported ABI against abi/libwavetex.abi (libabigail's abidiff); it needs
+# DWARF: the library of this build when OPT has -g (the default), else one
+# built with -g in $(BUILD)/abi.
+ABI_BASELINE := abi/libwavetex.abi
+ifneq ($(filter -g%,$(OPT)),)
+ABI_LIB := $(SHLIB)
+ABI_DEP := $(SHLIB)
+else
+ABI_LIB := $(BUILD)/abi/libwavetex.so
+ABI_DEP := abi-lib
+endif
+.PHONY: abi-check abi-baseline abi-lib
+abi-lib:
+	$(MAKE) BUILD=$(BUILD)/abi OPT="-O2 -g" $(BUILD)/abi/libwavetex.so
+
+abi-check: $(ABI_DEP)
+	sh scripts/abi_check.sh check $(ABI_BASELINE) $(ABI_LIB)
+
+abi-baseline: $(ABI_DEP)
+	sh scripts/abi_check.sh baseline $(ABI_BASELINE) $(ABI_LIB)
 
 clean:
 	rm -rf $(BUILD) demo-out

@@ -219,7 +219,7 @@ void cmd_warp_help(FILE *f)
             "singular value of the inverse mapping's Jacobian, in texels per output\n"
             "pixel, at up to 64x64 pixel centres where W > 0, and how many of those\n"
             "centres lie beyond the horizon), backend, and estimate: the time of the\n"
-            "warp (not of --compare) from a pilot warp of up to 4 crops of 16x16 output\n"
+            "warp (not of --compare) from a pilot warp of up to 8 crops of 16x16 output\n"
             "pixels, as the time of a 1x1 call plus the time per pixel beyond it\n"
             "(one-time work such as building the texture's pyramid is done before the\n"
             "timing and not counted).\n"

@@ -12,7 +12,7 @@
 #define FOOTPRINT_GRID 64
 /* The pilot: up to PILOT_CROPS crops of PILOT_SIDE x PILOT_SIDE pixels. */
 #define PILOT_SIDE 16
-#define PILOT_CROPS 4
+#define PILOT_CROPS 8
 
 /* Sample k of n over 0 .. size - 1, both ends included. */
 static size_t grid_at(size_t k, size_t n, size_t size)
@@ -72,10 +72,11 @@ wt_status cli_warp_pilot(wt_context *ctx, const wt_texture *tex, const wt_mappin
                          const wt_prefilter *filter, size_t out_w, size_t out_h,
                          const wt_warp_params *params, cli_pilot *pilot)
 {
-    /* x spread as a Latin square over the y quarters, so that the crops see
-     * every quarter of the rows (a horizon's cost varies with y) and of the
-     * columns. */
-    static const int fx[PILOT_CROPS] = { 1, 5, 3, 7 }, fy[PILOT_CROPS] = { 1, 3, 5, 7 };
+    /* x spread as a Latin square over the y eighths, so that the crops see
+     * every eighth of the rows (a horizon's cost varies with y, steeply
+     * near it) and of the columns. */
+    static const int fx[PILOT_CROPS] = { 1, 11, 5, 15, 3, 13, 7, 9 },
+                     fy[PILOT_CROPS] = { 1, 3, 5, 7, 9, 11, 13, 15 };
     float out[PILOT_SIDE * PILOT_SIDE * 4]; /* the most channels there are */
     const size_t cw = out_w < PILOT_SIDE ? out_w : PILOT_SIDE;
     const size_t ch = out_h < PILOT_SIDE ? out_h : PILOT_SIDE;
@@ -89,7 +90,7 @@ wt_status cli_warp_pilot(wt_context *ctx, const wt_texture *tex, const wt_mappin
     p.progress_user = NULL;
     p.error_map = NULL;
     for (k = 0; k < PILOT_CROPS; ++k) {
-        const size_t x = (out_w - cw) * (size_t)fx[k] / 8, y = (out_h - ch) * (size_t)fy[k] / 8;
+        const size_t x = (out_w - cw) * (size_t)fx[k] / 16, y = (out_h - ch) * (size_t)fy[k] / 16;
         int overlaps = 0;
         /* Distinct pixels only: a small output gets fewer crops (one when
          * each would overlap the first). */

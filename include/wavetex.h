@@ -34,10 +34,18 @@ extern "C" {
 #define WT_API
 #endif
 
+/* The one place the version is set: the Makefile reads these three lines
+ * for the soname (libwavetex.so.MAJOR) and the pkg-config file's Version,
+ * and WT_VERSION_STRING is made from them. */
 #define WT_VERSION_MAJOR 0
 #define WT_VERSION_MINOR 1
 #define WT_VERSION_PATCH 0
-#define WT_VERSION_STRING "0.1.0"
+#define WT_VERSION_STR_(x) #x
+#define WT_VERSION_XSTR_(x) WT_VERSION_STR_(x)
+/* "MAJOR.MINOR.PATCH", a string literal. */
+#define WT_VERSION_STRING                                                     \
+    WT_VERSION_XSTR_(WT_VERSION_MAJOR) "." WT_VERSION_XSTR_(WT_VERSION_MINOR) \
+    "." WT_VERSION_XSTR_(WT_VERSION_PATCH)
 /* Encoded as MAJOR * 10000 + MINOR * 100 + PATCH. */
 #define WT_VERSION_NUMBER \
     (WT_VERSION_MAJOR * 10000 + WT_VERSION_MINOR * 100 + WT_VERSION_PATCH)

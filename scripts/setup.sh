@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Install what wavetex needs to build, test and benchmark, from Debian's packages
 # (imagemagick: `convert`, the peer that scripts/bench_interp.sh and `bench trade`
-# compare with; gnuplot-nox: the plot of `bench trade --plot`).
+# compare with; gnuplot-nox: the plot of `bench trade --plot`; abigail-tools:
+# abidw and abidiff, for make abi-check).
 # Idempotent: when every package is already present it only checks and exits.
 # Usage: scripts/setup.sh            (needs root or sudo when something is missing)
 set -euo pipefail
@@ -13,6 +14,7 @@ PACKAGES=(
   check
   python3-numpy python3-pywt
   imagemagick gnuplot-nox
+  abigail-tools
 )
 
 missing=()
