@@ -34,6 +34,72 @@ extern "C" {
 #define WT_API
 #endif
 
+/* ---- Threads and ownership.
+ *
+ * The library needs no set-up, and the only lock it takes on a caller's
+ * object is a texture's own: what may run at once follows from what each
+ * object holds.
+ *
+ * Context: not thread-safe. Calls given a ctx read and write it unlocked:
+ * its message buffer (cleared at the start of most calls, written on
+ * failure), and for OpenCL the device it opens on first use, its one
+ * command queue and its program cache. Calls on one context must not
+ * overlap, wt_context_errmsg and wt_context_device included: use one
+ * context per thread, or serialise the calls. A context holds nothing
+ * thread-specific, so it may be handed from thread to thread. Where a call
+ * accepts ctx = NULL (wt_dwt2d, wt_texture_create and wt_warp on the CPU;
+ * wt_texture_compress, wt_mapping_*) nothing is shared through it and the
+ * detailed message is dropped.
+ *
+ * Texture: the calls that take a const wt_texture * (wt_warp,
+ * wt_texture_get_info, wt_texture_band, wt_texture_reconstruct) may run at
+ * once on one texture, from any threads, each with its own context (or
+ * NULL). What they build on first need (the decomposition, the interp
+ * method's pyramids and their levels, the MIP pyramid) is built under the
+ * texture's mutex and kept until the texture is compressed or freed.
+ * wt_texture_compress and wt_texture_free need the texture to themselves:
+ * no other call on it may be running (compress replaces the CRS matrices
+ * and frees the pyramids that warps in flight read without the lock).
+ * Two exceptions, races in this version (ThreadSanitizer reports them):
+ *   - wt_warp reads the texture's decomposition pointer without the lock
+ *     (the methods that use it take the lock first), so a warp of another
+ *     method races with a call that is building the decomposition: call
+ *     wt_texture_get_info once, which builds it, before sharing a texture;
+ *   - wt_warp_stats.pyramid_levels and pyramid_bytes are read without the
+ *     lock: pass stats = NULL while another interp warp on the same
+ *     texture may be running, or expect them stale.
+ *
+ * Calls that touch no object (wt_version_*, wt_status_*, wt_dwt_levels_*,
+ * wt_dwt1d, wt_projection*, wt_crs_*, wt_psnr, wt_texture_levels_max, the
+ * *_defaults, wt_warp_params_set_tol, wt_prefilter_*, wt_method_name) use
+ * only their arguments and may run at once from any threads, on buffers
+ * no other thread is writing. wt_mapping_* are the same, but a failure
+ * writes ctx's message.
+ *
+ * Ownership: an object is allocated by its create call and freed by its
+ * free call only (both frees accept NULL). What a call returns into an
+ * object (wt_context_errmsg, wt_texture_band) is the object's: never free
+ * it. The strings of wt_status_string, wt_status_name, wt_prefilter_name,
+ * wt_method_name and wt_version_string are static. The caller's buffers
+ * and structs stay the caller's: no call keeps a pointer to one after it
+ * returns (wt_texture_create copies the pixels; wt_warp copies the mapping,
+ * prefilter and parameters, and follows their callbacks and `user`
+ * pointers during the call only). A texture keeps no pointer to a context:
+ * either may be freed first. What the library keeps lives on its objects:
+ * a texture's lazily built representations (until it is compressed or
+ * freed), a context's OpenCL device, queue and programs (until it is
+ * freed).
+ *
+ * Warp threads: wt_warp starts its worker threads (wt_warp_params.threads)
+ * and joins them before it returns; the calling thread works as one of
+ * them. The mapping's and prefilter's callbacks are called on the workers
+ * and the calling thread, at once unless threads = 1, so they must be safe
+ * to call concurrently with the same `user`. The progress callback is
+ * called on the calling thread only, between tiles, while no worker runs
+ * (the OpenCL device may still be busy on ctx's queue). No callback may
+ * pass the warp's ctx to a call or compress or free its texture; other
+ * calls follow the rules above. */
+
 /* The one place the version is set: the Makefile reads these three lines
  * for the soname (libwavetex.so.MAJOR) and the pkg-config file's Version,
  * and WT_VERSION_STRING is made from them. */
@@ -119,18 +185,26 @@ typedef enum wt_subband {
 /* ---- Context: owns the OpenCL platform/device/queue, a program cache and
  * the detailed message of the last failed call made with it. Creating a
  * context never touches OpenCL; the device is opened on first use or by
- * wt_context_opencl(). */
+ * wt_context_opencl().
+ * Thread safety: none; one call on a context at a time (see Threads and
+ * ownership). */
 typedef struct wt_context wt_context;
 
 WT_API wt_status wt_context_create(wt_context **out);
+/* Ownership: frees the context and its OpenCL objects; call it after every
+ * call on ctx has returned. Textures do not need the context to live. */
 WT_API void wt_context_free(wt_context *ctx); /* accepts NULL */
-/* Detailed message of the last failure on this context ("" when none). */
+/* Detailed message of the last failure on this context ("" when none).
+ * Ownership: points into ctx (a static "" for NULL): valid until
+ * wt_context_free, rewritten by the next call on ctx, so copy it first. */
 WT_API const char *wt_context_errmsg(const wt_context *ctx);
 
 /* Opens the OpenCL device chosen by WAVETEX_DEVICE (an index into the list of
  * wt_opencl_devices, or a case-insensitive substring of the device or platform
  * name; default: the first CPU device, else the first device). Idempotent.
- * WT_ERR_NO_OPENCL when there is no platform at all: the CPU path still works. */
+ * WT_ERR_NO_OPENCL when there is no platform at all: the CPU path still works.
+ * Thread safety: reads WAVETEX_DEVICE with getenv() on the first open: do
+ * not change the environment from another thread meanwhile. */
 WT_API wt_status wt_context_opencl(wt_context *ctx);
 
 typedef struct wt_device_info {
@@ -148,9 +222,11 @@ typedef struct wt_device_info {
 } wt_device_info;
 
 /* Fills up to `capacity` entries for every OpenCL device of every platform;
- * *count receives the total found. Zero devices is WT_ERR_NO_OPENCL. */
+ * *count receives the total found. Zero devices is WT_ERR_NO_OPENCL.
+ * Thread safety: takes no context and keeps nothing; any thread. */
 WT_API wt_status wt_opencl_devices(wt_device_info *infos, int capacity, int *count);
-/* The device this context opened (wt_context_opencl must have succeeded). */
+/* The device this context opened (wt_context_opencl must have succeeded),
+ * copied into *info. */
 WT_API wt_status wt_context_device(const wt_context *ctx, wt_device_info *info);
 
 /* Work-group size for the kernels: 0 x 0 lets the runtime choose (the
@@ -170,7 +246,8 @@ WT_API int wt_dwt_levels_2d(size_t width, size_t height);
  * The inverse expects the same `levels`. No Eq. (8) projection here. */
 WT_API wt_status wt_dwt1d(wt_precision precision, wt_direction direction,
                           void *data, size_t n, int levels);
-/* ctx may be NULL for WT_BACKEND_CPU; it receives detailed messages. */
+/* ctx may be NULL for WT_BACKEND_CPU; it receives detailed messages.
+ * Thread safety: a call on ctx when given one (OpenCL: its queue). */
 WT_API wt_status wt_dwt2d(wt_context *ctx, wt_backend backend, wt_precision precision,
                           wt_direction direction, void *plane, size_t width,
                           size_t height, int levels);
@@ -220,10 +297,14 @@ typedef struct wt_texture_params {
 WT_API void wt_texture_params_defaults(wt_texture_params *params);
 
 /* pixels: width*height*channels floats, interleaved, row-major. Non-finite
- * pixels are rejected (WT_ERR_NON_FINITE, message names the first one). */
+ * pixels are rejected (WT_ERR_NON_FINITE, message names the first one).
+ * Ownership: the pixels are copied (free them when it returns); ctx only
+ * receives messages and, for WT_BACKEND_OPENCL, runs the decomposition
+ * now: the texture keeps no pointer to it. */
 WT_API wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width,
                                    size_t height, int channels,
                                    const wt_texture_params *params, wt_texture **out);
+/* Thread safety: no other call on tex (a warp included) may be running. */
 WT_API void wt_texture_free(wt_texture *tex); /* accepts NULL */
 /* The most levels wt_texture_create allows for a width x height texture
  * with this wrap: the level rule applied to the represented period (the
@@ -244,10 +325,14 @@ typedef struct wt_texture_info {
     size_t bytes;                /* bytes of all CRS matrices */
 } wt_texture_info;
 
+/* Builds the decomposition on first need (under the texture's lock), so a
+ * call before sharing the texture leaves nothing of it to build later. */
 WT_API wt_status wt_texture_get_info(const wt_texture *tex, wt_texture_info *info);
 
 /* CRS of one level and subband: s exists at level == levels only, h/v/d at
- * 1..levels. Returns NULL otherwise. A texture with 0 levels has only s at 0. */
+ * 1..levels. Returns NULL otherwise. A texture with 0 levels has only s at 0.
+ * Ownership: the matrix is the texture's, read-only: wt_texture_compress
+ * replaces its arrays and wt_texture_free frees them. */
 WT_API const wt_crs *wt_texture_band(const wt_texture *tex, int level, wt_subband band);
 
 /* Compression of the stored representation, always from the full decomposition
@@ -278,6 +363,8 @@ typedef struct wt_compress_report {
     size_t kept_per_band[WT_MAX_LEVELS + 1][4];
 } wt_compress_report;
 
+/* Thread safety: needs tex to itself: no warp or other call on tex may be
+ * running (it rebuilds the CRS matrices and frees the built pyramids). */
 WT_API wt_status wt_texture_compress(wt_context *ctx, wt_texture *tex,
                                      const wt_compress_params *params,
                                      wt_compress_report *report);
@@ -330,7 +417,10 @@ WT_API wt_status wt_mapping_homography(wt_context *ctx, const double h[9], wt_ma
  * sets (three collinear) are refused. */
 WT_API wt_status wt_mapping_perspective(wt_context *ctx, const double src[8], const double dst[8],
                                         wt_mapping *out);
-/* User callbacks (all three required). */
+/* User callbacks (all three required).
+ * Ownership: stores the pointers only; *user must stay valid while a warp
+ * uses the mapping, and the callbacks may run on several threads at once
+ * (see Threads and ownership). */
 WT_API wt_status wt_mapping_callbacks(wt_context *ctx,
                                       int (*forward)(void *, double, double, double *, double *),
                                       int (*jacobian_det)(void *, double, double, double *),
@@ -354,7 +444,8 @@ typedef struct wt_prefilter {
     double sigma;     /* gaussian only (default 0.5) */
     double radius;    /* support radius (defaults: gaussian 2, box 0.5, tent 1,
                          raised cosine 1, mitchell 2, lanczos3 3, disc 0.5) */
-    double (*eval)(void *user, double r);   /* WT_FILTER_USER */
+    double (*eval)(void *user, double r);   /* WT_FILTER_USER; wt_warp may call
+                                               it on several threads at once */
     void *user;
 } wt_prefilter;
 
@@ -444,7 +535,8 @@ typedef struct wt_warp_params {
                                 (default tol / 10; the warp uses at most 1e-3
                                 with a signed prefilter) */
     float *error_map;        /* optional, out_w * out_h floats: the interp method's
-                                per-pixel error estimate (0 for other methods) */
+                                per-pixel error estimate (0 for other methods);
+                                written by the workers during the call only */
     wt_interp_device interp_device; /* interp with WT_BACKEND_OPENCL: what the device
                                 does (default SAMPLE; see wt_interp_device); with
                                 SAMPLE the device's pixels count 0 in error_map
@@ -455,7 +547,9 @@ typedef struct wt_warp_params {
                                 this many texture periods (or texture areas) is
                                 averaged (default 4) */
     void (*progress)(void *user, double fraction);   /* optional, per tile, from the
-                                                         calling thread */
+                                                         calling thread, no worker
+                                                         running (see Threads and
+                                                         ownership) */
     void *progress_user;
     /* Execution; none of these changes the output (bit for bit, except the
      * backend: see merge_precision). */
@@ -465,7 +559,8 @@ typedef struct wt_warp_params {
                                 are built on the host while the device merges
                                 the previous tile) */
     int threads;             /* host worker threads: 0 (default) = every online
-                                core, else 1..256 */
+                                core, else 1..256; started and joined within
+                                the call, the calling thread one of them */
     size_t tile_pixels;      /* output pixels per tile: 0 (default) = 1024 */
     wt_precision merge_precision; /* OpenCL merge accumulation: double (default)
                                 where the device has fp64, else float with
@@ -509,7 +604,12 @@ typedef struct wt_warp_stats {
 /* Resamples `tex` through `map` with prefilter `filter` into an out_w x out_h
  * image of tex's channel count (interleaved floats in `out`). `params` may be
  * NULL (the defaults); `stats` may be NULL. On failure the contents of `out`
- * are unspecified. */
+ * are unspecified.
+ * Thread safety: warps on one texture may run at once, each with its own
+ * ctx or NULL (exceptions: Threads and ownership); the OpenCL backend
+ * needs a ctx, which it uses from the calling thread only.
+ * Ownership: keeps nothing of its arguments after it returns; what it
+ * built for tex (decomposition, pyramids) stays on tex. */
 WT_API wt_status wt_warp(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
                          const wt_prefilter *filter, size_t out_w, size_t out_h,
                          const wt_warp_params *params, float *out, wt_warp_stats *stats);

@@ -3,6 +3,7 @@
 #include "d6.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -14,7 +15,7 @@ const double wt_dd6_mask[11] = { 3.0 / 256, 0, -25.0 / 256, 0, 150.0 / 256, 1.0,
  * two-scale relations of phi and Phi put into the integral, with
  * sum_n beta(n) = integral phi = 1. A 14 x 14 linear system, solved once. */
 static double beta_table[WT_BETA_TAPS];
-static int beta_ready;
+static pthread_once_t beta_once = PTHREAD_ONCE_INIT;
 
 static void beta_solve(double *beta)
 {
@@ -62,15 +63,16 @@ static void beta_solve(double *beta)
         beta[r] = m[r][N] / m[r][r];
 }
 
+static void beta_build(void)
+{
+    beta_solve(beta_table);
+}
+
 const double *wt_d6_beta(void)
 {
-    /* Idempotent and deterministic: concurrent first calls write the same. */
-    if (!beta_ready) {
-        double b[WT_BETA_TAPS];
-        beta_solve(b);
-        memcpy(beta_table, b, sizeof b);
-        beta_ready = 1;
-    }
+    /* Built once, by whichever thread asks first: two textures may build
+     * D6-model pyramids at once, each under its own lock only. */
+    pthread_once(&beta_once, beta_build);
     return beta_table;
 }
 
