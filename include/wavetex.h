@@ -60,14 +60,6 @@ extern "C" {
  * wt_texture_compress and wt_texture_free need the texture to themselves:
  * no other call on it may be running (compress replaces the CRS matrices
  * and frees the pyramids that warps in flight read without the lock).
- * Two exceptions, races in this version (ThreadSanitizer reports them):
- *   - wt_warp reads the texture's decomposition pointer without the lock
- *     (the methods that use it take the lock first), so a warp of another
- *     method races with a call that is building the decomposition: call
- *     wt_texture_get_info once, which builds it, before sharing a texture;
- *   - wt_warp_stats.pyramid_levels and pyramid_bytes are read without the
- *     lock: pass stats = NULL while another interp warp on the same
- *     texture may be running, or expect them stale.
  *
  * Calls that touch no object (wt_version_*, wt_status_*, wt_dwt_levels_*,
  * wt_dwt1d, wt_projection*, wt_crs_*, wt_psnr, wt_texture_levels_max, the
@@ -606,7 +598,7 @@ typedef struct wt_warp_stats {
  * NULL (the defaults); `stats` may be NULL. On failure the contents of `out`
  * are unspecified.
  * Thread safety: warps on one texture may run at once, each with its own
- * ctx or NULL (exceptions: Threads and ownership); the OpenCL backend
+ * ctx or NULL (Threads and ownership); the OpenCL backend
  * needs a ctx, which it uses from the calling thread only.
  * Ownership: keeps nothing of its arguments after it returns; what it
  * built for tex (decomposition, pyramids) stays on tex. */

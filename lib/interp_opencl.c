@@ -431,7 +431,10 @@ wt_status wt_cl_interp_create(wt_context *ctx, const wt_scene *sc, wt_precision 
     m->ctx = ctx;
     m->sc = sc;
     m->pyr = sc->pyramid;
-    m->levels = sc->pyramid->levels;
+    {
+        size_t bytes; /* levels under the texture's lock: another warp may extend them */
+        wt_texture_pyramid_usage(sc->texture, sc->pyramid, &m->levels, &bytes);
+    }
     m->aniso = sc->params.aniso_levels;
     m->texel0 = sc->pyramid->model == WT_MODEL_TEXEL;
     m->stride = wt_interp_band_stride(sc);

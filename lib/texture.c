@@ -350,7 +350,10 @@ void wt_texture_get_view(const wt_texture *tex, wt_texture_view *view)
     view->project = tex->project;
     view->wrap = tex->wrap;
     view->pixels = tex->pixels;
+    /* v0 is built on first need by another thread's call, under the lock. */
+    pthread_mutex_lock(&((wt_texture *)(uintptr_t)tex)->lock);
     view->v0 = tex->v0;
+    pthread_mutex_unlock(&((wt_texture *)(uintptr_t)tex)->lock);
     for (ch = 0; ch < 4; ch++)
         view->mean[ch] = ch < tex->channels ? tex->mean[ch] : 0.0;
 }
@@ -627,6 +630,16 @@ static wt_status pyramid_base(wt_context *ctx, wt_texture *t, wt_texel_model mod
             }
         }
     return WT_OK;
+}
+
+void wt_texture_pyramid_usage(const wt_texture *tex, const wt_pyramid *p, int *levels,
+                              size_t *bytes)
+{
+    wt_texture *t = (wt_texture *)(uintptr_t)tex;   /* the lock is the mutable part */
+    pthread_mutex_lock(&t->lock);
+    *levels = p->levels;
+    *bytes = p->bytes;
+    pthread_mutex_unlock(&t->lock);
 }
 
 wt_status wt_texture_mip(wt_context *ctx, const wt_texture *tex, const wt_mip **out)

@@ -46,4 +46,10 @@ wt_status wt_texture_pyramid_bands(wt_context *ctx, const wt_texture *tex, wt_te
 struct wt_mip;
 wt_status wt_texture_mip(wt_context *ctx, const wt_texture *tex, const struct wt_mip **out);
 
+/* The levels built and the bytes held by p, one of tex's pyramids, read
+ * under the texture's lock: a warp on another thread may be extending it. */
+struct wt_pyramid;
+void wt_texture_pyramid_usage(const wt_texture *tex, const struct wt_pyramid *p, int *levels,
+                              size_t *bytes);
+
 #endif

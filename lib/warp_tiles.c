@@ -582,14 +582,18 @@ wt_status wt_warp_run(wt_context *ctx, const wt_scene *sc, float *out, wt_warp_s
     stats->error_mean = total_stats.error.sum / (double)total;
     stats->error_max = total_stats.error.max;
     if (sc->pyramid) {
-        int sh;
-        stats->pyramid_levels = sc->pyramid->levels;
-        stats->pyramid_bytes = sc->pyramid->bytes;
+        int sh, levels;
+        size_t bytes;
+        /* Under the texture's lock: another warp may be extending them. */
+        wt_texture_pyramid_usage(sc->texture, sc->pyramid, &stats->pyramid_levels,
+                                 &stats->pyramid_bytes);
         /* The sheared textures' pyramids count in the memory. */
         for (sh = 1; sh < WT_SHEAR_COUNT; sh++)
             if (sc->shear[sh] && sc->shear[sh]->pyramid) {
                 stats->shears++;
-                stats->pyramid_bytes += sc->shear[sh]->pyramid->bytes;
+                wt_texture_pyramid_usage(sc->shear[sh]->texture, sc->shear[sh]->pyramid, &levels,
+                                         &bytes);
+                stats->pyramid_bytes += bytes;
             }
     }
     stats->sheared_pixels = total_stats.sheared;

@@ -2288,6 +2288,8 @@ typedef struct race_arg {
     const wt_texture *t;
     float colour;         /* border texture: the border colour of this thread */
     int extend;           /* periodic texture: 1 = ever coarser warps, 0 = one view */
+    int stats;            /* ask for wt_warp_stats (it reads the pyramid's size) */
+    int decompose;        /* first build the D6 decomposition (wt_texture_get_info) */
     int bad;
 } race_arg;
 
@@ -2302,10 +2304,16 @@ static void *race_worker(void *arg)
         free(first);
         return NULL;
     }
+    if (ra->decompose) {
+        wt_texture_info info;
+        if (wt_texture_get_info(ra->t, &info) != WT_OK)
+            ra->bad = 2;
+    }
     for (it = 0; it < 24 && !ra->bad; it++) {
         wt_mapping m;
         wt_prefilter f;
         wt_warp_params p;
+        wt_warp_stats st;
         const double s = ra->extend ? ldexp(1.0, -(it % 12) - 1) : 1.0 / 6;
         double h[9] = { 0, 0, 0, 0, 0, 0, 0, 0, 1 };
         h[0] = h[4] = s;
@@ -2318,7 +2326,7 @@ static void *race_worker(void *arg)
         p.threads = 1;
         p.horizon_periods = 1e6;
         p.border[0] = ra->colour;
-        if (wt_warp(NULL, ra->t, &m, &f, 48, 48, &p, out, NULL) != WT_OK) {
+        if (wt_warp(NULL, ra->t, &m, &f, 48, 48, &p, out, ra->stats ? &st : NULL) != WT_OK) {
             ra->bad = 2;
             break;
         }
@@ -2347,7 +2355,9 @@ START_TEST(concurrent_warps_on_one_texture)
      * border colours (each warp's far corner must be its own colour), and
      * a periodic texture warped by one thread with one view (bit-identical
      * every time) while the other asks for ever coarser levels (the
-     * pyramid is extended under it). Run in a child process, so that a
+     * pyramid is extended under it; the first asks for the stats, which
+     * read the pyramid's size, and the second first builds the texture's D6
+     * decomposition, whose pointer every warp reads). Run in a child process, so that a
      * crash (a use-after-free) fails this test rather than the runner; the
      * sanitizers' reports appear on stderr. */
     pid_t pid;
@@ -2374,6 +2384,8 @@ START_TEST(concurrent_warps_on_one_texture)
                 ra[k].t = t;
                 ra[k].colour = pass == 0 ? (k ? -5.0f : 5.0f) : 0.0f;
                 ra[k].extend = pass == 1 && k == 1;
+                ra[k].stats = pass == 1 && k == 0;
+                ra[k].decompose = pass == 1 && k == 1;
                 ra[k].bad = 0;
             }
             for (k = 0; k < 2; k++)
