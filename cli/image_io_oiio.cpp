@@ -245,6 +245,17 @@ int read_impl(const char *path, wtio_image *out, char *err, size_t errlen)
         set_err(err, errlen, with_detail(std::string("cannot read '") + path + "'", detail));
         return -1;
     }
+    // A decoder that read short (a file cut off) may still return true and
+    // leave zeros; what it said is an error then, not a picture.
+    if (in->has_error()) {
+        std::string detail = in->geterror();
+        in.reset();
+        const std::string said = capture.release();
+        set_err(err, errlen, with_detail(std::string("cannot read '") + path +
+                                             "': the file is damaged or cut short",
+                                         detail.empty() ? said : detail));
+        return -1;
+    }
     in.reset();
     replay(capture.release());
     int orientation = spec.get_int_attribute("Orientation", 1);

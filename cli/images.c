@@ -1,6 +1,7 @@
 /* Image helpers shared by the commands: read, check, write, with messages. */
 #include "cli.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -59,12 +60,29 @@ int cli_check_distinct(const char *in, const char *out)
 
 int cli_check_output_channels(const char *out, int channels)
 {
+    /* Formats whose writers hold only some channel counts, checked before
+     * the work: JPEG would turn 2 channels into RGB and drop a 4th, HDR
+     * refuses anything but RGB only once the image is computed. */
+    static const struct {
+        const char *ext, *name, *holds, *instead;
+        int mask; /* bit c: c channels held */
+    } limits[] = {
+        { ".pfm", "PFM", "1 or 3", ".exr or .tif", (1 << 1) | (1 << 3) },
+        { ".jpg", "JPEG", "1 or 3", ".png, .exr or .tif", (1 << 1) | (1 << 3) },
+        { ".jpeg", "JPEG", "1 or 3", ".png, .exr or .tif", (1 << 1) | (1 << 3) },
+        { ".hdr", "HDR", "3", ".exr or .tif", 1 << 3 },
+    };
     const char *ext = wtio_extension(out);
-    if ((strcmp(ext, ".pfm") == 0 || strcmp(ext, ".PFM") == 0) && channels != 1 &&
-        channels != 3)
-        return cli_usage_error("OUT '%s': PFM holds 1 or 3 channels, the image has %d; use "
-                               ".exr or .tif",
-                               out, channels);
+    size_t k;
+    for (k = 0; k < sizeof limits / sizeof limits[0]; ++k) {
+        const char *a = ext, *b = limits[k].ext;
+        while (*a && *b && tolower((unsigned char)*a) == *b)
+            ++a, ++b;
+        if (*a || *b || channels < 0 || channels > 30 || (limits[k].mask & (1 << channels)))
+            continue;
+        return cli_usage_error("OUT '%s': %s holds %s channels, the image has %d; use %s", out,
+                               limits[k].name, limits[k].holds, channels, limits[k].instead);
+    }
     return CLI_EXIT_OK;
 }
 

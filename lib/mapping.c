@@ -12,32 +12,62 @@ static double det3(const double *a)
            a[2] * (a[3] * a[7] - a[4] * a[6]);
 }
 
-wt_status wt_mapping_homography(wt_context *ctx, const double h[9], wt_mapping *out)
+/* The sum of the magnitudes of the six products of det3's expansion. */
+static double det3_terms(const double *a)
 {
-    double hmax = 0, det;
+    return fabs(a[0] * a[4] * a[8]) + fabs(a[0] * a[5] * a[7]) + fabs(a[1] * a[3] * a[8]) +
+           fabs(a[1] * a[5] * a[6]) + fabs(a[2] * a[3] * a[7]) + fabs(a[2] * a[4] * a[6]);
+}
+
+/* The determinant's terms must stay within this range (either way) for det
+ * and the adjugate to be computed without overflow or underflow. */
+#define HOMOGRAPHY_TERMS_LIMIT 1e280
+
+wt_status wt_mapping_homography(wt_context *ctx, const double h_in[9], wt_mapping *out)
+{
+    double hmax = 0, det, terms, h[9];
     wt_mapping m;
     int i;
-    if (!h || !out)
-        return wt_fail(ctx, WT_ERR_NULL, "mapping: %s pointer is NULL", !h ? "matrix" : "output");
+    if (!h_in || !out)
+        return wt_fail(ctx, WT_ERR_NULL, "mapping: %s pointer is NULL",
+                       !h_in ? "matrix" : "output");
     for (i = 0; i < 9; i++) {
-        if (!isfinite(h[i]))
+        if (!isfinite(h_in[i]))
             return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
                            "mapping: homography entry h[%d] (row %d, column %d) is not finite",
                            i, i / 3, i % 3);
-        if (fabs(h[i]) > hmax)
-            hmax = fabs(h[i]);
+        if (fabs(h_in[i]) > hmax)
+            hmax = fabs(h_in[i]);
+    }
+    memcpy(h, h_in, sizeof h);
+    terms = det3_terms(h);
+    /* H and s H are the same mapping (s > 0 keeps the visible side W > 0):
+     * an H whose determinant's terms would overflow or underflow (entries
+     * near 1e100 or 1e-100 and beyond) is taken divided by a power of two
+     * near its largest entry, which is exact; any other H is kept as given,
+     * bit for bit. */
+    if (hmax > 0 && !(terms > 1 / HOMOGRAPHY_TERMS_LIMIT && terms < HOMOGRAPHY_TERMS_LIMIT)) {
+        int e;
+        (void)frexp(hmax, &e);
+        for (i = 0; i < 9; i++)
+            h[i] = ldexp(h[i], -e);
+        terms = det3_terms(h);
     }
     det = det3(h);
-    /* Scale-invariant test: det scales as the cube of the entries. */
-    if (!(fabs(det) > 1e-12 * hmax * hmax * hmax))
+    /* Singular when the determinant is what cancellation leaves of its six
+     * products: then the adjugate's inverse is rounding, not the mapping's.
+     * Free of scale and of the units of each axis (a scaling or a
+     * translation of any size has |det| = terms). */
+    if (!(fabs(det) > 1e-12 * terms))
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
-                       "mapping: homography is singular (|det H| = %g <= 1e-12 * max|h|^3 = %g)",
-                       fabs(det), 1e-12 * hmax * hmax * hmax);
+                       "mapping: homography is singular (|det H| = %g is %.3g of the sum of "
+                       "the magnitudes of its expansion's terms, %g; at most 1e-12 is refused)",
+                       fabs(det), terms > 0 ? fabs(det) / terms : 0.0, terms);
     memset(&m, 0, sizeof m);
     memcpy(m.h, h, sizeof m.h);
     m.det = det;
-    /* Inverse by the adjugate: well defined since det is not tiny relative
-     * to the entries. */
+    /* Inverse by the adjugate: accurate since det is not the residue of
+     * cancellation. */
     m.hinv[0] = (h[4] * h[8] - h[5] * h[7]) / det;
     m.hinv[1] = (h[2] * h[7] - h[1] * h[8]) / det;
     m.hinv[2] = (h[1] * h[5] - h[2] * h[4]) / det;
@@ -59,12 +89,15 @@ static double cross3(const double *p, int a, int b, int c)
 }
 
 /* Refuses non-finite points and collinear triples; the test is relative to
- * the squared extent of the points so it does not depend on their units. */
+ * the squared extent of the points so it does not depend on their units,
+ * and it is computed on the differences scaled by a power of two near
+ * 1 / extent, so that points 1e300 or 1e-300 apart neither overflow nor
+ * underflow. */
 static wt_status check_quad(wt_context *ctx, const double *p, const char *which)
 {
     static const int tri[4][3] = { { 0, 1, 2 }, { 0, 1, 3 }, { 0, 2, 3 }, { 1, 2, 3 } };
-    double ext = 0;
-    int i, t;
+    double ext = 0, q[8];
+    int i, t, e = 0;
     for (i = 0; i < 8; i++)
         if (!isfinite(p[i]))
             return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
@@ -72,14 +105,20 @@ static wt_status check_quad(wt_context *ctx, const double *p, const char *which)
     for (i = 0; i < 4; i++) {
         int j;
         for (j = i + 1; j < 4; j++) {
-            double dx = p[2 * i] - p[2 * j], dy = p[2 * i + 1] - p[2 * j + 1];
-            double d = sqrt(dx * dx + dy * dy);
+            /* halved: the difference of two finite doubles may overflow */
+            const double d = hypot(p[2 * i] / 2 - p[2 * j] / 2, p[2 * i + 1] / 2 - p[2 * j + 1] / 2);
             if (d > ext)
                 ext = d;
         }
     }
+    if (ext > 0)
+        (void)frexp(ext, &e);
+    /* Points relative to point 0, in units of about the extent. */
+    for (i = 0; i < 8; i++)
+        q[i] = ldexp(p[i] / 2 - p[i % 2] / 2, -e);
+    ext = ldexp(ext, -e);
     for (t = 0; t < 4; t++)
-        if (!(fabs(cross3(p, tri[t][0], tri[t][1], tri[t][2])) > 1e-10 * ext * ext))
+        if (!(fabs(cross3(q, tri[t][0], tri[t][1], tri[t][2])) > 1e-10 * ext * ext))
             return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
                            "perspective: %s points %d, %d, %d are collinear (or coincide)", which,
                            tri[t][0], tri[t][1], tri[t][2]);

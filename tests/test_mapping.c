@@ -210,6 +210,46 @@ START_TEST(callbacks_equal_the_homography)
 }
 END_TEST
 
+/* The validity checks do not depend on scale or units: a translation of any
+ * size, a homography times 1e300 or 1e-300 (projectively the same), a
+ * square of side 1e300 or 1e-300 are all accepted, and the scaled
+ * homographies give the image of the unscaled one. */
+START_TEST(checks_are_scale_free)
+{
+    const double base[9] = { 0.5, 0.1, 3, -0.1, 0.4, 2, 0.001, 0.002, 1 };
+    const double scales[2] = { 1e300, 1e-300 };
+    const double t[9] = { 1, 0, 10000, 0, 1, -1e12, 0, 0, 1 };
+    wt_mapping m, ms;
+    wt_texture *tex = NULL;
+    wt_prefilter f;
+    wt_warp_params p;
+    float px[32 * 32], a[12 * 12], b[12 * 12];
+    double h[9], q[8];
+    int i, k;
+    ck_assert_int_eq(wt_mapping_homography(NULL, t, &m), WT_OK);
+    tu_fill_f(px, 32 * 32, 5);
+    ck_assert_int_eq(wt_texture_create(NULL, px, 32, 32, 1, NULL, &tex), WT_OK);
+    wt_prefilter_defaults(&f, WT_FILTER_GAUSSIAN);
+    wt_warp_params_defaults(&p);
+    p.threads = 1;
+    ck_assert_int_eq(wt_mapping_homography(NULL, base, &m), WT_OK);
+    ck_assert_int_eq(wt_warp(NULL, tex, &m, &f, 12, 12, &p, a, NULL), WT_OK);
+    for (k = 0; k < 2; k++) {
+        for (i = 0; i < 9; i++)
+            h[i] = base[i] * scales[k];
+        ck_assert_int_eq(wt_mapping_homography(NULL, h, &ms), WT_OK);
+        ck_assert_int_eq(wt_warp(NULL, tex, &ms, &f, 12, 12, &p, b, NULL), WT_OK);
+        /* the same mapping, its matrix divided by a power of two near
+         * 1e300: products rounded differently, float output: 1e-6 */
+        ck_assert_double_le(tu_rel_maxerr_f(b, a, 12 * 12), 1e-6);
+        for (i = 0; i < 8; i++)
+            q[i] = SRC[i] / 32 * scales[k];
+        ck_assert_int_eq(wt_mapping_perspective(NULL, q, q, &ms), WT_OK);
+    }
+    wt_texture_free(tex);
+}
+END_TEST
+
 START_TEST(degenerate_mappings_refused)
 {
     wt_context *ctx = NULL;
@@ -219,11 +259,15 @@ START_TEST(degenerate_mappings_refused)
     ck_assert_int_eq(wt_context_create(&ctx), WT_OK);
     ck_assert_int_eq(wt_mapping_homography(ctx, h, &m), WT_ERR_INVALID_ARGUMENT);
     ck_assert_ptr_nonnull(strstr(wt_context_errmsg(ctx), "singular"));
-    /* nearly singular relative to its size: refused whatever the scale */
+    /* singular by cancellation: det is 1e-14 of its terms, what rounding
+     * leaves of two equal rows */
     {
-        double g[9] = { 1e6, 0, 0, 0, 1e6, 0, 0, 0, 1e-7 };
+        double g[9] = { 1, 1, 0, 1, 1 + 1e-14, 0, 0, 0, 1 };
         ck_assert_int_eq(wt_mapping_homography(ctx, g, &m), WT_ERR_INVALID_ARGUMENT);
-        g[8] = 1e5;
+        ck_assert_ptr_nonnull(strstr(wt_context_errmsg(ctx), "singular"));
+        /* a uniform magnification by 1e13 is no such thing: det is its
+         * single term, and the adjugate inverts it exactly */
+        g[0] = g[4] = 1e6, g[1] = g[3] = 0, g[8] = 1e-7;
         ck_assert_int_eq(wt_mapping_homography(ctx, g, &m), WT_OK);
     }
     h[0] = NAN;
@@ -277,6 +321,7 @@ Suite *suite_mapping(void)
     tcase_add_test(tc, jacobian_against_finite_differences);
     tcase_add_test(tc, callbacks_equal_the_homography);
     tcase_add_test(tc, degenerate_mappings_refused);
+    tcase_add_test(tc, checks_are_scale_free);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -1215,6 +1215,29 @@ else
     [ -f "$WORK/adobe-out.png" ] || t_why "OUT not written"
     t_end
 fi
+# Channels the output format cannot hold: refused before any work, exit 2
+# (JPEG would make 2 channels RGB and drop a 4th; HDR holds RGB only).
+if [ -n "$OIIOTOOL" ]; then
+    "$OIIOTOOL" --pattern constant:color=0.5,0.25 8x8 2 -d float -o "$WORK/grey-alpha.exr" >/dev/null 2>&1
+    expect_failure warp-jpeg-two-channels 2 grey-alpha.exr out.jpg "" \
+        "$BIN" warp grey-alpha.exr out.jpg --homography "$ID" --backend cpu
+    expect_failure warp-hdr-two-channels 2 grey-alpha.exr out.hdr "" \
+        "$BIN" warp grey-alpha.exr out.hdr --homography "$ID" --backend cpu
+fi
+# A file cut in half is an error, exit 1, not a picture with zeros: TIFF
+# strips (uncompressed and zip), whose decoder returns success and says
+# what it missed.
+if [ -n "$OIIOTOOL" ]; then
+    for comp in none zip; do
+        "$OIIOTOOL" --pattern checker:width=8:height=8 128x128 3 -d uint8 --compression $comp \
+            -o "$WORK/whole-$comp.tif" >/dev/null 2>&1
+        size=$(wc -c <"$WORK/whole-$comp.tif")
+        head -c $((size / 2)) "$WORK/whole-$comp.tif" >"$WORK/half-$comp.tif"
+        expect_failure "warp-truncated-tiff-$comp" 1 "half-$comp.tif" out.png \
+            "^wavetex: warp: cannot read 'half-$comp.tif': the file is damaged or cut short: " \
+            "$BIN" warp "half-$comp.tif" out.png --homography "$ID" --backend cpu
+    done
+fi
 expect_failure warp-type-bad 2 tiny.pfm out.pfm "" "$BIN" warp tiny.pfm out.pfm --homography "$ID" --type int8
 expect_failure warp-type-format 2 tiny.pfm out.jpg "" "$BIN" warp tiny.pfm out.jpg --homography "$ID" --type uint16
 expect_failure warp-type-pfm 2 tiny.pfm out.pfm "" "$BIN" warp tiny.pfm out.pfm --homography "$ID" --type half
