@@ -224,6 +224,10 @@ int cli_pixels_write(const char *out, float *pixels, int width, int height, int 
      * convention it is (PNG ...), kept for EXR and TIFF. */
     const int unassociate = s->premultiplied && a >= 0 && wtio_output_alpha_unassociated(out);
     const int associated_out = a >= 0 && (s->premultiplied ? !unassociate : in->alpha_associated);
+    /* The filtered colour holds alpha times colour: premultiplied here, or
+     * associated as the file stored it (--no-premultiply), which decoding
+     * divided out and multiplied back in the same way. */
+    const int associated_work = a >= 0 && (s->premultiplied || in->alpha_associated);
     char software[64], err[1024];
     wtio_write_opts wo;
     size_t i, k;
@@ -232,16 +236,18 @@ int cli_pixels_write(const char *out, float *pixels, int width, int height, int 
             float *px = pixels + i * c;
             const double alpha = a >= 0 ? px[a] : 1.0;
             /* Colour is encoded unassociated, then associated again where
-             * the output keeps associated alpha. A pixel of alpha 0 has no
-             * colour: 0. */
-            const int divide = s->premultiplied && a >= 0;
+             * the output keeps associated alpha, as cli_pixels_decode did in
+             * reverse. A premultiplied pixel of alpha 0 has no colour: 0. */
+            const int divide = associated_work && alpha > 0;
             for (k = 0; k < c; ++k) {
                 double v;
                 if ((int)k == a)
                     continue;
                 v = px[k];
                 if (divide)
-                    v = alpha > 0 ? v / alpha : 0.0;
+                    v /= alpha;
+                else if (associated_work && s->premultiplied)
+                    v = 0.0;
                 if (encode)
                     v = s->gamma > 0 ? linear_to_gamma(v, s->gamma) : linear_to_srgb(v);
                 if (divide && !unassociate)

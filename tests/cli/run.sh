@@ -1206,6 +1206,21 @@ else
     grep -q 'float tiff' "$RES/meta.info" || t_why "float input not written float"
     t_end
 
+    # An 8-bit TIFF with associated alpha through the identity, premultiplied
+    # or filtered as stored: the constant comes back code for code (decoding
+    # and encoding divide alpha out and multiply it back alike).
+    "$OIIOTOOL" --pattern constant:color=0.25,0.25,0.25,0.5 16x16 4 -d uint8 -o "$WORK/assoc.tif" >/dev/null 2>&1
+    for opt in premultiply no-premultiply; do
+        flag=
+        [ "$opt" = no-premultiply ] && flag=--no-premultiply
+        # shellcheck disable=SC2086
+        expect_ok "warp-associated-tiff-$opt" "$BIN" warp assoc.tif assoc-out.tif --backend cpu --homography "$ID" $flag
+        "$OIIOTOOL" --dumpdata "$WORK/assoc-out.tif" | sed -n 's/^ *Pixel ([0-9]*, [0-9]*): \([0-9 ]*\)(.*/\1/p' |
+            awk '$1 != 64 || $2 != 64 || $3 != 64 || $4 != 128 { bad++ } END { exit !(NR == 256 && bad == 0) }' ||
+            t_why "not 64 64 64 128 everywhere"
+        t_end
+    done
+
     "$OIIOTOOL" --pattern constant:color=0.5,0.5,0.5 8x8 3 -d uint8 --attrib oiio:ColorSpace AdobeRGB \
         -o "$WORK/adobe.png" >/dev/null 2>&1
     expect_failure warp-colorspace-unsupported 1 adobe.png adobe-out.png "" \
