@@ -135,12 +135,6 @@ int cli_check_output_format(const char *out);
 /* A usage error when --levels exceeds what the decomposed period allows: the
  * w x h image, or its 2w x 2h extension for the mirror wrap. */
 int cli_check_texture_levels(size_t w, size_t h, int wrap, long levels_opt);
-/* 1 when the level rule gives the w x h texture (its period for the wrap)
- * fewer decomposition levels than a size of the same extent whose sides
- * halve evenly: *full receives that count and why the side that stops
- * first ("451 is odd", "300 = 75 x 2^2"). The wavelet method then works on
- * finer coefficients and its cost per pixel grows with the footprint. */
-int cli_texture_level_shortfall(size_t w, size_t h, int wrap, int *full, char *why, size_t cap);
 /* Usage error when OUT's format cannot hold `channels` (PFM: 1 or 3). */
 int cli_check_output_channels(const char *out, int channels);
 int cli_write_image(const char *path, const float *pixels, int width, int height,
@@ -211,6 +205,10 @@ void cli_pixel_help(FILE *f);
 #define CLI_LEVEL_RULE \
     "a level is taken along an axis while its size is even and >= 6; a 2-D " \
     "transform takes the smaller count of the two axes"
+/* A texture's decomposition (wt_texture_levels_max): any size has levels. */
+#define CLI_TEXTURE_LEVEL_RULE \
+    "a level halves each side of the period, rounding up, while it is >= 6 (an odd " \
+    "side keeps its length); the 2-D count is the smaller of the two axes"
 
 /* ---- Progress bar on stderr, shown only when stderr is a terminal (cli/progress.c). */
 void cli_progress_begin(const char *label, int total);

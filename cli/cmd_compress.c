@@ -27,7 +27,7 @@ void cmd_compress_help(FILE *f)
             "  --threshold T       keep positions of magnitude > T, T >= 0\n"
             "  --levels N          levels (default: as many as the period allows; "
             "a level\n"
-            "                      is taken along an axis while its size is even and >= 6)\n"
+            "                      halves each side, rounding up, while it is >= 6)\n"
             "  --wrap W            periodic (default): IN is one period; mirror: the\n"
             "                      symmetric 2w x 2h extension of IN is decomposed\n");
     cli_backend_help(f);

@@ -157,8 +157,8 @@ void cmd_warp_help(FILE *f)
             "                      direct methods read the texels and the uncompressed\n"
             "                      D6 model\n"
             "  --levels N          decomposition levels (default: as many as the period\n"
-            "                      allows; a level is taken along an axis while its size\n"
-            "                      is even and >= 6)\n"
+            "                      allows; a level halves each side, rounding up, while\n"
+            "                      it is >= 6)\n"
             "  --wrap W            beyond the texture: periodic (default), mirror, clamp\n"
             "                      (the edge texels repeat) or border (the --border\n"
             "                      colour)\n"
@@ -607,8 +607,6 @@ int cmd_warp(int argc, char **argv)
     cli_pixel_opts pixel_opts;
     cli_pixel_state pixel_state;
     char history[1024];
-    char level_why[64] = "";
-    int full_levels = 0;
     wt_context *ctx = NULL;
     wt_texture *tex = NULL;
     wt_texture_params tp;
@@ -978,17 +976,6 @@ int cmd_warp(int argc, char **argv)
      * would build the decomposition that interp and direct never use. */
     tex_levels = levels_opt >= 0 ? (int)levels_opt
                                  : wt_texture_levels_max(w, h, (wt_wrap)wrap, NULL, NULL);
-    /* A size whose sides do not halve evenly limits the wavelet method's
-     * levels and so its cost: said, not silent (interp's pyramid and the
-     * other methods take any size). */
-    if (levels_opt < 0 &&
-        cli_texture_level_shortfall(w, h, wrap, &full_levels, level_why, sizeof level_why) &&
-        method == WT_METHOD_WAVELET)
-        cli_error("note: the %zux%zu texture allows %d decomposition level%s where one "
-                  "whose sides halve evenly would allow %d (%s); the wavelet method's cost "
-                  "per pixel then grows with the footprint's area; --method interp (the "
-                  "default) takes any size at a bounded cost",
-                  w, h, tex_levels, tex_levels == 1 ? "" : "s", full_levels, level_why);
     if (verbose || dry_run) {
         /* The summary; --dry-run stops after it, with nothing written. */
         cli_warp_plan plan;
@@ -1017,6 +1004,22 @@ int cmd_warp(int argc, char **argv)
             rc = CLI_EXIT_OK;
             goto done;
         }
+    }
+    if (method == WT_METHOD_WAVELET) {
+        /* Its decomposition (built here, where the warp would build it) can
+         * hold several times the texels when a side does not halve evenly
+         * (docs/math.md, section 6): said where that is over 4 times and
+         * over 16 MB. */
+        wt_texture_info ti;
+        if (wt_texture_get_info(tex, &ti) == WT_OK &&
+            (double)ti.coefficients > 4.0 * (double)ti.period_w * (double)ti.period_h &&
+            ti.bytes > (size_t)16000000)
+            cli_error("note: the %zux%zu texture's decomposition holds %.1f times its "
+                      "period's texels (%zu coefficients per channel, %.0f MB): a side that "
+                      "does not halve evenly keeps its length at each level; --levels N "
+                      "holds fewer", w, h,
+                      (double)ti.coefficients / ((double)ti.period_w * (double)ti.period_h),
+                      ti.coefficients, (double)ti.bytes / 1e6);
     }
     count = out_w * out_h * (size_t)img.channels;
     result = malloc(count * sizeof *result);
@@ -1134,11 +1137,11 @@ int cmd_warp(int argc, char **argv)
         printf("stats %s: %zu pixels\n", cli_method_names[method], stats.pixels);
         cli_print_warp_stats("  ", (wt_method)method, &stats);
         if (method == WT_METHOD_WAVELET) {
-            if (levels_opt < 0 && level_why[0])
-                printf("  decomposition levels: %d of the %d of an evenly halving size (%s)\n",
-                       tex_levels, full_levels, level_why);
-            else
-                printf("  decomposition levels: %d\n", tex_levels);
+            wt_texture_info ti;
+            if (wt_texture_get_info(tex, &ti) == WT_OK)
+                printf("  decomposition levels: %d, %zu coefficients per channel (%.2f times "
+                       "the period's texels)\n", ti.levels, ti.coefficients,
+                       (double)ti.coefficients / ((double)ti.period_w * (double)ti.period_h));
         }
         if (compare >= 0) {
             printf("stats %s: %zu pixels\n", cli_method_names[compare], ref_stats.pixels);

@@ -176,56 +176,6 @@ int cli_check_texture_levels(size_t w, size_t h, int wrap, long levels_opt)
     int max_levels = wt_texture_levels_max(w, h, (wt_wrap)wrap, &pw, &ph);
     if (levels_opt <= max_levels)
         return CLI_EXIT_OK;
-    return cli_usage_error("--levels %ld: a %zux%zu period allows at most %d level%s (" CLI_LEVEL_RULE ")",
+    return cli_usage_error("--levels %ld: a %zux%zu period allows at most %d level%s (" CLI_TEXTURE_LEVEL_RULE ")",
                            levels_opt, pw, ph, max_levels, max_levels == 1 ? "" : "s");
-}
-
-/* The levels an axis of n texels would give if each halving were even: how
- * many times n can be halved (rounding up) while it is >= 6. */
-static int even_levels(size_t n)
-{
-    int k = 0;
-    while (n >= 6) {
-        n = (n + 1) / 2;
-        ++k;
-    }
-    return k;
-}
-
-/* How n stops the level rule: "451 is odd", "300 = 75 x 2^2". */
-static void stop_reason(size_t n, char *buf, size_t cap)
-{
-    size_t odd = n;
-    int twos = 0;
-    while (odd % 2 == 0 && odd > 0) {
-        odd /= 2;
-        ++twos;
-    }
-    if (twos == 0)
-        snprintf(buf, cap, "%zu is odd", n);
-    else
-        snprintf(buf, cap, "%zu = %zu x 2^%d", n, odd, twos);
-}
-
-int cli_texture_level_shortfall(size_t w, size_t h, int wrap, int *full, char *why, size_t cap)
-{
-    size_t pw = w, ph = h;
-    const int got = wt_texture_levels_max(w, h, (wt_wrap)wrap, &pw, &ph);
-    const int fx = even_levels(pw), fy = even_levels(ph);
-    *full = fx < fy ? fx : fy;
-    if (why && cap)
-        why[0] = '\0';
-    if (got < 0 || got >= *full)
-        return 0;
-    /* Name the side that stops first. */
-    if (why && cap) {
-        size_t nx = pw, ny = ph;
-        int lx = 0, ly = 0;
-        while (nx >= 6 && nx % 2 == 0)
-            nx /= 2, ++lx;
-        while (ny >= 6 && ny % 2 == 0)
-            ny /= 2, ++ly;
-        stop_reason(lx <= ly ? pw : ph, why, cap);
-    }
-    return 1;
 }

@@ -12,8 +12,10 @@
  *   - D6 = Daubechies with 3 vanishing moments, orthonormal, periodic boundary;
  *   - coefficient k of a level-j block is <x, phi_{j,k}> with phi_{j,k}
  *     supported on [2^j k, 2^j (k + 5)] ("natural" indexing);
- *   - a level is taken along an axis while its size is even and >= 6; a 2-D
- *     transform takes min(levels_x, levels_y) levels;
+ *   - the plain transforms (wt_dwt*) take a level along an axis while its
+ *     size is even and >= 6, and min(levels_x, levels_y) levels in 2-D; a
+ *     texture takes a level while each side halved rounding up is >= 6, a
+ *     level of an odd side keeping its length (docs/math.md, section 6);
  *   - Mallat layout: coarsest s block top-left; at level j (block w_j x h_j)
  *     v = psi(x)phi(y) at [w_j, 2w_j) x [0, h_j), h = phi(x)psi(y) at
  *     [0, w_j) x [h_j, 2h_j), d = psi(x)psi(y) at [w_j, 2w_j) x [h_j, 2h_j).
@@ -299,10 +301,12 @@ WT_API wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t 
 /* Thread safety: no other call on tex (a warp included) may be running. */
 WT_API void wt_texture_free(wt_texture *tex); /* accepts NULL */
 /* The most levels wt_texture_create allows for a width x height texture
- * with this wrap: the level rule applied to the represented period (the
- * texture itself, or its 2w x 2h symmetric extension for mirror), which is
- * stored in *period_w, *period_h when they are not NULL. -1 for an unknown
- * wrap. */
+ * with this wrap: the texture's level rule (a level while each side of the
+ * period, halved rounding up, is >= 6; the smaller count of the two axes)
+ * applied to the represented period (the texture itself, or its 2w x 2h
+ * symmetric extension for mirror), which is stored in *period_w, *period_h
+ * when they are not NULL. Any size has them: a level of an odd side keeps
+ * its length (docs/math.md, section 6). -1 for an unknown wrap. */
 WT_API int wt_texture_levels_max(size_t width, size_t height, wt_wrap wrap, size_t *period_w,
                                  size_t *period_h);
 
@@ -312,7 +316,9 @@ typedef struct wt_texture_info {
     int channels;
     int levels;
     wt_wrap wrap;
-    size_t coefficients;         /* positions in the full decomposition */
+    size_t coefficients;         /* positions in the full decomposition: the period's
+                                    texels when its sides halve evenly at every
+                                    level, more otherwise (docs/math.md) */
     size_t kept;                 /* positions stored in the CRS matrices */
     size_t bytes;                /* bytes of all CRS matrices */
 } wt_texture_info;
@@ -323,6 +329,8 @@ WT_API wt_status wt_texture_get_info(const wt_texture *tex, wt_texture_info *inf
 
 /* CRS of one level and subband: s exists at level == levels only, h/v/d at
  * 1..levels. Returns NULL otherwise. A texture with 0 levels has only s at 0.
+ * Level j's matrices have the level's index periods as cols x rows: each
+ * side of the period halved at every level where it is even, kept where odd.
  * Ownership: the matrix is the texture's, read-only: wt_texture_compress
  * replaces its arrays and wt_texture_free frees them. */
 WT_API const wt_crs *wt_texture_band(const wt_texture *tex, int level, wt_subband band);

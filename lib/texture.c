@@ -1,7 +1,14 @@
 /* The sparse texture representation (paper section 4): Eq. (8) projection,
  * full periodic D6 decomposition, and one CRS matrix per level and subband.
- * The full decomposition is kept (float, Mallat layout, one plane per
- * channel) so compression can always be redone from it. */
+ * The full decomposition is kept (float, one plane per channel) so
+ * compression can always be redone from it.
+ *
+ * Sizes whose sides halve evenly at every level are decomposed in place in
+ * the Mallat layout of one pw x ph plane. Any other size gets the same
+ * number of levels: a level whose side N is odd (or below 6) is the
+ * periodic level of the period tiled until it is even and >= 6, and its
+ * coefficients keep index period N instead of N / 2 (docs/math.md, "Sizes
+ * that do not halve"). Each band is then its own block. */
 #include "context.h"
 #include "crs.h"
 #include "dwt.h"
@@ -15,12 +22,22 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Where a band's coefficients sit in a channel's plane of the decomposition:
+ * element (r, c) at offset + r * stride + c, r < h, c < w. */
+typedef struct band_layout {
+    size_t offset, stride, w, h;
+} band_layout;
+
 struct wt_texture {
     size_t width, height;      /* input size */
     size_t pw, ph;             /* period of the represented image */
     int channels, levels, project;
     wt_wrap wrap;
-    float *coef;               /* channels planes of pw * ph, Mallat layout */
+    int halving;               /* every level halves both sides: in place, Mallat layout */
+    size_t ncoef;              /* coefficients per channel (pw * ph when halving) */
+    size_t level_w[WT_MAX_LEVELS + 1], level_h[WT_MAX_LEVELS + 1];  /* index periods */
+    band_layout layout[WT_MAX_LEVELS + 1][4];
+    float *coef;               /* channels planes of ncoef */
     float *pixels;             /* the input texels, interleaved */
     float *v0;                 /* channels planes of pw * ph: V0 coefficients */
     double mean[4];
@@ -58,16 +75,85 @@ void wt_compress_params_defaults(wt_compress_params *params)
     params->threshold = 0.0;
 }
 
-/* Where a band sits in the Mallat layout and how big it is. Level 0 with no
- * levels at all is the whole plane as s. */
-static void band_window(const wt_texture *t, int level, wt_subband band, size_t *x0,
-                        size_t *y0, size_t *w, size_t *h)
+/* The index period of level j along a side whose level-(j-1) period is n:
+ * halved when even, kept when odd (docs/math.md). */
+static size_t next_period(size_t n)
 {
-    size_t bw = t->pw >> level, bh = t->ph >> level;
-    *w = bw;
-    *h = bh;
-    *x0 = (band == WT_SUBBAND_V || band == WT_SUBBAND_D) ? bw : 0;
-    *y0 = (band == WT_SUBBAND_H || band == WT_SUBBAND_D) ? bh : 0;
+    return n % 2 == 0 ? n / 2 : n;
+}
+
+/* How many times a level-(j-1) block of side n is tiled so that the plain
+ * periodic level applies (even and >= 6): 1 when it already does. */
+static size_t tile_factor(size_t n)
+{
+    size_t t = 1;
+    if (n % 2 == 0 && n >= 6)
+        return 1;
+    while (t * n < 6 || (t * n) % 2 != 0)
+        t++;
+    return t;
+}
+
+/* The level rule: as many levels as the period's sides allow when each
+ * halving rounds up, while the side is >= 6 (for sides that halve evenly,
+ * the plain transform's rule). */
+static int full_levels_1d(size_t n)
+{
+    int k = 0;
+    while (n >= 6 && k < WT_MAX_LEVELS) {
+        n = (n + 1) / 2;
+        k++;
+    }
+    return k;
+}
+
+static int full_levels_2d(size_t w, size_t h)
+{
+    int lx = full_levels_1d(w), ly = full_levels_1d(h);
+    return lx < ly ? lx : ly;
+}
+
+/* The top-left corner of band b in a Mallat layout whose level blocks are
+ * bw x bh: v right of s, h below it, d diagonal. */
+static void mallat_corner(int b, size_t bw, size_t bh, size_t *x0, size_t *y0)
+{
+    *x0 = (b == WT_SUBBAND_V || b == WT_SUBBAND_D) ? bw : 0;
+    *y0 = (b == WT_SUBBAND_H || b == WT_SUBBAND_D) ? bh : 0;
+}
+
+/* Fills the level periods and the band layout for t->levels levels. */
+static void plan_layout(wt_texture *t)
+{
+    int j, b;
+    size_t off = 0;
+    memset(t->layout, 0, sizeof t->layout);
+    t->level_w[0] = t->pw;
+    t->level_h[0] = t->ph;
+    for (j = 1; j <= t->levels; j++) {
+        t->level_w[j] = next_period(t->level_w[j - 1]);
+        t->level_h[j] = next_period(t->level_h[j - 1]);
+    }
+    t->halving = t->levels <= wt_dwt_levels_2d(t->pw, t->ph);
+    for (j = 0; j <= t->levels; j++)
+        for (b = 0; b < 4; b++) {
+            band_layout *l = &t->layout[j][b];
+            const int exists = b == WT_SUBBAND_S ? j == t->levels : j >= 1;
+            if (!exists)
+                continue;
+            l->w = t->level_w[j];
+            l->h = t->level_h[j];
+            if (t->halving) {
+                size_t x0, y0;
+                mallat_corner(b, l->w, l->h, &x0, &y0);
+                l->stride = t->pw;
+                l->offset = y0 * t->pw + x0;
+            } else {
+                l->stride = l->w;
+                l->offset = off;
+                off += l->w * l->h;
+            }
+        }
+    t->ncoef = t->halving ? t->pw * t->ph : off;
 }
 
 static int band_exists(const wt_texture *t, int level, wt_subband band)
@@ -92,18 +178,17 @@ static void free_bands(wt_texture *t)
  * (store every non-zero position). */
 static wt_status build_bands(wt_texture *t, const unsigned char *keep)
 {
-    size_t plane = t->pw * t->ph;
+    size_t plane = t->ncoef;
     int j, b;
     free_bands(t);
     for (j = 0; j <= t->levels; j++) {
         for (b = 0; b < 4; b++) {
-            size_t x0, y0, w, h;
+            const band_layout *l = &t->layout[j][b];
             wt_status st;
             if (!band_exists(t, j, (wt_subband)b))
                 continue;
-            band_window(t, j, (wt_subband)b, &x0, &y0, &w, &h);
-            st = wt_crs_build(&t->bands[j][b], t->coef, plane, t->channels, t->pw, x0, y0,
-                              (int32_t)h, (int32_t)w, keep);
+            st = wt_crs_build(&t->bands[j][b], t->coef, plane, t->channels, l->stride, l->offset,
+                              0, (int32_t)l->h, (int32_t)l->w, keep);
             if (st != WT_OK) {
                 free_bands(t);
                 return st;
@@ -130,6 +215,111 @@ static wt_status check_pixels(wt_context *ctx, const float *pixels, size_t width
     return WT_OK;
 }
 
+/* One channel's decomposition when a level does not halve evenly: level by
+ * level, each on its block tiled tile_factor times per side, of which the
+ * plain periodic level (wt_dwt2d, one level) gives every band; the first
+ * w x h of each is the band (its index period). plane: the pw x ph V0
+ * coefficients; out: ncoef coefficients, t->layout. */
+static wt_status forward_general(wt_context *ctx, const wt_texture *t, const double *plane,
+                                 double *out)
+{
+    size_t nx = t->pw, ny = t->ph, x, y;
+    double *cur = malloc(nx * ny * sizeof *cur), *buf = NULL;
+    wt_status st = WT_OK;
+    int j, b;
+    if (!cur)
+        return WT_ERR_OUT_OF_MEMORY;
+    memcpy(cur, plane, nx * ny * sizeof *cur);
+    for (j = 1; j <= t->levels && st == WT_OK; j++) {
+        const size_t W = tile_factor(nx) * nx, H = tile_factor(ny) * ny;
+        const size_t bw = W / 2, bh = H / 2, w = t->level_w[j], h = t->level_h[j];
+        double *next;
+        free(buf);
+        buf = malloc(W * H * sizeof *buf);
+        next = malloc(w * h * sizeof *next);
+        if (!buf || !next) {
+            free(next);
+            st = WT_ERR_OUT_OF_MEMORY;
+            break;
+        }
+        for (y = 0; y < H; y++)
+            for (x = 0; x < W; x++)
+                buf[y * W + x] = cur[(y % ny) * nx + x % nx];
+        st = wt_dwt2d(ctx, t->backend, WT_PRECISION_DOUBLE, WT_FORWARD, buf, W, H, 1);
+        for (b = 0; b < 4 && st == WT_OK; b++) {
+            size_t x0, y0;
+            double *dst = b == WT_SUBBAND_S ? next : out + t->layout[j][b].offset;
+            mallat_corner(b, bw, bh, &x0, &y0);
+            for (y = 0; y < h; y++)
+                memcpy(dst + y * w, buf + (y0 + y) * W + x0, w * sizeof *dst);
+        }
+        free(cur);
+        cur = next;
+        nx = w;
+        ny = h;
+    }
+    if (st == WT_OK)
+        memcpy(out + t->layout[t->levels][WT_SUBBAND_S].offset, cur, nx * ny * sizeof *cur);
+    free(buf);
+    free(cur);
+    return st;
+}
+
+/* The inverse of forward_general, into the pw x ph plane of V0
+ * coefficients: each level's bands tiled to the block, the plain inverse
+ * level, and the tiles' mean, which is the block itself when the bands are
+ * those of a decomposition and the least-squares period otherwise (the
+ * coefficients of a level that keeps its period are redundant, and a
+ * compressed set need not be consistent). */
+static wt_status inverse_general(const wt_texture *t, const double *coefs, double *plane)
+{
+    const band_layout *s = &t->layout[t->levels][WT_SUBBAND_S];
+    size_t nx = s->w, ny = s->h, x, y;
+    double *cur = malloc(nx * ny * sizeof *cur), *buf = NULL;
+    wt_status st = WT_OK;
+    int j, b;
+    if (!cur)
+        return WT_ERR_OUT_OF_MEMORY;
+    memcpy(cur, coefs + s->offset, nx * ny * sizeof *cur);
+    for (j = t->levels; j >= 1 && st == WT_OK; j--) {
+        const size_t pnx = t->level_w[j - 1], pny = t->level_h[j - 1];
+        const size_t tx = tile_factor(pnx), ty = tile_factor(pny);
+        const size_t W = tx * pnx, H = ty * pny, bw = W / 2, bh = H / 2;
+        double *prev;
+        free(buf);
+        buf = malloc(W * H * sizeof *buf);
+        prev = calloc(pnx * pny, sizeof *prev);
+        if (!buf || !prev) {
+            free(prev);
+            st = WT_ERR_OUT_OF_MEMORY;
+            break;
+        }
+        for (b = 0; b < 4; b++) {
+            size_t x0, y0;
+            const double *src = b == WT_SUBBAND_S ? cur : coefs + t->layout[j][b].offset;
+            mallat_corner(b, bw, bh, &x0, &y0);
+            for (y = 0; y < bh; y++)
+                for (x = 0; x < bw; x++)
+                    buf[(y0 + y) * W + x0 + x] = src[(y % ny) * nx + x % nx];
+        }
+        st = wt_dwt2d(NULL, WT_BACKEND_CPU, WT_PRECISION_DOUBLE, WT_INVERSE, buf, W, H, 1);
+        for (y = 0; y < H && st == WT_OK; y++)
+            for (x = 0; x < W; x++)
+                prev[(y % pny) * pnx + x % pnx] += buf[y * W + x];
+        for (x = 0; x < pnx * pny; x++)
+            prev[x] /= (double)(tx * ty);
+        free(cur);
+        cur = prev;
+        nx = pnx;
+        ny = pny;
+    }
+    if (st == WT_OK)
+        memcpy(plane, cur, nx * ny * sizeof *cur);
+    free(buf);
+    free(cur);
+    return st;
+}
+
 /* Projection (Eq. 8), full decomposition and the CRS matrices. Called with
  * t->lock held or before the texture is shared. */
 static wt_status decompose(wt_context *ctx, wt_texture *t)
@@ -139,25 +329,29 @@ static wt_status decompose(wt_context *ctx, wt_texture *t)
     const float *pixels = t->pixels;
     const int channels = t->channels, levels = t->levels;
     size_t plane, x, y;
-    double *work;
+    double *work, *gen = NULL;
     wt_status st = WT_OK;
     int ch;
     if (t->decomposed)
         return WT_OK;
     plane = t->pw * t->ph;
-    t->coef = malloc(plane * (size_t)channels * sizeof *t->coef);
+    t->coef = malloc(t->ncoef * (size_t)channels * sizeof *t->coef);
     t->v0 = malloc(plane * (size_t)channels * sizeof *t->v0);
     work = malloc(plane * sizeof *work);
-    if (!t->coef || !t->v0 || !work) {
+    if (!t->halving)
+        gen = malloc(t->ncoef * sizeof *gen);
+    if (!t->coef || !t->v0 || !work || (!t->halving && !gen)) {
+        free(gen);
         free(work);
         free(t->coef);
         free(t->v0);
         t->coef = NULL;
         t->v0 = NULL;
         return wt_fail(ctx, WT_ERR_OUT_OF_MEMORY, "texture: out of memory for %zu coefficients",
-                       plane * (size_t)channels);
+                       t->ncoef * (size_t)channels);
     }
     for (ch = 0; ch < channels; ch++) {
+        const double *result = gen ? gen : work;
         /* Mirror: half-sample symmetric extension, period 2w x 2h. */
         for (y = 0; y < t->ph; y++) {
             size_t sy = y < height ? y : 2 * height - 1 - y;
@@ -170,15 +364,18 @@ static wt_status decompose(wt_context *ctx, wt_texture *t)
             st = wt_projection(WT_FORWARD, work, t->pw, t->ph);
         for (x = 0; x < plane; x++)
             t->v0[(size_t)ch * plane + x] = (float)work[x];
-        if (st == WT_OK)
+        if (st == WT_OK && t->halving)
             st = wt_dwt2d(p.backend == WT_BACKEND_OPENCL ? ctx : NULL, p.backend,
                           WT_PRECISION_DOUBLE, WT_FORWARD, work, t->pw, t->ph, levels);
+        else if (st == WT_OK)
+            st = forward_general(p.backend == WT_BACKEND_OPENCL ? ctx : NULL, t, work, gen);
         if (st != WT_OK) {
             /* keep the transform's own detail (a device failure, say) */
             char detail[512];
             snprintf(detail, sizeof detail, "%s",
                      ctx && wt_context_errmsg(ctx)[0] ? wt_context_errmsg(ctx)
                                                       : wt_status_string(st));
+            free(gen);
             free(work);
             free(t->coef);
             free(t->v0);
@@ -187,9 +384,10 @@ static wt_status decompose(wt_context *ctx, wt_texture *t)
             return wt_fail(ctx, st, "texture: decomposition on the %s failed: %s",
                            p.backend == WT_BACKEND_OPENCL ? "OpenCL device" : "CPU", detail);
         }
-        for (x = 0; x < plane; x++)
-            t->coef[(size_t)ch * plane + x] = (float)work[x];
+        for (x = 0; x < t->ncoef; x++)
+            t->coef[(size_t)ch * t->ncoef + x] = (float)result[x];
     }
+    free(gen);
     free(work);
     st = build_bands(t, NULL);
     if (st != WT_OK) {
@@ -231,7 +429,7 @@ int wt_texture_levels_max(size_t width, size_t height, wt_wrap wrap, size_t *per
         *period_w = pw;
     if (period_h)
         *period_h = ph;
-    return wt_dwt_levels_2d(pw, ph);
+    return full_levels_2d(pw, ph);
 }
 
 static void free_pyramids(wt_texture *t)
@@ -288,8 +486,8 @@ wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, 
     t->wrap = p.wrap;
     t->project = p.project ? 1 : 0;
     max_levels = wt_texture_levels_max(width, height, p.wrap, &t->pw, &t->ph);
-    levels = wt_dwt_resolve_levels_2d(t->pw, t->ph, p.levels);
-    if (levels < 0) {
+    levels = p.levels == WT_LEVELS_MAX ? max_levels : p.levels;
+    if (levels < 0 || levels > max_levels) {
         int max = max_levels;
         wt_status fail = wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
                        "texture: %d levels requested; the %zu x %zu%s image allows at most %d",
@@ -299,6 +497,7 @@ wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, 
         return fail;
     }
     t->levels = levels;
+    plan_layout(t);
     t->backend = p.backend;
     t->pixels = malloc(width * height * (size_t)channels * sizeof *t->pixels);
     if (!t->pixels || pthread_mutex_init(&t->lock, NULL) != 0) {
@@ -347,6 +546,8 @@ void wt_texture_get_view(const wt_texture *tex, wt_texture_view *view)
     view->ph = tex->ph;
     view->channels = tex->channels;
     view->levels = tex->levels;
+    memcpy(view->level_w, tex->level_w, sizeof view->level_w);
+    memcpy(view->level_h, tex->level_h, sizeof view->level_h);
     view->project = tex->project;
     view->wrap = tex->wrap;
     view->pixels = tex->pixels;
@@ -390,7 +591,7 @@ wt_status wt_texture_get_info(const wt_texture *tex, wt_texture_info *info)
     info->channels = tex->channels;
     info->levels = tex->levels;
     info->wrap = tex->wrap;
-    info->coefficients = tex->pw * tex->ph;
+    info->coefficients = tex->ncoef;
     info->kept = tex->kept;
     info->bytes = bands_bytes(tex);
     return WT_OK;
@@ -449,7 +650,7 @@ wt_status wt_texture_compress(wt_context *ctx, wt_texture *tex, const wt_compres
         return wt_fail(ctx, WT_ERR_NULL, "compress: texture or parameters are NULL");
     if ((st = decompose_shared(ctx, tex)) != WT_OK)
         return st;
-    n = tex->pw * tex->ph;
+    n = tex->ncoef;
     switch (params->mode) {
     case WT_KEEP_ALL:
         break;
@@ -523,29 +724,37 @@ wt_status wt_texture_compress(wt_context *ctx, wt_texture *tex, const wt_compres
  * V0 coefficients (samples = 0) or samples (samples = 1). */
 static wt_status reconstruct_planes(const wt_texture *tex, int samples, double **out)
 {
-    size_t plane = tex->pw * tex->ph;
-    double *dense;
+    const size_t plane = tex->pw * tex->ph, n = tex->ncoef;
+    double *dense, *coefs;
     int ch, j, b;
     wt_status st = WT_OK;
     *out = NULL;
     dense = calloc(plane * (size_t)tex->channels, sizeof *dense);
-    if (!dense)
+    /* halving: the Mallat plane is the period's; else the bands apart */
+    coefs = tex->halving ? dense : calloc(n * (size_t)tex->channels, sizeof *coefs);
+    if (!dense || !coefs) {
+        free(dense);
         return WT_ERR_OUT_OF_MEMORY;
+    }
     for (j = 0; j <= tex->levels; j++)
         for (b = 0; b < 4; b++) {
-            size_t x0, y0, w, h;
+            const band_layout *l = &tex->layout[j][b];
             if (!band_exists(tex, j, (wt_subband)b))
                 continue;
-            band_window(tex, j, (wt_subband)b, &x0, &y0, &w, &h);
-            wt_crs_scatter(&tex->bands[j][b], dense, plane, tex->pw, x0, y0);
+            wt_crs_scatter(&tex->bands[j][b], coefs, n, l->stride, l->offset, 0);
         }
     for (ch = 0; ch < tex->channels && st == WT_OK; ch++) {
         double *p = dense + (size_t)ch * plane;
-        st = wt_dwt2d(NULL, WT_BACKEND_CPU, WT_PRECISION_DOUBLE, WT_INVERSE, p, tex->pw, tex->ph,
-                      tex->levels);
+        if (tex->halving)
+            st = wt_dwt2d(NULL, WT_BACKEND_CPU, WT_PRECISION_DOUBLE, WT_INVERSE, p, tex->pw,
+                          tex->ph, tex->levels);
+        else
+            st = inverse_general(tex, coefs + (size_t)ch * n, p);
         if (st == WT_OK && samples && tex->project)
             st = wt_projection(WT_INVERSE, p, tex->pw, tex->ph);
     }
+    if (coefs != dense)
+        free(coefs);
     if (st != WT_OK) {
         free(dense);
         return st;

@@ -7,6 +7,8 @@ typedef struct wt_texture_view {
     size_t width, height;    /* the input */
     size_t pw, ph;           /* period of the decomposed image */
     int channels, levels, project;
+    size_t level_w[WT_MAX_LEVELS + 1];  /* index period of each level's bands: halved */
+    size_t level_h[WT_MAX_LEVELS + 1];  /* where even, kept where odd (lib/texture.c) */
     wt_wrap wrap;
     const float *pixels;     /* width * height * channels, interleaved: the input texels */
     const float *v0;         /* channels planes of pw * ph: the V0 coefficients T0

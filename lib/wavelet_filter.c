@@ -672,7 +672,8 @@ static wt_status synthesise(wt_filter_build *b, const window *in, window *out)
     return WT_OK;
 }
 
-/* Folds window w onto the level's periodic grid (pw x ph) and stores entries
+/* Folds window w onto the level's periodic grid (pw x ph: the texture's
+ * index periods of that level) and stores entries
  * with |value| > thr as a CRS matrix with wrapped, sorted rows and columns. */
 static wt_status fold_to_crs(wt_filter_build *b, const window *w, long pw, long ph, double thr,
                              wt_crs *out)
@@ -885,7 +886,7 @@ wt_status wt_filter_build_run(wt_filter_build *b, const wt_scene *sc, wt_rho_tab
                 continue;
             w = k == WT_SUBBAND_S ? &b->s[L] : &b->d[j][k];
             wt_crs_free(&rep->bands[j][k]);
-            if ((st = fold_to_crs(b, w, (long)(sc->tex.pw >> j), (long)(sc->tex.ph >> j), thr,
+            if ((st = fold_to_crs(b, w, (long)sc->tex.level_w[j], (long)sc->tex.level_h[j], thr,
                                   &rep->bands[j][k])) != WT_OK)
                 return st;
             rep->coefficients += (size_t)rep->bands[j][k].nnz;

@@ -3,8 +3,8 @@
 # 512 x 512, to 451 x 300 (an odd width, as cameras and crops give) and to
 # 509 x 307 (both prime), each warped with the same minification by 8 onto
 # 32 x 32 pixels, so every pixel has the same footprint. interp's pyramid
-# takes any size; the wavelet method's decomposition takes a level only
-# while a side halves evenly, so the odd sizes leave it fewer levels.
+# takes any size, and so does the wavelet method's decomposition (a level
+# of an odd side keeps its length: docs/math.md, section 6).
 #
 # Usage: sh scripts/bench_sizes.sh build/wavetex      (make bench-sizes)
 # Environment: SIZES_RUNS (default 3): the median of that many runs.

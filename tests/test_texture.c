@@ -54,6 +54,16 @@ static size_t stored_mag2(const wt_texture *t, double *out)
     return n;
 }
 
+/* The level rule, written independently: each level halves a side,
+ * rounding up, while it is >= 6; the 2-D count is the smaller. */
+static int rule_levels(size_t w, size_t h)
+{
+    int lx = 0, ly = 0;
+    for (; w >= 6; w = (w + 1) / 2) lx++;
+    for (; h >= 6; h = (h + 1) / 2) ly++;
+    return lx < ly ? lx : ly;
+}
+
 static int cmp_desc(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -77,7 +87,7 @@ START_TEST(reconstruct_every_size_and_wrap)
                 ck_assert_int_eq(wt_texture_get_info(t, &info), WT_OK);
                 ck_assert_uint_eq(info.period_w, wrap ? 2 * w : w);
                 ck_assert_uint_eq(info.period_h, wrap ? 2 * h : h);
-                ck_assert_int_eq(info.levels, wt_dwt_levels_2d(info.period_w, info.period_h));
+                ck_assert_int_eq(info.levels, rule_levels(info.period_w, info.period_h));
                 ck_assert_int_eq(wt_texture_reconstruct(t, out), WT_OK);
                 ck_assert_msg(tu_rel_maxerr_f(out, px, n) <= RECON_TOL, "%zux%zu wrap %d ch %d: %g", w, h,
                               wrap, ch, tu_rel_maxerr_f(out, px, n));
@@ -85,6 +95,78 @@ START_TEST(reconstruct_every_size_and_wrap)
                 free(px);
                 free(out);
             }
+}
+END_TEST
+
+/* A size whose sides do not halve evenly keeps every level: a level of an
+ * odd side keeps its index period. Its coefficients are those of the same
+ * periodic image on a period that does halve (the texture tiled 8 x 4),
+ * where level j's index k is the same basis function. 45 x 30: x keeps 45
+ * at every level, y goes 30, 15, 15, 15. Both decompositions run in double
+ * and are stored as float; the tiled one takes other rounding paths, so
+ * the bound is float rounding of coefficients that grow by 2 per level
+ * (~8 times the texels' magnitude at level 3): 1e-5 absolute is 40 times
+ * the float step there. */
+START_TEST(sizes_that_do_not_halve_keep_every_level)
+{
+    const size_t w = 45, h = 30, tx = 8, ty = 4;
+    static const size_t rows[] = { 30, 15, 15, 15 };
+    float *px = make_pixels(w, h, 2, 11), *tiled = malloc(w * tx * h * ty * 2 * sizeof *tiled);
+    float *out = malloc(w * h * 2 * sizeof *out);
+    wt_texture *t, *big;
+    wt_texture_info info, binfo;
+    wt_texture_params tp;
+    size_t x, y;
+    int j, b, c;
+    double worst = 0;
+    for (y = 0; y < h * ty; y++)
+        for (x = 0; x < w * tx; x++)
+            for (c = 0; c < 2; c++)
+                tiled[(y * w * tx + x) * 2 + (size_t)c] = px[((y % h) * w + x % w) * 2 + (size_t)c];
+    t = make_texture(px, w, h, 2, WT_WRAP_PERIODIC, 1);
+    wt_texture_params_defaults(&tp);
+    tp.levels = 3;
+    ck_assert_int_eq(wt_texture_create(NULL, tiled, w * tx, h * ty, 2, &tp, &big), WT_OK);
+    ck_assert_int_eq(wt_texture_get_info(t, &info), WT_OK);
+    ck_assert_int_eq(wt_texture_get_info(big, &binfo), WT_OK);
+    ck_assert_int_eq(info.levels, 3);
+    ck_assert_int_eq(binfo.levels, 3);
+    /* every band 45 x 15: three details at each of levels 1..3, s at 3 */
+    ck_assert_uint_eq(info.coefficients, 45 * (3 * 3 * 15 + 15));
+    for (j = 0; j <= 3; j++)
+        for (b = 0; b < 4; b++) {
+            const wt_crs *m = wt_texture_band(t, j, (wt_subband)b);
+            const wt_crs *n = wt_texture_band(big, j, (wt_subband)b);
+            int32_t r, e;
+            ck_assert_int_eq(m != NULL, n != NULL);
+            if (!m) continue;
+            ck_assert_int_eq(m->cols, 45);
+            ck_assert_int_eq(m->rows, (int32_t)rows[j]);
+            /* every stored entry against the tiled texture's same index */
+            for (r = m->start_row; r <= m->end_row; r++)
+                for (e = m->row_ptr[r - m->start_row]; e < m->row_ptr[r - m->start_row + 1]; e++) {
+                    int32_t col = m->col_ind[e], f;
+                    ck_assert_int_ge(r, n->start_row);
+                    for (f = n->row_ptr[r - n->start_row];
+                         f < n->row_ptr[r - n->start_row + 1] && n->col_ind[f] != col; f++)
+                        ;
+                    ck_assert_int_lt(f, n->row_ptr[r - n->start_row + 1]);
+                    for (c = 0; c < 2; c++) {
+                        double d = fabs((double)m->vals[(size_t)e * 2 + (size_t)c] -
+                                        (double)n->vals[(size_t)f * 2 + (size_t)c]);
+                        if (d > worst) worst = d;
+                    }
+                }
+        }
+    ck_assert_msg(worst <= 1e-5, "largest difference %g", worst);
+    ck_assert_int_eq(wt_texture_reconstruct(t, out), WT_OK);
+    ck_assert_msg(tu_rel_maxerr_f(out, px, w * h * 2) <= RECON_TOL, "reconstruction %g",
+                  tu_rel_maxerr_f(out, px, w * h * 2));
+    wt_texture_free(t);
+    wt_texture_free(big);
+    free(px);
+    free(tiled);
+    free(out);
 }
 END_TEST
 
@@ -317,7 +399,10 @@ START_TEST(levels_max_follows_the_period)
     ck_assert_uint_eq(pw, 64);
     /* 12: 12 and 6 split, 3 does not; the 2-D count is the smaller */
     ck_assert_int_eq(wt_texture_levels_max(32, 12, WT_WRAP_CLAMP, NULL, NULL), 2);
-    ck_assert_int_eq(wt_texture_levels_max(7, 9, WT_WRAP_BORDER, NULL, NULL), 0);
+    /* sides that do not halve evenly: 7 -> 4 and 9 -> 5, one level */
+    ck_assert_int_eq(wt_texture_levels_max(7, 9, WT_WRAP_BORDER, NULL, NULL), 1);
+    ck_assert_int_eq(wt_texture_levels_max(451, 300, WT_WRAP_PERIODIC, NULL, NULL), 6);
+    ck_assert_int_eq(wt_texture_levels_max(1, 64, WT_WRAP_PERIODIC, NULL, NULL), 0);
     ck_assert_int_eq(wt_texture_levels_max(7, 9, (wt_wrap)9, NULL, NULL), -1);
     /* the bound is exactly what wt_texture_create takes */
     for (i = 0; i < 32 * 32; i++) px[i] = (float)(i % 7) / 7.0f;
@@ -338,6 +423,7 @@ Suite *suite_texture(void)
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, reconstruct_every_size_and_wrap);
     tcase_add_test(tc, bands_have_the_level_shapes);
+    tcase_add_test(tc, sizes_that_do_not_halve_keep_every_level);
     tcase_add_test(tc, keep_count_keeps_exactly_the_k_largest);
     tcase_add_test(tc, threshold_and_fraction);
     tcase_add_test(tc, dropped_energy_is_the_error);

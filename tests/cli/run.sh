@@ -1286,6 +1286,40 @@ for size in 1x7 7x1 13x1 31x17 1x1; do
     t_end
 done
 
+# A size whose sides do not halve evenly keeps the wavelet method's cost: a
+# 255x255 texture (odd) minified 16x takes within 1.5x the filter
+# coefficients per pixel of 256x256 (1.01x measured; the rule that stopped
+# at an odd side gave 0 levels and 5.3x), at 60 dB or more against direct-d6
+# (88 measured), and its decomposition holds 19 times its texels
+# (--stats), 20 MB: warp says so; the evenly halving one says nothing.
+"$PY" - "$WORK" <<'PYEOF'
+import struct, sys
+for n in (255, 256):
+    vals = [((x * 7 + y * 13 + c * 5) % 17) / 16 for y in range(n) for x in range(n) for c in range(3)]
+    open(sys.argv[1] + "/halve-%d.pfm" % n, "wb").write(
+        b"PF\n%d %d\n-1.0\n" % (n, n) + struct.pack("<%df" % len(vals), *vals))
+PYEOF
+t_begin warp-wavelet-odd-size-cost
+for n in 255 256; do
+    run "warp-halve-$n" "$BIN" warp "halve-$n.pfm" halve-out.pfm --backend cpu --method wavelet \
+        --homography 0.0625,0.01,0,-0.01,0.0625,0,0,0,1 --size 4x4 --compare direct-d6 --stats
+    [ "$RC" = 0 ] || t_why "$n: exit $RC: $(head -n 1 "$RES/warp-halve-$n.err")"
+    psnr=$(sed -n 's/^PSNR: \([^ ]*\) dB .*/\1/p' "$RES/warp-halve-$n.out")
+    lt 60 "$psnr" || t_why "$n: $psnr dB against direct-d6, expected > 60"
+done
+grep -q '^  decomposition levels: 6, 1235475 coefficients per channel (19.00 times the period.s texels)$' \
+    "$RES/warp-halve-255.out" || t_why "255: $(grep 'decomposition levels' "$RES/warp-halve-255.out")"
+grep -q '^  decomposition levels: 6, 65536 coefficients per channel (1.00 times the period.s texels)$' \
+    "$RES/warp-halve-256.out" || t_why "256: $(grep 'decomposition levels' "$RES/warp-halve-256.out")"
+c_odd=$(sed -n 's/^  filter coefficients per pixel: mean \([0-9.]*\),.*/\1/p' "$RES/warp-halve-255.out")
+c_even=$(sed -n 's/^  filter coefficients per pixel: mean \([0-9.]*\),.*/\1/p' "$RES/warp-halve-256.out")
+awk -v a="$c_odd" -v b="$c_even" 'BEGIN { exit !(a > 0 && b > 0 && a < 1.5 * b) }' ||
+    t_why "coefficients per pixel: $c_odd at 255x255 against $c_even at 256x256"
+grep -q "^wavetex: warp: note: the 255x255 texture's decomposition holds 19.0 times its period's texels" \
+    "$RES/warp-halve-255.err" || t_why "255 stderr: $(head -n 1 "$RES/warp-halve-255.err")"
+[ -s "$RES/warp-halve-256.err" ] && t_why "256 stderr: $(head -n 1 "$RES/warp-halve-256.err")"
+t_end
+
 # The values --help gives as examples, read from the help itself: both forms
 # of its --perspective example give the same image, and its homographies run.
 t_begin warp-help-option-examples
@@ -1677,10 +1711,10 @@ if [ "$have_opencl" = yes ]; then
         [ "$d" = 0 ] || t_why "differs from --backend cpu: $d"
         t_end
 
-        # The merge alone failing: a 33x17 texture has 0 levels, so its
-        # decomposition does no device work and the merge's build comes first.
+        # The merge alone failing: with --levels 0 the decomposition does no
+        # device work and the merge's build comes first.
         # (warp leaves a CPU device for the C path unless --backend opencl.)
-        ODDWARP="--homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8 --method wavelet --backend opencl"
+        ODDWARP="--homography 0.5,0.1,0,-0.1,0.5,0,0,0,1 --size 8x8 --levels 0 --method wavelet --backend opencl"
         # shellcheck disable=SC2086
         expect_failure warp-merge-fails 1 odd.pfm out.pfm "^wavetex: warp: warping \(wavelet method\): $FAILED" \
             env "$BADBUILD" "$BIN" warp odd.pfm out.pfm $ODDWARP
