@@ -56,7 +56,8 @@ int cli_parse_size(const char *option, const char *text, size_t *width, size_t *
 
 /* getopt_long reported '?' or ':' (opterr = 0, optstring starting with ':'):
  * print which option was unknown or lacks its argument; CLI_EXIT_USAGE. */
-int cli_getopt_error(int c, char **argv);
+struct option;
+int cli_getopt_error(int c, char **argv, const struct option *longopts);
 
 /* ---- Backend choice, the same for every command (cli/backend.c).
  * --backend not given: OpenCL when a device exists, else the C path with a
@@ -125,8 +126,12 @@ int cli_read_image(const char *path, wtio_image *img);
 int cli_check_channels(const char *path, const wtio_image *img);
 /* Rejects NaN/infinity, naming the first bad pixel (x, y, channel). */
 int cli_check_finite(const char *path, const wtio_image *img);
-/* Usage error when `out` names the same file as `in` (it would be replaced). */
-int cli_check_distinct(const char *in, const char *out);
+/* Usage error when `out` names the same file as `in` (it would be replaced;
+ * in may be NULL), then cli_check_target. */
+int cli_check_out_path(const char *in, const char *out);
+/* OUT writable, before any work (wtio_check_target): exit 1 with its
+ * message otherwise. */
+int cli_check_target(const char *out);
 /* The two operands IN OUT left after option parsing (argv[optind..]);
  * a usage error when there are fewer or more. */
 int cli_take_in_out(int argc, char **argv, const char **in, const char **out);

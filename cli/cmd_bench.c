@@ -188,7 +188,7 @@ static int bench_dwt(int argc, char **argv)
             cmd_bench_help(stdout);
             return CLI_EXIT_OK;
         default:
-            return cli_getopt_error(c, argv);
+            return cli_getopt_error(c, argv, longopts);
         }
     }
     if (optind < argc)
@@ -393,7 +393,7 @@ static int bench_warp(int argc, char **argv)
             cmd_bench_help(stdout);
             return CLI_EXIT_OK;
         default:
-            return cli_getopt_error(c, argv);
+            return cli_getopt_error(c, argv, longopts);
         }
     }
     if (optind < argc)

@@ -951,7 +951,7 @@ int cli_bench_trade(int argc, char **argv)
             cmd_bench_trade_help(stdout);
             return CLI_EXIT_OK;
         default:
-            return cli_getopt_error(c, argv);
+            return cli_getopt_error(c, argv, longopts);
         }
     }
     if (optind < argc)

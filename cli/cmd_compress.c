@@ -125,7 +125,7 @@ int cmd_compress(int argc, char **argv)
             cmd_compress_help(stdout);
             return CLI_EXIT_OK;
         default:
-            return cli_getopt_error(c, argv);
+            return cli_getopt_error(c, argv, longopts);
         }
     }
     if ((rc = cli_take_in_out(argc, argv, &in, &out)) != CLI_EXIT_OK)
@@ -134,7 +134,7 @@ int cmd_compress(int argc, char **argv)
         return cli_usage_error("give exactly one of --keep FRACTION and --threshold T");
     if ((rc = cli_check_output_format(out)) != CLI_EXIT_OK)
         return rc;
-    if ((rc = cli_check_distinct(in, out)) != CLI_EXIT_OK)
+    if ((rc = cli_check_out_path(in, out)) != CLI_EXIT_OK)
         return rc;
 
     if ((rc = cli_read_image(in, &img)) != CLI_EXIT_OK)

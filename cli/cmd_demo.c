@@ -225,7 +225,7 @@ int cmd_demo(int argc, char **argv)
             cmd_demo_help(stdout);
             return CLI_EXIT_OK;
         default:
-            return cli_getopt_error(c, argv);
+            return cli_getopt_error(c, argv, longopts);
         }
     }
     if (optind < argc)

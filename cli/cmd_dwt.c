@@ -1,7 +1,9 @@
 /* wavetex dwt: forward or inverse 2-D D6 transform of every channel of an image. */
 #include "cli.h"
 
+#include <float.h>
 #include <getopt.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -110,6 +112,7 @@ int cmd_dwt(int argc, char **argv)
     void *plane = NULL;
     int c, max_levels, levels, rc;
     size_t ch, w, h;
+    double in_peak = 0;
     wt_status st;
 
     cli_backend_init(&be);
@@ -137,7 +140,7 @@ int cmd_dwt(int argc, char **argv)
             cmd_dwt_help(stdout);
             return CLI_EXIT_OK;
         default:
-            return cli_getopt_error(c, argv);
+            return cli_getopt_error(c, argv, longopts);
         }
     }
     if ((rc = cli_take_in_out(argc, argv, &in, &out)) != CLI_EXIT_OK)
@@ -152,7 +155,7 @@ int cmd_dwt(int argc, char **argv)
                                ".exr, .tif, .tiff or .pfm",
                                out, ext);
     }
-    if ((rc = cli_check_distinct(in, out)) != CLI_EXIT_OK)
+    if ((rc = cli_check_out_path(in, out)) != CLI_EXIT_OK)
         return rc;
 
     if ((rc = cli_read_image(in, &img)) != CLI_EXIT_OK)
@@ -171,6 +174,9 @@ int cmd_dwt(int argc, char **argv)
     levels = levels_opt >= 0 ? (int)levels_opt : max_levels;
     if ((rc = cli_check_finite(in, &img)) != CLI_EXIT_OK)
         goto done;
+    for (ch = 0; ch < w * h * (size_t)img.channels; ++ch)
+        if (fabs(img.pixels[ch]) > in_peak)
+            in_peak = fabs(img.pixels[ch]);
 
     if ((st = wt_context_create(&ctx)) != WT_OK) {
         rc = cli_status_error(NULL, st, "creating a context");
@@ -197,6 +203,23 @@ int cmd_dwt(int argc, char **argv)
         if (st != WT_OK) {
             rc = cli_backend_error(&be, ctx, st, "%s transform of channel %zu",
                                    inverse ? "inverse" : "forward", ch);
+            goto done;
+        }
+    }
+    {
+        /* Finite input, and yet a coefficient beyond float's range (coarse
+         * ones grow by up to 2 per level): OUT, float32, cannot hold it,
+         * so nothing is written. */
+        const size_t n = w * h * (size_t)img.channels;
+        size_t i;
+        for (i = 0; i < n && isfinite(img.pixels[i]); ++i)
+            ;
+        if (i < n) {
+            cli_error("the %s transform of '%s' reaches beyond %.3g (input values up to %.3g): "
+                      "OUT stores float32 and cannot hold it; scale the image down or take "
+                      "fewer levels", inverse ? "inverse" : "forward", in, (double)FLT_MAX,
+                      in_peak);
+            rc = CLI_EXIT_FAILURE;
             goto done;
         }
     }

@@ -69,7 +69,7 @@ int cmd_info(int argc, char **argv)
             cmd_info_help(stdout);
             return CLI_EXIT_OK;
         default:
-            return cli_getopt_error(c, argv);
+            return cli_getopt_error(c, argv, longopts);
         }
     }
     if (optind < argc)

@@ -828,7 +828,7 @@ int cmd_warp(int argc, char **argv)
             cmd_warp_help(stdout);
             return CLI_EXIT_OK;
         default:
-            return cli_getopt_error(c, argv);
+            return cli_getopt_error(c, argv, longopts);
         }
     }
     if ((rc = cli_take_in_out(argc, argv, &in, &out)) != CLI_EXIT_OK)
@@ -855,7 +855,8 @@ int cmd_warp(int argc, char **argv)
         filter.radius = radius;
     if (border.given && wrap != WT_WRAP_BORDER)
         return cli_usage_error("--border applies only to --wrap border");
-    if (error_map && (rc = cli_check_output_format(error_map)) != CLI_EXIT_OK)
+    if (error_map && ((rc = cli_check_output_format(error_map)) != CLI_EXIT_OK ||
+                      (rc = cli_check_out_path(in, error_map)) != CLI_EXIT_OK))
         return rc;
     if (error_map && method != WT_METHOD_INTERP) {
         cli_usage_error("--error-map: the error estimate comes from the interp method "
@@ -866,7 +867,7 @@ int cmd_warp(int argc, char **argv)
         return rc;
     if ((rc = cli_pixels_check_output(out, &pixel_opts)) != CLI_EXIT_OK)
         return rc;
-    if ((rc = cli_check_distinct(in, out)) != CLI_EXIT_OK)
+    if ((rc = cli_check_out_path(in, out)) != CLI_EXIT_OK)
         return rc;
 
     if ((st = wt_context_create(&ctx)) != WT_OK)

@@ -215,6 +215,13 @@ static int read_pfm(FILE *f, const char *path, wtio_image *out, char *err, size_
     return 0;
 }
 
+/* What a file is, for messages: "a FIFO", "a device", ... */
+static const char *file_kind(mode_t m)
+{
+    return S_ISFIFO(m) ? "a FIFO" : S_ISCHR(m) ? "a character device" : S_ISBLK(m) ? "a block device"
+         : S_ISSOCK(m) ? "a socket" : S_ISDIR(m) ? "a directory" : "not a regular file";
+}
+
 int wtio_read(const char *path, wtio_image *out, char *err, size_t errlen)
 {
     struct stat st;
@@ -231,6 +238,12 @@ int wtio_read(const char *path, wtio_image *out, char *err, size_t errlen)
     }
     if (S_ISDIR(st.st_mode)) {
         set_err(err, errlen, "cannot read '%s': is a directory", path);
+        return -1;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        /* A FIFO or device would block or never end. */
+        set_err(err, errlen, "cannot read '%s': is %s; give an image file", path,
+                file_kind(st.st_mode));
         return -1;
     }
     if (access(path, R_OK) != 0) {
@@ -304,29 +317,85 @@ wtio_kind wtio_output_kind(const char *path)
     return (wtio_kind)oiio.output_kind(path);
 }
 
-/* dir + "/.wavetex-PID-" + name: same directory and extension as path. */
+/* dir + ".wavetex-PID" + the extension: the same directory (so the rename
+ * is atomic) and the extension (so the writer knows the format), short
+ * enough that any legal OUT name leaves room for it. The OpenImageIO
+ * module (cli/image_io_oiio.cpp, temp_path_for) builds the same name. */
 static int temp_path_for(const char *path, char *tmp, size_t cap)
 {
     const char *slash = strrchr(path, '/');
     const int dirlen = slash ? (int)(slash - path + 1) : 0;
-    return snprintf(tmp, cap, "%.*s.wavetex-%ld-%s", dirlen, path, (long)getpid(),
-                    slash ? slash + 1 : path) < (int)cap;
+    return snprintf(tmp, cap, "%.*s.wavetex-%ld%s", dirlen, path, (long)getpid(),
+                    wtio_extension(path)) < (int)cap;
 }
 
-/* For every format, before either writer: the target is a file name in an
- * existing directory. */
-static int check_target(const char *path, char *err, size_t errlen)
+int wtio_resolve_target(const char *path, char *real, size_t cap, char *err, size_t errlen)
+{
+    char cur[PATH_MAX], link[PATH_MAX];
+    int hops;
+    if (snprintf(cur, sizeof cur, "%s", path) >= (int)sizeof cur) {
+        set_err(err, errlen, "cannot write '%.200s...': the name is longer than %d bytes",
+                path, PATH_MAX - 1);
+        return -1;
+    }
+    for (hops = 0; hops < 40; hops++) {
+        struct stat st;
+        ssize_t n;
+        if (lstat(cur, &st) != 0 || !S_ISLNK(st.st_mode)) {
+            if (snprintf(real, cap, "%s", cur) >= (int)cap) {
+                set_err(err, errlen, "cannot write '%s': the link's target is too long", path);
+                return -1;
+            }
+            return 0;
+        }
+        n = readlink(cur, link, sizeof link - 1);
+        if (n < 0) {
+            set_err(err, errlen, "cannot write '%s': reading the link: %s", path, strerror(errno));
+            return -1;
+        }
+        link[n] = '\0';
+        if (link[0] == '/' || !strrchr(cur, '/')) {
+            if (snprintf(cur, sizeof cur, "%s", link) >= (int)sizeof cur)
+                break;
+        } else {
+            char next[PATH_MAX];
+            const int dirlen = (int)(strrchr(cur, '/') - cur + 1);
+            if (snprintf(next, sizeof next, "%.*s%s", dirlen, cur, link) >= (int)sizeof next)
+                break;
+            memcpy(cur, next, sizeof next);
+        }
+    }
+    set_err(err, errlen, "cannot write '%s': too many levels of symbolic links, or a target "
+            "name too long", path);
+    return -1;
+}
+
+/* For every format, before either writer and before any work: the target
+ * (links followed: wtio_resolve_target) is a file name in an existing,
+ * writable directory, not a directory or special file, not read-only, and
+ * its name leaves room for the temporary one. `shown` is the name the user
+ * gave, for messages. */
+static int check_target(const char *shown, const char *path, char *err, size_t errlen)
 {
     struct stat st;
     const char *slash = strrchr(path, '/');
-    char dir[PATH_MAX];
+    char dir[PATH_MAX], tmp[PATH_MAX];
+    long name_max;
     if (!*path || (slash && slash[1] == '\0')) {
-        set_err(err, errlen, "cannot write '%s': not a file name", path);
+        set_err(err, errlen, "cannot write '%s': not a file name", shown);
         return -1;
     }
-    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
-        set_err(err, errlen, "cannot write '%s': is a directory", path);
-        return -1;
+    if (stat(path, &st) == 0) {
+        if (!S_ISREG(st.st_mode)) {
+            set_err(err, errlen, "cannot write '%s': is %s", shown, file_kind(st.st_mode));
+            return -1;
+        }
+        /* Even where the owner (root) could: a file nobody may write is kept. */
+        if ((st.st_mode & 0222) == 0 || access(path, W_OK) != 0) {
+            set_err(err, errlen, "cannot write '%s': the file is read-only (mode %04o); make it "
+                    "writable or remove it first", shown, (unsigned)(st.st_mode & 07777));
+            return -1;
+        }
     }
     if (!slash)
         snprintf(dir, sizeof dir, ".");
@@ -335,14 +404,38 @@ static int check_target(const char *path, char *err, size_t errlen)
     else
         snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
     if (stat(dir, &st) != 0) {
-        set_err(err, errlen, "cannot write '%s': directory '%s': %s", path, dir, strerror(errno));
+        set_err(err, errlen, "cannot write '%s': directory '%s': %s", shown, dir, strerror(errno));
         return -1;
     }
     if (!S_ISDIR(st.st_mode)) {
-        set_err(err, errlen, "cannot write '%s': '%s' is not a directory", path, dir);
+        set_err(err, errlen, "cannot write '%s': '%s' is not a directory", shown, dir);
+        return -1;
+    }
+    if (access(dir, W_OK | X_OK) != 0) {
+        set_err(err, errlen, "cannot write '%s': directory '%s': %s", shown, dir, strerror(errno));
+        return -1;
+    }
+    name_max = pathconf(dir, _PC_NAME_MAX);
+    if (name_max > 0 && strlen(slash ? slash + 1 : path) > (size_t)name_max) {
+        set_err(err, errlen, "cannot write '%s': the file name has %zu bytes; this file system "
+                "allows %ld", shown, strlen(slash ? slash + 1 : path), name_max);
+        return -1;
+    }
+    if (!temp_path_for(path, tmp, sizeof tmp) ||
+        (name_max > 0 && strlen(strrchr(tmp, '/') ? strrchr(tmp, '/') + 1 : tmp) > (size_t)name_max)) {
+        set_err(err, errlen, "cannot write '%s': the name is too long for wavetex's temporary "
+                "file beside it (.wavetex-PID and the extension)", shown);
         return -1;
     }
     return 0;
+}
+
+int wtio_check_target(const char *path, char *err, size_t errlen)
+{
+    char real[PATH_MAX];
+    if (wtio_resolve_target(path, real, sizeof real, err, errlen) != 0)
+        return -1;
+    return check_target(path, real, err, errlen);
 }
 
 static int write_pfm(const char *path, const float *pixels, int width, int height, int channels,
@@ -478,26 +571,11 @@ int wtio_write(const char *path, const float *pixels, int width, int height, int
     return wtio_write_ex(path, pixels, width, height, channels, NULL, err, errlen);
 }
 
-int wtio_write_ex(const char *path, const float *pixels, int width, int height, int channels,
-                  const wtio_write_opts *opts, char *err, size_t errlen)
+/* The writers proper, on the resolved target. */
+static int write_resolved(const char *path, const float *pixels, int width, int height,
+                          int channels, const wtio_write_opts *opts, char *err, size_t errlen)
 {
     wtio_write_opts o;
-    if (!path) {
-        set_err(err, errlen, "internal error: NULL path");
-        return -1;
-    }
-    if (width <= 0 || height <= 0 || channels <= 0 || !pixels) {
-        set_err(err, errlen, "cannot write '%s': empty image", path);
-        return -1;
-    }
-    if (check_target(path, err, errlen) != 0)
-        return -1;
-    if (opts && opts->type != WTIO_TYPE_AUTO &&
-        !(wtio_output_types(path) & WTIO_TYPE_BIT(opts->type))) {
-        set_err(err, errlen, "cannot write '%s': its format does not hold %s pixels", path,
-                wtio_type_name(opts->type));
-        return -1;
-    }
     if (is_pfm_name(path))
         return write_pfm(path, pixels, width, height, channels, err, errlen);
     if (!module_load()) {
@@ -519,6 +597,43 @@ int wtio_write_ex(const char *path, const float *pixels, int width, int height, 
                       : (wtio_output_kind(path) == WTIO_KIND_INTEGER ? WTIO_TYPE_UINT8
                                                                     : WTIO_TYPE_FLOAT);
     return oiio.write(path, pixels, width, height, channels, &o, err, errlen);
+}
+
+int wtio_write_ex(const char *path, const float *pixels, int width, int height, int channels,
+                  const wtio_write_opts *opts, char *err, size_t errlen)
+{
+    char real[PATH_MAX];
+    struct stat old;
+    int existed;
+    if (!path) {
+        set_err(err, errlen, "internal error: NULL path");
+        return -1;
+    }
+    if (width <= 0 || height <= 0 || channels <= 0 || !pixels) {
+        set_err(err, errlen, "cannot write '%s': empty image", path);
+        return -1;
+    }
+    /* A link is written through: the file it names is replaced, as `cp`
+     * and a shell's redirection do, and the link stays a link. */
+    if (wtio_resolve_target(path, real, sizeof real, err, errlen) != 0 ||
+        check_target(path, real, err, errlen) != 0)
+        return -1;
+    if (opts && opts->type != WTIO_TYPE_AUTO &&
+        !(wtio_output_types(path) & WTIO_TYPE_BIT(opts->type))) {
+        set_err(err, errlen, "cannot write '%s': its format does not hold %s pixels", path,
+                wtio_type_name(opts->type));
+        return -1;
+    }
+    existed = stat(real, &old) == 0;
+    if (write_resolved(real, pixels, width, height, channels, opts, err, errlen) != 0)
+        return -1;
+    /* The new file replaced the old one: it keeps the old one's permissions. */
+    if (existed && chmod(real, old.st_mode & 07777) != 0) {
+        set_err(err, errlen, "wrote '%s', but could not keep its permissions %04o: %s", path,
+                (unsigned)(old.st_mode & 07777), strerror(errno));
+        return -1;
+    }
+    return 0;
 }
 
 int wtio_warp_peer(const float *texels, int width, int height, int channels, const double h[9],

@@ -105,6 +105,15 @@ typedef struct wtio_write_opts {
     const char *description;  /* what was done, added to Exif:ImageHistory, or NULL */
 } wtio_write_opts;
 
+/* The name OUT writes to: symbolic links followed to the file they name
+ * (which may not exist yet). 0, or -1 with a message. */
+int wtio_resolve_target(const char *path, char *real, size_t cap, char *err, size_t errlen);
+/* Whether OUT can be written, checked before any work: a file name in an
+ * existing, writable directory, not a directory, FIFO or device, not
+ * read-only, with room for the temporary name beside it. wtio_write_ex
+ * checks it again; an existing OUT keeps its permissions. */
+int wtio_check_target(const char *path, char *err, size_t errlen);
+
 /* wtio_write with opts (NULL: exactly wtio_write). Integer types are
  * rounded to nearest after clamping to [0, 1]; half and float are not
  * clamped. Carried metadata: resolution, copyright, artist, description,

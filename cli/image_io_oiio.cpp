@@ -288,13 +288,13 @@ int read_impl(const char *path, wtio_image *out, char *err, size_t errlen)
     return 0;
 }
 
-// dir + "/.wavetex-PID-" + name: same directory and extension as path.
+// dir + ".wavetex-PID" + the extension: the same directory and extension
+// as path, short whatever its name (cli/image_io.c builds the same).
 std::string temp_path_for(const std::string &path)
 {
     const size_t slash = path.find_last_of('/');
     const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
-    const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
-    return dir + ".wavetex-" + std::to_string((long)::getpid()) + "-" + name;
+    return dir + ".wavetex-" + std::to_string((long)::getpid()) + extension_of(path.c_str());
 }
 
 // Replaces every mention of the temporary file in a message by the target.

@@ -48,13 +48,23 @@ int cli_check_finite(const char *path, const wtio_image *img)
     return CLI_EXIT_OK;
 }
 
-int cli_check_distinct(const char *in, const char *out)
+int cli_check_out_path(const char *in, const char *out)
 {
     struct stat a, b;
-    if (strcmp(in, out) == 0 ||
-        (stat(in, &a) == 0 && stat(out, &b) == 0 && a.st_dev == b.st_dev &&
-         a.st_ino == b.st_ino))
+    if (in && (strcmp(in, out) == 0 ||
+               (stat(in, &a) == 0 && stat(out, &b) == 0 && a.st_dev == b.st_dev &&
+                a.st_ino == b.st_ino)))
         return cli_usage_error("OUT '%s' is the input file; choose another output", out);
+    return cli_check_target(out);
+}
+
+int cli_check_target(const char *out)
+{
+    char err[1024];
+    if (wtio_check_target(out, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        return CLI_EXIT_FAILURE;
+    }
     return CLI_EXIT_OK;
 }
 

@@ -31,12 +31,49 @@ static void print_prefix(void)
         fprintf(stderr, "wavetex: ");
 }
 
+/* A message on stderr, with every word (a run without spaces) longer than
+ * LONG_WORD shortened to its start, a count and its end: a 100 KB argument
+ * or name is named, not echoed whole. */
+#define LONG_WORD 200
+static void print_message(const char *fmt, va_list ap)
+{
+    char small[1024], *msg = small;
+    va_list copy;
+    int n;
+    size_t i = 0;
+    va_copy(copy, ap);
+    n = vsnprintf(small, sizeof small, fmt, copy);
+    va_end(copy);
+    if (n < 0)
+        return;
+    if ((size_t)n >= sizeof small) {
+        msg = malloc((size_t)n + 1);
+        if (msg == NULL) {   /* out of memory: the message cut at 1023 bytes */
+            fputs(small, stderr);
+            return;
+        }
+        vsnprintf(msg, (size_t)n + 1, fmt, ap);
+    }
+    while (msg[i] != '\0') {
+        size_t w = strcspn(msg + i, " \n\t");
+        if (w > LONG_WORD)
+            fprintf(stderr, "%.120s[... %zu bytes ...]%.40s", msg + i, w - 160, msg + i + w - 40);
+        else
+            fwrite(msg + i, 1, w, stderr);
+        i += w;
+        if (msg[i] != '\0')
+            fputc(msg[i++], stderr);
+    }
+    if (msg != small)
+        free(msg);
+}
+
 void cli_error(const char *fmt, ...)
 {
     va_list ap;
     print_prefix();
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    print_message(fmt, ap);
     va_end(ap);
     fputc('\n', stderr);
 }
@@ -46,7 +83,7 @@ int cli_usage_error(const char *fmt, ...)
     va_list ap;
     print_prefix();
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    print_message(fmt, ap);
     va_end(ap);
     fputc('\n', stderr);
     if (current_command != NULL)
@@ -59,7 +96,7 @@ int cli_usage_error(const char *fmt, ...)
 int cli_status_verror(const wt_context *ctx, wt_status st, const char *fmt, va_list ap)
 {
     print_prefix();
-    vfprintf(stderr, fmt, ap);
+    print_message(fmt, ap);
     fprintf(stderr, ": ");
     cli_print_status(ctx, st);
     fputc('\n', stderr);
@@ -175,7 +212,7 @@ int cli_parse_choice(const char *option, const char *text, const char *const *ch
     return -1;
 }
 
-int cli_getopt_error(int c, char **argv)
+int cli_getopt_error(int c, char **argv, const struct option *longopts)
 {
     const char *arg = argv[optind - 1];
     char name[128];
@@ -194,6 +231,24 @@ int cli_getopt_error(int c, char **argv)
         return cli_usage_error("option '%s' requires an argument", name);
     if (optopt != 0 && strncmp(arg, "--", 2) == 0)
         return cli_usage_error("option '%s' does not take an argument", name);
+    if (strncmp(name, "--", 2) == 0 && name[2] != '\0' && longopts != NULL) {
+        /* getopt_long takes a unique prefix (--siz is --size); a prefix of
+         * several is ambiguous, not unknown: list them. */
+        char list[512] = "";
+        size_t used = 0, plen = strlen(name + 2);
+        int matches = 0;
+        const struct option *o;
+        for (o = longopts; o->name != NULL; ++o)
+            if (strncmp(o->name, name + 2, plen) == 0) {
+                int k = snprintf(list + used, sizeof list - used, "%s--%s", matches ? ", " : "",
+                                 o->name);
+                if (k > 0 && (size_t)k < sizeof list - used)
+                    used += (size_t)k;
+                ++matches;
+            }
+        if (matches > 1)
+            return cli_usage_error("option '%s' is ambiguous; it could be %s", name, list);
+    }
     return cli_usage_error("unknown option '%s'", name);
 }
 

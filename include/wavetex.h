@@ -129,7 +129,8 @@ WT_API int wt_version_number(void);
     X(ERR_NO_FP64, "the OpenCL device has no double precision")               \
     X(ERR_CL_BUILD, "OpenCL program build failed")                            \
     X(ERR_CL_RESOURCES, "OpenCL device out of resources")                     \
-    X(ERR_CL, "OpenCL call failed")
+    X(ERR_CL, "OpenCL call failed")                                           \
+    X(ERR_RANGE, "values beyond the range the computation can store")
 
 #define WT_STATUS_ENUM_ENTRY(name, msg) WT_##name,
 typedef enum wt_status {

@@ -16,6 +16,7 @@
 #include "pyramid.h"
 #include "texture.h"
 
+#include <float.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -329,7 +330,7 @@ static wt_status decompose(wt_context *ctx, wt_texture *t)
     const float *pixels = t->pixels;
     const int channels = t->channels, levels = t->levels;
     size_t plane, x, y;
-    double *work, *gen = NULL;
+    double *work, *gen = NULL, peak = 0;
     wt_status st = WT_OK;
     int ch;
     if (t->decomposed)
@@ -384,10 +385,34 @@ static wt_status decompose(wt_context *ctx, wt_texture *t)
             return wt_fail(ctx, st, "texture: decomposition on the %s failed: %s",
                            p.backend == WT_BACKEND_OPENCL ? "OpenCL device" : "CPU", detail);
         }
-        for (x = 0; x < t->ncoef; x++)
+        for (x = 0; x < plane; x++)
+            if (fabs(t->v0[(size_t)ch * plane + x]) > peak)
+                peak = fabs(t->v0[(size_t)ch * plane + x]);
+        for (x = 0; x < t->ncoef; x++) {
             t->coef[(size_t)ch * t->ncoef + x] = (float)result[x];
+            if (fabs(result[x]) > peak)
+                peak = fabs(result[x]);
+        }
     }
     free(gen);
+    /* Computed in double, stored in float: coarse coefficients grow (by up
+     * to 2 per level for a constant), so values near FLT_MAX would be
+     * stored as infinities, and NaN would follow. Refused, named. */
+    if (peak > FLT_MAX) {
+        double given = 0;
+        for (x = 0; x < width * height * (size_t)channels; x++)
+            if (fabs(pixels[x]) > given)
+                given = fabs(pixels[x]);
+        free(t->coef);
+        free(t->v0);
+        t->coef = NULL;
+        t->v0 = NULL;
+        return wt_fail(ctx, WT_ERR_RANGE,
+                       "texture: its %d-level decomposition reaches %.3g, beyond the %.3g "
+                       "float holds (texel values up to %.3g given): the wavelet and "
+                       "direct-d6 methods and compression need values below about %.2g here",
+                       levels, peak, (double)FLT_MAX, given, given * (double)FLT_MAX / peak);
+    }
     free(work);
     st = build_bands(t, NULL);
     if (st != WT_OK) {

@@ -5,6 +5,7 @@
 #include "interp.h"
 #include "texel.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -302,8 +303,11 @@ void wt_warp_pixel_value(const wt_scene *sc, size_t x, size_t y, const wt_pixel_
     } else {
         fallback_value(sc, (double)x + 0.5, (double)y + 0.5, val);
     }
+    /* The stated rule for finite input: a value beyond float's range (a
+     * filter's negative lobes on values near FLT_MAX) saturates to
+     * +-FLT_MAX, on every method and backend (docs/reliability.md). */
     for (c = 0; c < sc->tex.channels; c++)
-        o[c] = (float)val[c];
+        o[c] = val[c] > FLT_MAX ? FLT_MAX : val[c] < -FLT_MAX ? -FLT_MAX : (float)val[c];
 }
 
 /* The scene of shear k: this warp of the sheared texture (its mapping

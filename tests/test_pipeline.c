@@ -4,6 +4,7 @@
 #include "suites.h"
 #include "wavetex.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -133,6 +134,52 @@ START_TEST(bad_execution_params)
 END_TEST
 
 /* ---- OpenCL: every device. */
+/* The output rule for finite input: a value beyond float's range
+ * saturates to +-FLT_MAX, never infinity. A border of 3e38 beside texels
+ * near 1 under lanczos3: where the negative lobe falls on the texels, the
+ * normalised sum exceeds the border (3.5e38 > FLT_MAX); every method on the
+ * CPU gives finite values, and the direct method reaches FLT_MAX exactly. */
+START_TEST(outputs_beyond_float_saturate)
+{
+    static const wt_method methods[] = { WT_METHOD_DIRECT, WT_METHOD_INTERP, WT_METHOD_WAVELET,
+                                         WT_METHOD_DIRECT_D6, WT_METHOD_EWA,
+                                         WT_METHOD_TRILINEAR, WT_METHOD_BILINEAR };
+    static const double h[9] = { 0.5, 0.1, 0, 0, 0.5, 0, 0, 0, 1 };
+    enum { W = 48, H = 32, N = 24 };
+    float px[W * H], out[N * N];
+    wt_texture_params tp;
+    wt_texture *tex = NULL;
+    wt_mapping map;
+    wt_prefilter filter;
+    wt_warp_params p;
+    size_t m, i;
+    int x, y, saturated = 0;
+    for (y = 0; y < H; y++)
+        for (x = 0; x < W; x++)
+            px[y * W + x] = (float)((x * 7 + y * 13) % 17) / 16.0f;
+    wt_texture_params_defaults(&tp);
+    tp.wrap = WT_WRAP_BORDER;
+    ck_assert_int_eq(wt_texture_create(NULL, px, W, H, 1, &tp, &tex), WT_OK);
+    ck_assert_int_eq(wt_mapping_homography(NULL, h, &map), WT_OK);
+    wt_prefilter_defaults(&filter, WT_FILTER_LANCZOS3);
+    for (m = 0; m < sizeof methods / sizeof methods[0]; m++) {
+        wt_warp_params_defaults(&p);
+        p.method = methods[m];
+        p.backend = WT_BACKEND_CPU;
+        p.border[0] = 3e38f;
+        ck_assert_int_eq(wt_warp(NULL, tex, &map, &filter, N, N, &p, out, NULL), WT_OK);
+        for (i = 0; i < N * N; i++) {
+            ck_assert_msg(isfinite(out[i]), "%s: pixel %zu is %g", wt_method_name(methods[m]), i,
+                          (double)out[i]);
+            if (methods[m] == WT_METHOD_DIRECT && out[i] == FLT_MAX)
+                saturated++;
+        }
+    }
+    ck_assert_int_gt(saturated, 0);
+    wt_texture_free(tex);
+}
+END_TEST
+
 static int device_count(void)
 {
     int n = 0;
@@ -258,6 +305,7 @@ Suite *suite_pipeline(void)
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, cpu_output_independent_of_threads_and_tiles);
     tcase_add_test(tc, bad_execution_params);
+    tcase_add_test(tc, outputs_beyond_float_saturate);
     suite_add_tcase(s, tc);
     tc = tcase_create("device");
     /* cold kernel builds */

@@ -170,6 +170,46 @@ START_TEST(sizes_that_do_not_halve_keep_every_level)
 }
 END_TEST
 
+/* Values near FLT_MAX: the decomposition is computed in double but stored
+ * in float, and a constant c comes out as c 2^L at level L, so 5e37 on 64 x
+ * 64 (4 levels: 8e38) cannot be stored: a status that says so, never an
+ * infinity stored (which turned into NaN). 1e37 (1.6e38 at level 4) is kept
+ * and reconstructs to float rounding (relative: the values are 1e37). */
+START_TEST(values_beyond_float_after_growth_are_refused)
+{
+    float *px = malloc(64 * 64 * sizeof *px), *out = malloc(64 * 64 * sizeof *out);
+    wt_context *ctx = NULL;
+    wt_texture *t = NULL;
+    wt_texture_info info;
+    wt_compress_params cp;
+    size_t i;
+    ck_assert_int_eq(wt_context_create(&ctx), WT_OK);
+    for (i = 0; i < 64 * 64; i++)
+        px[i] = 5e37f;
+    ck_assert_int_eq(wt_texture_create(ctx, px, 64, 64, 1, NULL, &t), WT_OK);
+    ck_assert_int_eq(wt_texture_get_info(t, &info), WT_ERR_RANGE);
+    wt_compress_params_defaults(&cp);
+    cp.mode = WT_KEEP_FRACTION;
+    cp.keep_fraction = 0.5;
+    ck_assert_int_eq(wt_texture_compress(ctx, t, &cp, NULL), WT_ERR_RANGE);
+    ck_assert_msg(strstr(wt_context_errmsg(ctx), "4-level decomposition reaches 8e+38") != NULL,
+                  "%s", wt_context_errmsg(ctx));
+    ck_assert_ptr_null(wt_texture_band(t, 4, WT_SUBBAND_S));
+    wt_texture_free(t);
+    for (i = 0; i < 64 * 64; i++)
+        px[i] = (float)(1e37 * (0.5 + 0.5 * (double)(i % 7) / 6));
+    ck_assert_int_eq(wt_texture_create(ctx, px, 64, 64, 1, NULL, &t), WT_OK);
+    ck_assert_int_eq(wt_texture_get_info(t, &info), WT_OK);
+    ck_assert_int_eq(wt_texture_reconstruct(t, out), WT_OK);
+    ck_assert_msg(tu_rel_maxerr_f(out, px, 64 * 64) <= RECON_TOL, "%g",
+                  tu_rel_maxerr_f(out, px, 64 * 64));
+    wt_texture_free(t);
+    wt_context_free(ctx);
+    free(px);
+    free(out);
+}
+END_TEST
+
 START_TEST(bands_have_the_level_shapes)
 {
     float *px = make_pixels(96, 48, 3, 3);
@@ -424,6 +464,7 @@ Suite *suite_texture(void)
     tcase_add_test(tc, reconstruct_every_size_and_wrap);
     tcase_add_test(tc, bands_have_the_level_shapes);
     tcase_add_test(tc, sizes_that_do_not_halve_keep_every_level);
+    tcase_add_test(tc, values_beyond_float_after_growth_are_refused);
     tcase_add_test(tc, keep_count_keeps_exactly_the_k_largest);
     tcase_add_test(tc, threshold_and_fraction);
     tcase_add_test(tc, dropped_energy_is_the_error);

@@ -514,6 +514,142 @@ expect_failure warp-missing-out 2 image.png - "" "$BIN" warp image.png --homogra
 expect_failure warp-extra-argument 2 image.png out.png "" "$BIN" warp image.png out.png extra --homography $ID
 expect_failure warp-out-is-in 2 image.png - "" "$BIN" warp image.png ./image.png --homography $ID
 expect_failure warp-unknown-format 2 image.png out.xyz "" "$BIN" warp image.png out.xyz --homography $ID
+
+# Finite values near FLT_MAX (docs/reliability.md): the decomposition is
+# computed in double and stored in float, and coarse coefficients grow by 2
+# per level, so a constant 5e37 (8e38 at level 4) is refused by name where
+# it is needed (compress, the wavelet method), not stored as infinities that
+# became NaN; interp and direct take it. dwt refuses what float32 cannot
+# hold, in either precision. A warp's value beyond float's range (lanczos3's
+# negative lobe between a 3e38 border and texels near 1) saturates to
+# FLT_MAX: finite input, finite output.
+"$PY" - "$WORK" <<'PYEOF'
+import struct, sys
+def write(name, w, h, vals):
+    open(sys.argv[1] + "/" + name, "wb").write(b"Pf\n%d %d\n-1.0\n" % (w, h) + struct.pack("<%df" % len(vals), *vals))
+write("huge.pfm", 64, 64, [5e37] * 4096)
+write("huge-ramp.pfm", 64, 64, [2.7e38 * ((x * 7 + y * 3) % 11) / 10 for y in range(64) for x in range(64)])
+PYEOF
+expect_failure compress-beyond-float 1 huge.pfm out.pfm \
+    "^wavetex: compress: decomposing 'huge\.pfm': values beyond the range the computation can store \(ERR_RANGE\): texture: its 4-level decomposition reaches 8e\+38, beyond the 3\.4e\+38 float holds \(texel values up to 5e\+37 given\)" \
+    "$BIN" compress huge.pfm out.pfm --keep 0.5
+expect_failure warp-wavelet-beyond-float 1 huge.pfm out.pfm "^wavetex: warp: warping \(wavelet method\): values beyond the range .* \(ERR_RANGE\)" \
+    "$BIN" warp huge.pfm out.pfm --homography 0.5,0,0,0,0.5,0,0,0,1 --method wavelet --backend cpu
+expect_failure dwt-beyond-float 1 huge-ramp.pfm out.pfm \
+    "^wavetex: dwt: the forward transform of 'huge-ramp\.pfm' reaches beyond 3\.4e\+38 \(input values up to 2\.7e\+38\): OUT stores float32 and cannot hold it" \
+    "$BIN" dwt huge-ramp.pfm out.pfm --backend cpu
+expect_failure dwt-beyond-float-double 1 huge-ramp.pfm out.pfm "^wavetex: dwt: the forward transform of 'huge-ramp\.pfm' reaches beyond" \
+    "$BIN" dwt huge-ramp.pfm out.pfm --backend cpu --precision double
+for m in interp direct; do
+    t_begin "warp-$m-near-float-max"
+    run "warp-$m-near-float-max" "$BIN" warp huge.pfm "huge-$m.pfm" --homography 0.5,0,0,0,0.5,0,0,0,1 \
+        --method $m --backend cpu --size 16x16
+    [ "$RC" = 0 ] || t_why "exit $RC: $(head -n 1 "$RES/warp-$m-near-float-max.err")"
+    d=$(pfm_max_diff huge.pfm "huge-$m.pfm" 2>/dev/null)
+    [ "$d" = shape ] || t_why "expected a 16x16 output"
+    "$PY" -c "
+import struct, sys
+data = open(sys.argv[1], 'rb').read().split(b'\n', 3)[3]
+v = struct.unpack('<%df' % (len(data) // 4), data)
+sys.exit(0 if all(abs(x - 5e37) <= 5e37 * 1e-6 for x in v) else 1)" "$WORK/huge-$m.pfm" ||
+        t_why "the constant 5e37 did not come back within 1e-6 relative"
+    rm -f "$WORK/huge-$m.pfm"
+    t_end
+done
+t_begin warp-border-saturates
+run warp-border-saturates "$BIN" warp checker.pfm sat.pfm --homography 0.5,0.1,0,0,0.5,0,0,0,1 --wrap border \
+    --border 3e38 --filter lanczos3 --size 64x64 --method direct --backend cpu
+[ "$RC" = 0 ] || t_why "exit $RC: $(head -n 1 "$RES/warp-border-saturates.err")"
+"$PY" -c "
+import math, struct, sys
+data = open(sys.argv[1], 'rb').read().split(b'\n', 3)[3]
+v = struct.unpack('<%df' % (len(data) // 4), data)
+bad = sum(1 for x in v if not math.isfinite(x))
+top = sum(1 for x in v if x == struct.unpack('<f', struct.pack('<I', 0x7f7fffff))[0])
+print(bad, top)
+sys.exit(0 if bad == 0 and top > 0 else 1)" "$WORK/sat.pfm" >"$RES/sat.txt" ||
+    t_why "non-finite, saturated: $(cat "$RES/sat.txt")"
+rm -f "$WORK/sat.pfm"
+t_end
+
+# OUT and IN as the file system has them, all checked before any work.
+# A symbolic link is written through (its target replaced, the link kept),
+# as cp and a shell's redirection do; an existing OUT keeps its
+# permissions; a read-only one is refused, even for root.
+t_begin warp-out-symlink
+printf 'old\n' >"$WORK/link-target.pfm"
+rm -f "$WORK/link.pfm" && ln -s link-target.pfm "$WORK/link.pfm"
+run warp-out-symlink "$BIN" warp gray.pfm link.pfm --homography $ID --backend cpu
+[ "$RC" = 0 ] || t_why "exit $RC: $(head -n 1 "$RES/warp-out-symlink.err")"
+[ -L "$WORK/link.pfm" ] || t_why "the link was replaced by a file"
+[ "$(head -c 2 "$WORK/link-target.pfm")" = Pf ] || t_why "the link's target was not written"
+rm -f "$WORK/link.pfm" && ln -s missing-dir/x.pfm "$WORK/link.pfm"
+run warp-out-symlink-dangling "$BIN" warp gray.pfm link.pfm --homography $ID --backend cpu
+[ "$RC" = 1 ] || t_why "dangling link into a missing directory: exit $RC, expected 1"
+grep -q "^wavetex: warp: cannot write 'link.pfm': directory 'missing-dir': " "$RES/warp-out-symlink-dangling.err" ||
+    t_why "dangling: $(head -n 1 "$RES/warp-out-symlink-dangling.err")"
+rm -f "$WORK/link.pfm" "$WORK/link-target.pfm"
+no_temp_files
+t_end
+t_begin warp-out-keeps-mode
+printf 'old\n' >"$WORK/mode.pfm" && chmod 600 "$WORK/mode.pfm"
+run warp-out-keeps-mode "$BIN" warp gray.pfm mode.pfm --homography $ID --backend cpu
+[ "$RC" = 0 ] || t_why "exit $RC"
+[ "$(stat -c %a "$WORK/mode.pfm")" = 600 ] || t_why "mode $(stat -c %a "$WORK/mode.pfm"), expected 600"
+[ "$(head -c 2 "$WORK/mode.pfm")" = Pf ] || t_why "not replaced"
+rm -f "$WORK/mode.pfm"
+t_end
+t_begin warp-out-read-only
+printf 'keep me\n' >"$WORK/ro.pfm" && chmod 444 "$WORK/ro.pfm"
+run warp-out-read-only "$BIN" warp gray.pfm ro.pfm --homography $ID --backend cpu
+[ "$RC" = 1 ] || t_why "exit $RC, expected 1"
+grep -q "^wavetex: warp: cannot write 'ro.pfm': the file is read-only (mode 0444); make it writable or remove it first$" \
+    "$RES/warp-out-read-only.err" || t_why "$(head -n 1 "$RES/warp-out-read-only.err")"
+[ "$(cat "$WORK/ro.pfm")" = "keep me" ] || t_why "the read-only OUT was changed"
+chmod 644 "$WORK/ro.pfm" && rm -f "$WORK/ro.pfm"
+t_end
+# The longest legal name (255 bytes) is written: the temporary name beside
+# it is short; one byte more is refused naming the limit, before any work.
+NAME255=$(printf '%0251d' 0).pfm
+t_begin warp-out-name-255
+run warp-out-name-255 "$BIN" warp gray.pfm "$NAME255" --homography $ID --backend cpu
+[ "$RC" = 0 ] || t_why "exit $RC: $(head -c 300 "$RES/warp-out-name-255.err")"
+[ -f "$WORK/$NAME255" ] || t_why "not written"
+rm -f "$WORK/$NAME255"
+no_temp_files
+t_end
+expect_failure warp-out-name-256 1 gray.pfm "0$NAME255" \
+    "^wavetex: warp: cannot write '0+\[\.\.\. [0-9]+ bytes \.\.\.\]0+\.pfm': the file name has 256 bytes; this file system allows 255$" \
+    "$BIN" warp gray.pfm "0$NAME255" --homography $ID
+# OUT is checked before IN is read: a missing directory is named although
+# IN does not exist either.
+expect_failure warp-out-dir-first 1 - nodir/out.pfm \
+    "^wavetex: warp: cannot write 'nodir/out\.pfm': directory 'nodir': No such file or directory$" \
+    "$BIN" warp missing.pfm nodir/out.pfm --homography $ID
+# IN that is a FIFO would block: refused at once.
+rm -f "$WORK/fifo.pfm" && mkfifo "$WORK/fifo.pfm"
+expect_failure warp-in-fifo 1 - out.pfm "^wavetex: warp: cannot read 'fifo\.pfm': is a FIFO; give an image file$" \
+    "$BIN" warp fifo.pfm out.pfm --homography $ID
+rm -f "$WORK/fifo.pfm"
+# Options: a prefix of several long options is ambiguous, and says which;
+# a unique prefix is the option (GNU getopt_long); a 100 KB value is named
+# by its ends, not echoed.
+expect_failure warp-option-ambiguous 2 gray.pfm out.pfm \
+    "^wavetex: warp: option '--s' is ambiguous; it could be --size, --sigma, --stats, --shear, --scale$" \
+    "$BIN" warp gray.pfm out.pfm --s 8x8 --homography $ID
+t_begin warp-option-prefix
+run warp-option-prefix "$BIN" warp gray.pfm prefix.pfm --homography $ID --siz 8x4 --backend cpu
+[ "$RC" = 0 ] || t_why "exit $RC"
+grep -q '^output: 8x4,' "$RES/warp-option-prefix.out" || t_why "$(grep '^output' "$RES/warp-option-prefix.out")"
+rm -f "$WORK/prefix.pfm"
+t_end
+LONGARG=$(head -c 100000 /dev/zero | tr '\0' 7)
+expect_failure warp-option-100k 2 gray.pfm out.pfm \
+    "^wavetex: warp: --size: expected WIDTHxHEIGHT, e.g. 256x128, got '7{119}\[\.\.\. 99842 bytes \.\.\.\]7{39}'$" \
+    "$BIN" warp gray.pfm out.pfm --homography $ID --size "$LONGARG"
+t_begin warp-option-100k-short
+[ "$(wc -c <"$RES/warp-option-100k.err")" -lt 400 ] || t_why "$(wc -c <"$RES/warp-option-100k.err") bytes on stderr"
+t_end
 expect_failure warp-unknown-option 2 image.png out.png "" "$BIN" warp image.png out.png --homography $ID --frobnicate
 expect_failure warp-homography-8-values 2 image.png out.png "" "$BIN" warp image.png out.png --homography 1,0,0,0,1,0,0,0
 expect_failure warp-shear-out-of-range 2 image.png out.png "^wavetex: warp: --shear: 17 is out of range \(0 to 16\)$" "$BIN" warp image.png out.png --homography $ID --shear 17
@@ -1252,6 +1388,15 @@ if [ -n "$OIIOTOOL" ]; then
             "^wavetex: warp: cannot read 'half-$comp.tif': the file is damaged or cut short: " \
             "$BIN" warp "half-$comp.tif" out.png --homography "$ID" --backend cpu
     done
+fi
+# And a JPEG cut in half (libjpeg's "Premature end of JPEG file", a warning
+# its reader passes on as an error).
+if [ -n "$OIIOTOOL" ]; then
+    "$OIIOTOOL" --pattern checker:width=8:height=8 128x128 3 -d uint8 -o "$WORK/whole.jpg" >/dev/null 2>&1
+    head -c $(($(wc -c <"$WORK/whole.jpg") / 2)) "$WORK/whole.jpg" >"$WORK/half.jpg"
+    expect_failure warp-truncated-jpeg 1 half.jpg out.png \
+        "^wavetex: warp: cannot read 'half\.jpg': .*Premature end of JPEG file" \
+        "$BIN" warp half.jpg out.png --homography "$ID" --backend cpu
 fi
 expect_failure warp-type-bad 2 tiny.pfm out.pfm "" "$BIN" warp tiny.pfm out.pfm --homography "$ID" --type int8
 expect_failure warp-type-format 2 tiny.pfm out.jpg "" "$BIN" warp tiny.pfm out.jpg --homography "$ID" --type uint16
