@@ -150,7 +150,7 @@ $(PCFILE): Makefile include/wavetex.h
 # Check suites (OpenCL ones on every device found; cold kernel builds need a
 # raised timeout), then the CLI golden tests, the PyWavelets comparison and
 # the kernels under Oclgrind.
-check: check-unit check-cli check-pywt check-oclgrind check-portability
+check: check-unit check-cli check-extremes check-pywt check-oclgrind check-portability
 
 check-unit: $(TESTBIN)
 	CK_DEFAULT_TIMEOUT=300 CK_FORK=no $(TESTBIN)
@@ -158,6 +158,12 @@ check-unit: $(TESTBIN)
 check-cli: $(CLI) $(OIIO_MOD)
 	sh tests/cli/run.sh $(CLI)
 	sh tests/cli/examples.sh $(CLI)
+
+# The catalogue of extreme and bad input (docs/reliability.md), on the C
+# path and on OpenCL where a device exists.
+.PHONY: check-extremes
+check-extremes: $(CLI) $(OIIO_MOD)
+	sh tests/extremes/run.sh $(CLI)
 
 check-pywt: $(SHLIB) $(CLI) $(OIIO_MOD)
 	$(PYTHON) tests/pywt_compare.py --lib $(SHLIB) --cli $(CLI)

@@ -182,6 +182,21 @@ static int read_pfm(FILE *f, const char *path, wtio_image *out, char *err, size_
         return -1;
     }
     total = row * (size_t)h;
+    {
+        /* The data the header promises must be in the file before it is
+         * allocated: a header claiming 10^10 pixels is a short file, not
+         * an out-of-memory. */
+        long here = ftell(f);
+        struct stat st;
+        if (here >= 0 && fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) &&
+            (unsigned long long)(st.st_size - here) < (unsigned long long)total * sizeof(float)) {
+            set_err(err, errlen, "cannot read '%s': truncated PFM data (%ld x %ld x %d floats "
+                    "need %llu bytes, the file holds %llu after its header)", path, w, h,
+                    out->channels, (unsigned long long)total * sizeof(float),
+                    (unsigned long long)(st.st_size - here));
+            return -1;
+        }
+    }
     px = malloc(total * sizeof *px);
     if (!px) {
         set_err(err, errlen, "cannot read '%s': out of memory", path);

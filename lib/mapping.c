@@ -58,6 +58,44 @@ wt_status wt_mapping_homography(wt_context *ctx, const double h_in[9], wt_mappin
      * products: then the adjugate's inverse is rounding, not the mapping's.
      * Free of scale and of the units of each axis (a scaling or a
      * translation of any size has |det| = terms). */
+    if (!(fabs(det) > 1e-12 * terms)) {
+        /* Or no cancellation, only a determinant out of double's range (a
+         * scale of 1e-300 along both axes, say): the test on D1 H D2 with
+         * D1, D2 diagonal powers of two making every row and column's
+         * largest entry near 1 gives the same ratio without underflow. */
+        double g[9], gdet, gterms;
+        long log2det = 0;
+        int r, c, e;
+        memcpy(g, h_in, sizeof g);   /* as given: h's normalisation may have flushed entries */
+        for (r = 0; r < 3; r++) {
+            double mx = fmax(fabs(g[3 * r]), fmax(fabs(g[3 * r + 1]), fabs(g[3 * r + 2])));
+            if (mx == 0)
+                continue;
+            (void)frexp(mx, &e);
+            for (c = 0; c < 3; c++)
+                g[3 * r + c] = ldexp(g[3 * r + c], -e);
+            log2det += e;
+        }
+        for (c = 0; c < 3; c++) {
+            double mx = fmax(fabs(g[c]), fmax(fabs(g[3 + c]), fabs(g[6 + c])));
+            if (mx == 0)
+                continue;
+            (void)frexp(mx, &e);
+            for (r = 0; r < 3; r++)
+                g[3 * r + c] = ldexp(g[3 * r + c], -e);
+            log2det += e;
+        }
+        gdet = det3(g);
+        gterms = det3_terms(g);
+        if (fabs(gdet) > 1e-12 * gterms) {
+            const double l10 = log10(fabs(gdet)) + (double)log2det * log10(2.0);
+            return wt_fail(ctx, WT_ERR_RANGE,
+                           "mapping: the homography is not singular, but its determinant, about "
+                           "%.2ge%+.0f, is beyond double's range: the texture's and the output's "
+                           "units differ by more than about 1e150",
+                           pow(10.0, l10 - floor(l10)), floor(l10));
+        }
+    }
     if (!(fabs(det) > 1e-12 * terms))
         return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
                        "mapping: homography is singular (|det H| = %g is %.3g of the sum of "
@@ -263,6 +301,8 @@ wt_status wt_mapping_perspective(wt_context *ctx, const double src[8], const dou
         for (i = 0; i < 9; i++)
             h[i] = -h[i];
     st = wt_mapping_homography(ctx, h, out);
+    if (st == WT_ERR_RANGE)
+        return st;   /* its message says why */
     if (st != WT_OK)
         return wt_fail(ctx, st, "perspective: the solved homography is singular");
     return WT_OK;

@@ -214,6 +214,27 @@ END_TEST
  * size, a homography times 1e300 or 1e-300 (projectively the same), a
  * square of side 1e300 or 1e-300 are all accepted, and the scaled
  * homographies give the image of the unscaled one. */
+/* A homography that is not singular but whose determinant is outside
+ * double's range (a scale of 1e-300 along both axes: det 1e-600) is
+ * WT_ERR_RANGE, saying so, not "singular"; one that is singular stays
+ * WT_ERR_INVALID_ARGUMENT whatever its scale. */
+START_TEST(determinant_beyond_double_is_a_range_error)
+{
+    const double tiny[9] = { 1e-300, 0, 0, 0, 1e-300, 0, 0, 0, 1 };
+    const double huge[9] = { 1e300, 0, 0, 0, 1e300, 0, 0, 0, 1e-300 };
+    const double rank2[9] = { 1e-300, 2e-300, 0, 2e-300, 4e-300, 0, 0, 0, 1 };
+    wt_context *ctx = NULL;
+    wt_mapping m;
+    ck_assert_int_eq(wt_context_create(&ctx), WT_OK);
+    ck_assert_int_eq(wt_mapping_homography(ctx, tiny, &m), WT_ERR_RANGE);
+    ck_assert_msg(strstr(wt_context_errmsg(ctx), "not singular") != NULL, "%s",
+                  wt_context_errmsg(ctx));
+    ck_assert_int_eq(wt_mapping_homography(ctx, huge, &m), WT_ERR_RANGE);
+    ck_assert_int_eq(wt_mapping_homography(ctx, rank2, &m), WT_ERR_INVALID_ARGUMENT);
+    wt_context_free(ctx);
+}
+END_TEST
+
 START_TEST(checks_are_scale_free)
 {
     const double base[9] = { 0.5, 0.1, 3, -0.1, 0.4, 2, 0.001, 0.002, 1 };
@@ -322,6 +343,7 @@ Suite *suite_mapping(void)
     tcase_add_test(tc, callbacks_equal_the_homography);
     tcase_add_test(tc, degenerate_mappings_refused);
     tcase_add_test(tc, checks_are_scale_free);
+    tcase_add_test(tc, determinant_beyond_double_is_a_range_error);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -456,7 +456,7 @@ round_trip dwt-roundtrip-one-level rgb.pfm coef.pfm 1e-5 --levels 1
 # as a little-endian one.
 printf 'PF\n4 4\n-1.0\n0123456789' >"$WORK/trunc.pfm"
 expect_failure warp-truncated-pfm 1 trunc.pfm out.pfm \
-    "^wavetex: warp: cannot read 'trunc.pfm': truncated PFM data \(0 of 4 rows\)$" \
+    "^wavetex: warp: cannot read 'trunc.pfm': truncated PFM data \([0-9]+ x [0-9]+ x [13] floats need [0-9]+ bytes, the file holds [0-9]+ after its header\)$" \
     "$BIN" warp trunc.pfm out.pfm --homography 1,0,0,0,1,0,0,0,1
 printf 'Pf\n4 x\n-1.0\n' >"$WORK/badhdr.pfm"
 expect_failure warp-bad-pfm-header 1 badhdr.pfm out.pfm \

@@ -1,0 +1,153 @@
+#!/bin/sh
+# The catalogue of extreme and bad input (docs/reliability.md): every case
+# in tests/extremes/cases (one per line: class|name|exit|pattern|check|args)
+# and the combinations of wrap x method x backend generated below, each run
+# as `wavetex ARGS` in a work directory of fixtures made here.
+#
+#   exit     the expected exit status
+#   pattern  an extended regular expression stderr must match ('-': any;
+#            a nonzero exit must still print a message)
+#   check    for exit 0, what the output must be: 'finite' (out.pfm exists,
+#            every value finite), 'psnr>=N' (stdout's PSNR line at least N dB,
+#            'inf' counting as above any N; implies finite), '-' nothing
+#   args     the command line after `wavetex`, evaluated by the shell
+#
+# A failing case must leave out.pfm uncreated; no case may change a fixture.
+# Usage: sh tests/extremes/run.sh build/wavetex
+# Environment: EXTREMES_OPENCL=0 leaves out the OpenCL combinations.
+set -u
+if [ $# -ne 1 ]; then
+    echo "usage: sh tests/extremes/run.sh path/to/wavetex" >&2
+    exit 2
+fi
+case $1 in /*) BIN=$1 ;; *) BIN=$(pwd)/$1 ;; esac
+HERE=$(cd "$(dirname "$0")" && pwd)
+PY=${PYTHON:-python3}
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/wavetex-extremes.XXXXXX") || exit 1
+trap 'chmod -R u+w "$WORK" 2>/dev/null; rm -rf "$WORK"' EXIT
+trap 'exit 130' INT TERM
+cd "$WORK" || exit 1
+"$PY" "$HERE/fixtures.py" "$WORK" || { echo "extremes: the fixtures could not be made" >&2; exit 1; }
+mkfifo fifo.pfm
+mkdir dir.pfm
+printf 'keep me\n' >readonly.pfm && chmod 444 readonly.pfm
+# Whole and half files of every format OpenImageIO writes here (setup.sh
+# installs oiiotool; the PNG is wavetex's own, tagged sRGB): the half ones
+# are cut in the middle of their data.
+command -v oiiotool >/dev/null 2>&1 || { echo "extremes: oiiotool is needed (scripts/setup.sh)" >&2; exit 1; }
+"$BIN" warp tex.pfm whole.png --scale 1 --backend cpu >/dev/null &&
+    oiiotool tex.pfm -d uint8 --compression none -o whole.tif >/dev/null &&
+    oiiotool tex.pfm -d uint8 --compression zip -o whole-zip.tif >/dev/null &&
+    oiiotool tex.pfm -d uint8 -o whole.jpg >/dev/null &&
+    oiiotool tex.pfm -d half -o whole.exr >/dev/null &&
+    oiiotool tex.pfm -o whole.hdr >/dev/null &&
+    oiiotool --pattern constant:color=0.5,0.25,0.75,1 8x8 4 -d float -o rgba.exr >/dev/null ||
+    { echo "extremes: oiiotool could not write the fixtures" >&2; exit 1; }
+for f in png tif zip.tif jpg exr hdr; do
+    src=whole.$f dst=half.$f
+    [ "$f" = zip.tif ] && src=whole-zip.tif dst=half-zip.tif
+    head -c $(($(wc -c <"$src") / 2)) "$src" >"$dst"
+done
+# The fixtures as they are (mode, and contents of the regular files), less
+# the files the cases write.
+snapshot() {
+    for f in * .[!.]*; do
+        [ -e "$f" ] || [ -L "$f" ] || continue
+        case $f in out.pfm | out.png | out.txt | err.txt) continue ;; esac
+        if [ -f "$f" ] && [ ! -L "$f" ]; then
+            echo "$(stat -c %A "$f") $f $(cksum <"$f")"
+        else
+            echo "$(stat -c %A "$f") $f"
+        fi
+    done
+}
+BEFORE=$(snapshot)
+
+pass=0
+fail=0
+failed=""
+# case CLASS NAME EXIT PATTERN CHECK ARGS
+run_case() {
+    _class=$1 _name=$2 _code=$3 _pat=$4 _check=$5 _args=$6
+    _why=""
+    rm -f out.pfm out.png
+    eval "\"\$BIN\" $_args" >out.txt 2>err.txt </dev/null
+    _rc=$?
+    [ "$_rc" = "$_code" ] || _why="exit $_rc, expected $_code"
+    if [ -z "$_why" ] && [ "$_code" != 0 ]; then
+        [ -s err.txt ] || _why="no message on stderr"
+        [ -e out.pfm ] || [ -e out.png ] && _why="OUT was created"
+    fi
+    if [ -z "$_why" ] && [ "$_pat" != - ] && ! grep -Eq -- "$_pat" err.txt; then
+        _why="stderr does not match /$_pat/: $(head -c 300 err.txt | head -n 2 | tr '\n' ' ')"
+    fi
+    if [ -z "$_why" ] && [ "$_code" = 0 ] && [ "$_check" != - ]; then
+        _why=$("$PY" "$HERE/check.py" "$_check" out.pfm out.txt)
+    fi
+    if [ -z "$_why" ]; then
+        pass=$((pass + 1))
+    else
+        fail=$((fail + 1))
+        failed="$failed $_class/$_name"
+        echo "FAIL $_class/$_name: $_why"
+        echo "     wavetex $_args" | cut -c1-300
+    fi
+}
+
+while IFS='|' read -r class name code pat check args; do
+    case $class in ''|'#'*) continue ;; esac
+    run_case "$class" "$name" "$code" "$pat" "$check" "$args"
+done <"$HERE/cases"
+
+# Combinations: every wrap x method x backend on a scene inside the texture
+# (footprints clear of its edges, so every wrap gives the same image), each
+# against its reference at a bound below what it gives (measured: interp
+# inf against direct; wavelet 65 against direct-d6; direct-d6 and direct 54
+# against each other; EWA 43, trilinear 27, bilinear 18 against direct).
+INSIDE="--homography 0.3,0.03,-3.3,-0.03,0.3,-2.7,0,0,1 --size 12x12"
+backends=cpu
+[ "${EXTREMES_OPENCL:-1}" = 1 ] && "$BIN" info --backend opencl >/dev/null 2>&1 && backends="cpu opencl"
+for wrap in periodic mirror clamp border; do
+    for spec in interp:direct:100 wavelet:direct-d6:60 direct-d6:direct:50 direct:direct-d6:50 \
+                ewa:direct:40 trilinear:direct:25 bilinear:direct:15; do
+        m=${spec%%:*} rest=${spec#*:}
+        ref=${rest%%:*} bound=${rest#*:}
+        for be in $backends; do
+            run_case combination "$wrap-$m-$be" 0 - "psnr>=$bound" \
+                "warp tex.pfm out.pfm $INSIDE --wrap $wrap --method $m --backend $be --compare $ref"
+        done
+    done
+done
+# Across the edge: clamp and border with the texel-centre methods, whose
+# edge rules are direct's (interp to rounding); periodic and mirror with
+# the D6 ones against direct-d6. (Clamp and border with the D6 methods
+# still blend the opposite edge: docs/reliability.md, "Not yet done".)
+EDGE="--homography 0.3,0.05,2,-0.05,0.3,3,0,0,1 --size 24x24"
+for wrap in clamp "border --border 0.2,0.4,0.6"; do
+    for spec in interp:direct:100 ewa:direct:25 trilinear:direct:15 bilinear:direct:10; do
+        m=${spec%%:*} rest=${spec#*:}
+        run_case edge "${wrap%% *}-$m" 0 - "psnr>=${rest#*:}" \
+            "warp tex.pfm out.pfm $EDGE --wrap $wrap --method $m --backend cpu --compare ${rest%%:*}"
+    done
+done
+for wrap in periodic mirror; do
+    run_case edge "$wrap-wavelet" 0 - "psnr>=55" \
+        "warp tex.pfm out.pfm $EDGE --wrap $wrap --method wavelet --backend cpu --compare direct-d6"
+    run_case edge "$wrap-interp" 0 - "psnr>=100" \
+        "warp tex.pfm out.pfm $EDGE --wrap $wrap --method interp --backend cpu --compare direct"
+done
+
+if [ "$(snapshot)" != "$BEFORE" ]; then
+    fail=$((fail + 1))
+    echo "FAIL fixtures: a case changed, added or removed a file:"
+    snapshot >after.lst
+    echo "$BEFORE" >before.lst
+    diff before.lst after.lst | head
+fi
+left=$(find . -name '.wavetex-*' | head -3)
+if [ -n "$left" ]; then
+    fail=$((fail + 1))
+    echo "FAIL temporary files left: $left"
+fi
+echo "extremes: $((pass + fail)) cases, $pass passed, $fail failed"
+[ "$fail" = 0 ]
