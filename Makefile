@@ -150,7 +150,10 @@ $(PCFILE): Makefile include/wavetex.h
 # Check suites (OpenCL ones on every device found; cold kernel builds need a
 # raised timeout), then the CLI golden tests, the PyWavelets comparison and
 # the kernels under Oclgrind.
-check: check-unit check-cli check-extremes check-pywt check-oclgrind check-portability
+# (fuzz-regress: the fuzzing corpora and saved crashes replayed, where clang
+# is installed: scripts/setup.sh installs it.)
+check: check-unit check-cli check-extremes check-pywt check-oclgrind check-portability \
+       $(if $(shell command -v clang 2>/dev/null),fuzz-regress)
 
 check-unit: $(TESTBIN)
 	CK_DEFAULT_TIMEOUT=300 CK_FORK=no $(TESTBIN)
@@ -177,6 +180,34 @@ check-oclgrind: $(TESTBIN) $(PORTBIN)
 check-portability: $(PORTBIN)
 	$(PORTBIN)
 
+# Fuzzing (tests/fuzz/, docs/reliability.md): libFuzzer harnesses built with
+# clang, ASan and UBSan into $(BUILD)/fuzz; `make fuzz` runs each for
+# FUZZ_SECONDS (default 60) from its corpus in tests/fuzz/corpus/NAME, to
+# which it adds what it finds; a crash is saved under tests/fuzz/crashes/ and
+# fails the run. `make fuzz-regress` replays the corpora and saved crashes
+# once (in make check when clang is present).
+FUZZ_BUILD   := $(BUILD)/fuzz
+FUZZERS      := texture mapping warp options read
+FUZZ_SECONDS ?= 60
+FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+FUZZ_BINS    := $(patsubst %,$(FUZZ_BUILD)/fuzz_%,$(FUZZERS))
+FUZZ_CLI_OBJ := $(patsubst %,$(FUZZ_BUILD)/obj/cli/%.o,options progress transform image_io)
+.PHONY: fuzz fuzz-build fuzz-regress
+fuzz-build:
+	$(MAKE) BUILD=$(FUZZ_BUILD) CC=clang CXX=clang++ OPT="-O1 -g" \
+	    EXTRA_CFLAGS="-fsanitize=fuzzer-no-link $(FUZZ_SAN)" EXTRA_LDFLAGS="$(FUZZ_SAN)" \
+	    $(FUZZ_BUILD)/libwavetex.a $(FUZZ_BUILD)/wavetex-oiio.so $(FUZZ_CLI_OBJ)
+	$(MAKE) $(FUZZ_BINS)
+$(FUZZ_BUILD)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_util.h $(FUZZ_BUILD)/libwavetex.a $(FUZZ_CLI_OBJ)
+	@$(if $(Q),echo "  FUZZ    $@")
+	$(Q)clang -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g -fsanitize=fuzzer $(FUZZ_SAN) -Iinclude \
+	    -Ilib -Icli -DCL_TARGET_OPENCL_VERSION=120 $< $(FUZZ_CLI_OBJ) $(FUZZ_BUILD)/libwavetex.a \
+	    -o $@ -pthread $(CL_LIBS) -ldl -lm
+fuzz: fuzz-build
+	sh scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZERS)
+fuzz-regress: fuzz-build
+	sh scripts/fuzz.sh $(FUZZ_BUILD) 0 $(FUZZERS)
+
 # The worker threads of the warp under ThreadSanitizer (C path, OpenCL
 # suites excluded as for sanitize, and the interp suite's numerics, which
 # take over ten minutes there): any data race fails the run.
@@ -191,6 +222,16 @@ tsan:
 sanitize:
 	$(MAKE) BUILD=$(BUILD)/asan SANITIZE=1 OPT="-O1 -g" $(BUILD)/asan/check_wavetex
 	ASAN_OPTIONS=detect_leaks=1 CK_EXCLUDE_TAGS=opencl CK_FORK=no CK_DEFAULT_TIMEOUT=300 $(BUILD)/asan/check_wavetex
+
+# Every allocation along a small scene failed in turn (tests/alloc/,
+# docs/reliability.md): clean statuses, no leak, under ASan and UBSan.
+.PHONY: alloc-sweep
+alloc-sweep:
+	$(MAKE) BUILD=$(BUILD)/asan SANITIZE=1 OPT="-O1 -g" $(BUILD)/asan/libwavetex.a
+	$(CC) -std=c99 -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -Iinclude \
+	    tests/alloc/alloc_sweep.c $(BUILD)/asan/libwavetex.a -o $(BUILD)/asan/alloc_sweep \
+	    -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -pthread $(CL_LIBS) -lm
+	ASAN_OPTIONS=detect_leaks=1 $(BUILD)/asan/alloc_sweep
 
 # BENCH_QUICK=1 makes scripts/bench_interp.sh small (a check of the script).
 bench: $(CLI) $(OIIO_MOD) $(MERGEBENCH)

@@ -35,6 +35,7 @@ static void print_prefix(void)
  * LONG_WORD shortened to its start, a count and its end: a 100 KB argument
  * or name is named, not echoed whole. */
 #define LONG_WORD 200
+static void print_message(const char *fmt, va_list ap) CLI_PRINTF(1, 0);
 static void print_message(const char *fmt, va_list ap)
 {
     char small[1024], *msg = small;

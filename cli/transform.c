@@ -1,9 +1,11 @@
-/* warp's common transforms (--rotate, --scale, --translate, --affine): each
- * option is parsed into a 2x3 affine matrix while the options are read, so a
- * bad value is refused before IN is; the homography is composed once the
- * input and output sizes are known (the centre convention needs them). */
+/* warp's mapping options as text: the common transforms (--rotate,
+ * --scale, --translate, --affine), each parsed into a 2x3 affine matrix
+ * while the options are read, so a bad value is refused before IN is (the
+ * homography is composed once the input and output sizes are known: the
+ * centre convention needs them), and --perspective's point pairs. */
 #include "cli.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -178,4 +180,118 @@ void cli_transform_describe(const cli_transforms *t, char *buf, size_t cap)
 const char *cli_transform_option(cli_transform_kind kind)
 {
     return transform_options[kind];
+}
+
+/* ImageMagick's "u1,v1,x1,y1,...,u4,v4,x4,y4" (what convert -distort
+ * Perspective takes): 16 numbers, each texture point then its output point. */
+static int parse_perspective_commas(const char *word, size_t len, double src[8],
+                                    double dst[8])
+{
+    static const char *const names[16] = { "u1", "v1", "x1", "y1", "u2", "v2", "x2", "y2",
+                                            "u3", "v3", "x3", "y3", "u4", "v4", "x4", "y4" };
+    double v[16];
+    char *buf;
+    size_t i;
+    int n = 1, k, bad;
+    for (i = 0; i < len; ++i)
+        n += word[i] == ',';
+    if (n != 16) {
+        cli_usage_error("--perspective: expected 16 comma-separated numbers "
+                        "u1,v1,x1,y1,...,u4,v4,x4,y4 (each texture point, then the output "
+                        "point it goes to) or 4 pairs 'u,v x,y'; got %d values",
+                        n);
+        return -1;
+    }
+    if ((buf = malloc(len + 1)) == NULL) {
+        cli_error("out of memory");
+        return -1;
+    }
+    memcpy(buf, word, len);
+    buf[len] = '\0';
+    bad = cli_parse_double_list("--perspective", buf, -HUGE_VAL, HUGE_VAL, names, v, 16, &n);
+    free(buf);
+    if (bad != 0)
+        return -1;
+    for (k = 0; k < 4; ++k) {
+        src[2 * k] = v[4 * k];
+        src[2 * k + 1] = v[4 * k + 1];
+        dst[2 * k] = v[4 * k + 2];
+        dst[2 * k + 1] = v[4 * k + 3];
+    }
+    return 0;
+}
+
+/* "u,v x,y  u,v x,y  u,v x,y  u,v x,y" -> src[8], dst[8]: 8 points, each two
+ * comma-separated numbers, separated by white space; or, one word with more
+ * than one comma, ImageMagick's all-comma form. */
+int cli_parse_perspective(const char *text, double src[8], double dst[8])
+{
+    static const char *const coords[2][2] = { { "u", "v" }, { "x", "y" } };
+    const char *p = text;
+    char token[128], label[96];
+    int points = 0, k;
+    {
+        /* One word (white space around it aside) with two commas or more. */
+        const char *word = text, *end;
+        size_t i, len, commas = 0;
+        int space = 0;
+        while (isspace((unsigned char)*word))
+            ++word;
+        end = word + strlen(word);
+        while (end > word && isspace((unsigned char)end[-1]))
+            --end;
+        len = (size_t)(end - word);
+        for (i = 0; i < len; ++i) {
+            space |= isspace((unsigned char)word[i]);
+            commas += word[i] == ',';
+        }
+        if (!space && commas >= 2)
+            return parse_perspective_commas(word, len, src, dst);
+    }
+    while (*p != '\0') {
+        const char *start;
+        char *comma;
+        size_t len;
+        while (isspace((unsigned char)*p))
+            ++p;
+        if (*p == '\0')
+            break;
+        start = p;
+        while (*p != '\0' && !isspace((unsigned char)*p))
+            ++p;
+        len = (size_t)(p - start);
+        if (points >= 8) {
+            ++points;
+            continue; /* only counted, for the message */
+        }
+        if (len >= sizeof token) {
+            cli_usage_error("--perspective: pair %d, %s point is too long", points / 2 + 1,
+                            points % 2 ? "output" : "texture");
+            return -1;
+        }
+        memcpy(token, start, len);
+        token[len] = '\0';
+        comma = strchr(token, ',');
+        if (comma == NULL || strchr(comma + 1, ',') != NULL) {
+            cli_usage_error("--perspective: pair %d, %s point '%s': expected two numbers 'a,b'",
+                            points / 2 + 1, points % 2 ? "output" : "texture", token);
+            return -1;
+        }
+        *comma = '\0';
+        for (k = 0; k < 2; ++k) {
+            double *dest = points % 2 ? &dst[points - 1 + k] : &src[points + k];
+            snprintf(label, sizeof label, "--perspective (pair %d, %s)", points / 2 + 1,
+                     coords[points % 2][k]);
+            if (cli_parse_double(label, k ? comma + 1 : token, -HUGE_VAL, HUGE_VAL, dest) != 0)
+                return -1;
+        }
+        ++points;
+    }
+    if (points != 8) {
+        cli_usage_error("--perspective: expected 4 pairs 'u,v x,y' (a texture point, then the "
+                        "output point), 8 points in all; got %d",
+                        points);
+        return -1;
+    }
+    return 0;
 }

@@ -916,7 +916,8 @@ static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
             double X = h[0] * u + h[1] * v + h[2], Y = h[3] * u + h[4] * v + h[5];
             double Wc = h[6] * u + h[7] * v + h[8];
             const double dX = h[0] * step, dY = h[3] * step, dW = h[6] * step;
-            double *out = w->base_val + total;
+            /* (no row: base_val may still be NULL, and NULL + 0 is undefined) */
+            double *out = c1 > c0 ? w->base_val + total : NULL;
             for (c = c0; c < c1; c++) {
                 double f = 0;
                 if (Wc > 0) {

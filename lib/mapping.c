@@ -19,6 +19,80 @@ static double det3_terms(const double *a)
            fabs(a[1] * a[5] * a[6]) + fabs(a[2] * a[3] * a[7]) + fabs(a[2] * a[4] * a[6]);
 }
 
+/* g = D1 h D2 with D1, D2 diagonal powers of two that bring every row's,
+ * then every column's, largest magnitude into [0.5, 1): exact, and free of
+ * each axis' units. Returns log2 of det(h) / det(g). */
+static long equilibrate_exps(const double h[9], double g[9], int rexp[3], int cexp[3])
+{
+    long log2det = 0;
+    int r, c, e;
+    memcpy(g, h, 9 * sizeof *g);
+    for (r = 0; r < 3; r++) {
+        double mx = fmax(fabs(g[3 * r]), fmax(fabs(g[3 * r + 1]), fabs(g[3 * r + 2])));
+        rexp[r] = 0;
+        if (mx == 0)
+            continue;
+        (void)frexp(mx, &e);
+        for (c = 0; c < 3; c++)
+            g[3 * r + c] = ldexp(g[3 * r + c], -e);
+        rexp[r] = e;
+        log2det += e;
+    }
+    for (c = 0; c < 3; c++) {
+        double mx = fmax(fabs(g[c]), fmax(fabs(g[3 + c]), fabs(g[6 + c])));
+        cexp[c] = 0;
+        if (mx == 0)
+            continue;
+        (void)frexp(mx, &e);
+        for (r = 0; r < 3; r++)
+            g[3 * r + c] = ldexp(g[3 * r + c], -e);
+        cexp[c] = e;
+        log2det += e;
+    }
+    return log2det;
+}
+
+static long equilibrate(const double h[9], double g[9])
+{
+    int rexp[3], cexp[3];
+    return equilibrate_exps(h, g, rexp, cexp);
+}
+
+/* inv = adj(a) / det. */
+static void inverse3(const double *a, double det, double *inv)
+{
+    inv[0] = (a[4] * a[8] - a[5] * a[7]) / det;
+    inv[1] = (a[2] * a[7] - a[1] * a[8]) / det;
+    inv[2] = (a[1] * a[5] - a[2] * a[4]) / det;
+    inv[3] = (a[5] * a[6] - a[3] * a[8]) / det;
+    inv[4] = (a[0] * a[8] - a[2] * a[6]) / det;
+    inv[5] = (a[2] * a[3] - a[0] * a[5]) / det;
+    inv[6] = (a[3] * a[7] - a[4] * a[6]) / det;
+    inv[7] = (a[1] * a[6] - a[0] * a[7]) / det;
+    inv[8] = (a[0] * a[4] - a[1] * a[3]) / det;
+}
+
+/* The infinity-norm condition number of g (equilibrated, det != 0). */
+static double condition(const double g[9], double det)
+{
+    double inv[9], ng = 0, ni = 0;
+    int r;
+    inv[0] = g[4] * g[8] - g[5] * g[7];
+    inv[1] = g[2] * g[7] - g[1] * g[8];
+    inv[2] = g[1] * g[5] - g[2] * g[4];
+    inv[3] = g[5] * g[6] - g[3] * g[8];
+    inv[4] = g[0] * g[8] - g[2] * g[6];
+    inv[5] = g[2] * g[3] - g[0] * g[5];
+    inv[6] = g[3] * g[7] - g[4] * g[6];
+    inv[7] = g[1] * g[6] - g[0] * g[7];
+    inv[8] = g[0] * g[4] - g[1] * g[3];
+    for (r = 0; r < 3; r++) {
+        ng = fmax(ng, fabs(g[3 * r]) + fabs(g[3 * r + 1]) + fabs(g[3 * r + 2]));
+        ni = fmax(ni, fabs(inv[3 * r]) + fabs(inv[3 * r + 1]) + fabs(inv[3 * r + 2]));
+    }
+    return ng * ni / fabs(det);
+}
+
 /* The determinant's terms must stay within this range (either way) for det
  * and the adjugate to be computed without overflow or underflow. */
 #define HOMOGRAPHY_TERMS_LIMIT 1e280
@@ -64,27 +138,7 @@ wt_status wt_mapping_homography(wt_context *ctx, const double h_in[9], wt_mappin
          * D1, D2 diagonal powers of two making every row and column's
          * largest entry near 1 gives the same ratio without underflow. */
         double g[9], gdet, gterms;
-        long log2det = 0;
-        int r, c, e;
-        memcpy(g, h_in, sizeof g);   /* as given: h's normalisation may have flushed entries */
-        for (r = 0; r < 3; r++) {
-            double mx = fmax(fabs(g[3 * r]), fmax(fabs(g[3 * r + 1]), fabs(g[3 * r + 2])));
-            if (mx == 0)
-                continue;
-            (void)frexp(mx, &e);
-            for (c = 0; c < 3; c++)
-                g[3 * r + c] = ldexp(g[3 * r + c], -e);
-            log2det += e;
-        }
-        for (c = 0; c < 3; c++) {
-            double mx = fmax(fabs(g[c]), fmax(fabs(g[3 + c]), fabs(g[6 + c])));
-            if (mx == 0)
-                continue;
-            (void)frexp(mx, &e);
-            for (r = 0; r < 3; r++)
-                g[3 * r + c] = ldexp(g[3 * r + c], -e);
-            log2det += e;
-        }
+        const long log2det = equilibrate(h_in, g);   /* as given: h's normalisation may have flushed entries */
         gdet = det3(g);
         gterms = det3_terms(g);
         if (fabs(gdet) > 1e-12 * gterms) {
@@ -101,20 +155,56 @@ wt_status wt_mapping_homography(wt_context *ctx, const double h_in[9], wt_mappin
                        "mapping: homography is singular (|det H| = %g is %.3g of the sum of "
                        "the magnitudes of its expansion's terms, %g; at most 1e-12 is refused)",
                        fabs(det), terms > 0 ? fabs(det) / terms : 0.0, terms);
+    {
+        /* Scale-free conditioning: the condition number of D1 H D2 (each
+         * axis in its own units). Above 1e12 a mapped point keeps fewer
+         * than 4 of double's 16 digits through H^-1 H: refused as
+         * near-singular (rows nearly parallel, say), whatever |det|. */
+        double g[9], gdet, cond;
+        (void)equilibrate(h, g);
+        gdet = det3(g);
+        cond = gdet != 0 ? condition(g, gdet) : INFINITY;
+        if (!(cond <= 1e12))
+            return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                           "mapping: homography is singular to working precision (condition "
+                           "number %.3g of the matrix with its rows and columns scaled to 1; "
+                           "above 1e12 is refused)", cond);
+    }
     memset(&m, 0, sizeof m);
     memcpy(m.h, h, sizeof m.h);
     m.det = det;
     /* Inverse by the adjugate: accurate since det is not the residue of
-     * cancellation. */
-    m.hinv[0] = (h[4] * h[8] - h[5] * h[7]) / det;
-    m.hinv[1] = (h[2] * h[7] - h[1] * h[8]) / det;
-    m.hinv[2] = (h[1] * h[5] - h[2] * h[4]) / det;
-    m.hinv[3] = (h[5] * h[6] - h[3] * h[8]) / det;
-    m.hinv[4] = (h[0] * h[8] - h[2] * h[6]) / det;
-    m.hinv[5] = (h[2] * h[3] - h[0] * h[5]) / det;
-    m.hinv[6] = (h[3] * h[7] - h[4] * h[6]) / det;
-    m.hinv[7] = (h[1] * h[6] - h[0] * h[7]) / det;
-    m.hinv[8] = (h[0] * h[4] - h[1] * h[3]) / det;
+     * cancellation, while the entries' magnitudes are within 1e100 of the
+     * largest (the adjugate's products then neither overflow nor
+     * underflow). Beyond that (entries from 1 down to 1e-170, say), through
+     * the equilibrated matrix: H^-1 = D2 G^-1 D1 for G = D1 H D2. */
+    {
+        double hmax2 = 0, hmin2 = INFINITY;
+        for (i = 0; i < 9; i++)
+            if (h[i] != 0) {
+                hmax2 = fmax(hmax2, fabs(h[i]));
+                hmin2 = fmin(hmin2, fabs(h[i]));
+            }
+        if (hmin2 >= 1e-100 * hmax2) {
+            inverse3(h, det, m.hinv);
+        } else {
+            double g[9], ginv[9];
+            int rexp[3], cexp[3], r, c;
+            (void)equilibrate_exps(h, g, rexp, cexp);
+            inverse3(g, det3(g), ginv);
+            for (r = 0; r < 3; r++)
+                for (c = 0; c < 3; c++)
+                    m.hinv[3 * r + c] = ldexp(ginv[3 * r + c], -cexp[r] - rexp[c]);
+        }
+    }
+    for (i = 0; i < 9; i++)
+        if (!isfinite(m.hinv[i]))
+            /* entries of very different sizes (1e69 beside 1e-317): no
+             * common scale brings the inverse into double's range */
+            return wt_fail(ctx, WT_ERR_RANGE,
+                           "mapping: the homography is not singular, but its inverse's entry "
+                           "%d is beyond double's range (its entries span too many orders of "
+                           "magnitude)", i);
     *out = m;
     return WT_OK;
 }

@@ -395,6 +395,7 @@ static wt_status decompose(wt_context *ctx, wt_texture *t)
         }
     }
     free(gen);
+    free(work);
     /* Computed in double, stored in float: coarse coefficients grow (by up
      * to 2 per level for a constant), so values near FLT_MAX would be
      * stored as infinities, and NaN would follow. Refused, named. */
@@ -413,7 +414,6 @@ static wt_status decompose(wt_context *ctx, wt_texture *t)
                        "direct-d6 methods and compression need values below about %.2g here",
                        levels, peak, (double)FLT_MAX, given, given * (double)FLT_MAX / peak);
     }
-    free(work);
     st = build_bands(t, NULL);
     if (st != WT_OK) {
         free(t->coef);

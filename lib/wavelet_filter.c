@@ -365,7 +365,7 @@ static void place_seeds(wt_filter_build *b)
     for (k = 0; k < SEED_GRID; k++)
         for (i = 0; i < SEED_GRID; i++) {
             double dx = r * (2.0 * i / (SEED_GRID - 1) - 1.0);
-            double dy = r * (2.0 * k / (SEED_GRID - 1) - 1.0), u, v;
+            double dy = r * (2.0 * k / (SEED_GRID - 1) - 1.0), u = 0, v = 0;
             ok[k][i] = wt_prefilter_eval(&b->sc->filter, dx, dy) != 0.0 &&
                        wt_map_inverse(&b->sc->map, b->x0 + dx, b->y0 + dy, &u, &v);
             pos[k][i][0] = u - 0.5;

@@ -2,7 +2,8 @@
 # Install what wavetex needs to build, test and benchmark, from Debian's packages
 # (imagemagick: `convert`, the peer that scripts/bench_interp.sh and `bench trade`
 # compare with; gnuplot-nox: the plot of `bench trade --plot`; abigail-tools:
-# abidw and abidiff, for make abi-check).
+# abidw and abidiff, for make abi-check; clang and libclang-rt-dev: libFuzzer
+# and the sanitizers' runtimes, for make fuzz).
 # Idempotent: when every package is already present it only checks and exits.
 # Usage: scripts/setup.sh            (needs root or sudo when something is missing)
 set -euo pipefail
@@ -15,6 +16,7 @@ PACKAGES=(
   python3-numpy python3-pywt
   imagemagick gnuplot-nox
   abigail-tools
+  clang libclang-rt-dev
 )
 
 missing=()

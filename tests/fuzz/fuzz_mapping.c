@@ -1,0 +1,89 @@
+/* libFuzzer harness: the mapping constructors from arbitrary doubles (any
+ * bit pattern). A homography accepted must have a finite inverse whose
+ * product with H is the identity up to scale, checked on a point; a
+ * perspective accepted must send its four source points to their
+ * destinations. */
+#include "fuzz_util.h"
+#include "wavetex.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+/* x = H p, homogeneous, divided by w; 0 where w is 0 or not finite. */
+static int apply(const double h[9], double u, double v, double *x, double *y)
+{
+    double w = h[6] * u + h[7] * v + h[8];
+    if (!(w != 0) || !isfinite(w))
+        return 0;
+    *x = (h[0] * u + h[1] * v + h[2]) / w;
+    *y = (h[3] * u + h[4] * v + h[5]) / w;
+    return isfinite(*x) && isfinite(*y);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    fuzz_bytes b = { data, size };
+    const int mode = fuzz_u8(&b) % 3;
+    double h[9], src[8], dst[8];
+    wt_mapping m;
+    int i;
+    if (mode == 0) {
+        for (i = 0; i < 9; i++)
+            h[i] = fuzz_double_bits(&b);
+    } else if (mode == 1) {
+        /* near-singular and badly scaled matrices: small integers times a
+         * common power of two */
+        int e = (int)fuzz_range(&b, -1000, 1000);
+        for (i = 0; i < 9; i++)
+            h[i] = ldexp((double)fuzz_range(&b, -3, 3), e);
+    } else {
+        for (i = 0; i < 8; i++) {
+            src[i] = fuzz_u8(&b) & 1 ? fuzz_double_bits(&b) : (double)fuzz_range(&b, -8, 8);
+            dst[i] = fuzz_u8(&b) & 1 ? fuzz_double_bits(&b) : (double)fuzz_range(&b, -8, 8);
+        }
+        if (wt_mapping_perspective(NULL, src, dst, &m) == WT_OK) {
+            for (i = 0; i < 9; i++)
+                if (!isfinite(m.h[i]) || !isfinite(m.hinv[i]))
+                    fuzz_fail("perspective: H or its inverse not finite", m.h, 9);
+            for (i = 0; i < 4; i++) {
+                double x, y, scale;
+                if (!apply(m.h, src[2 * i], src[2 * i + 1], &x, &y))
+                    continue;   /* a point at the mapping's horizon */
+                scale = 1 + fabs(dst[2 * i]) + fabs(dst[2 * i + 1]);
+                if (fabs(x - dst[2 * i]) > 1e-6 * scale || fabs(y - dst[2 * i + 1]) > 1e-6 * scale)
+                    if (fabs(dst[2 * i]) < 1e12 && fabs(dst[2 * i + 1]) < 1e12 &&
+                        fabs(src[2 * i]) < 1e12 && fabs(src[2 * i + 1]) < 1e12) {
+                        double v[16];
+                        memcpy(v, src, sizeof src);
+                        memcpy(v + 8, dst, sizeof dst);
+                        fuzz_fail("perspective: a point misses its destination", v, 16);
+                    }
+            }
+        }
+        return 0;
+    }
+    if (wt_mapping_homography(NULL, h, &m) == WT_OK) {
+        double x, y, u, v;
+        for (i = 0; i < 9; i++)
+            if (!isfinite(m.hinv[i]))
+                fuzz_fail("homography: inverse not finite", h, 9);
+        /* H^-1 H p = p on a point both map finitely (relative to their size) */
+        double lo = INFINITY, hi = 0;
+        for (i = 0; i < 9; i++)
+            if (m.h[i] != 0) {
+                lo = fmin(lo, fabs(m.h[i]));
+                hi = fmax(hi, fabs(m.h[i]));
+            }
+        /* Only for matrices whose entries lie within 1e12 of each other and
+         * whose mapped point is representable: with entries from 1 down to
+         * 1e-150 the map can send every point of the unit square onto
+         * (nearly) a line, and no inverse recovers p from its image. */
+        if (lo >= 1e-12 * hi && apply(m.h, 0.5, 0.25, &x, &y) && apply(m.hinv, x, y, &u, &v) &&
+            fabs(x) < 1e100 && fabs(y) < 1e100 && fabs(x) > 1e-100 && fabs(y) > 1e-100 &&
+            (fabs(u - 0.5) > 1e-3 || fabs(v - 0.25) > 1e-3))
+            fuzz_fail("homography: H^-1 H p is not p", h, 9);
+    }
+    return 0;
+}
