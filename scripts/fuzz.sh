@@ -24,13 +24,11 @@ for name in "$@"; do
     corpus=$ROOT/tests/fuzz/corpus/$name
     mkdir -p "$corpus" "$ROOT/tests/fuzz/crashes"
     if [ "$SECONDS_EACH" = 0 ]; then
-        set -- "$corpus"
-        for c in "$ROOT"/tests/fuzz/crashes/"$name"-*; do
-            [ -f "$c" ] && set -- "$@" "$c"
-        done
-        "$bin" -runs=0 "$@" >"$LOG/$name.txt" 2>&1
+        # -runs=0 on the corpus directory runs every file in it once; the
+        # saved crashes are files, run one by one (libFuzzer takes either
+        # directories or files, not both)
+        "$bin" -runs=0 "$corpus" >"$LOG/$name.txt" 2>&1
         rc=$?
-        # -runs=0 on directories reads every file once
         for c in "$ROOT"/tests/fuzz/crashes/"$name"-*; do
             [ -f "$c" ] || continue
             "$bin" "$c" >>"$LOG/$name.txt" 2>&1 || rc=1
