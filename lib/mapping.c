@@ -77,20 +77,12 @@ static double condition(const double g[9], double det)
 {
     double inv[9], ng = 0, ni = 0;
     int r;
-    inv[0] = g[4] * g[8] - g[5] * g[7];
-    inv[1] = g[2] * g[7] - g[1] * g[8];
-    inv[2] = g[1] * g[5] - g[2] * g[4];
-    inv[3] = g[5] * g[6] - g[3] * g[8];
-    inv[4] = g[0] * g[8] - g[2] * g[6];
-    inv[5] = g[2] * g[3] - g[0] * g[5];
-    inv[6] = g[3] * g[7] - g[4] * g[6];
-    inv[7] = g[1] * g[6] - g[0] * g[7];
-    inv[8] = g[0] * g[4] - g[1] * g[3];
+    inverse3(g, det, inv);
     for (r = 0; r < 3; r++) {
         ng = fmax(ng, fabs(g[3 * r]) + fabs(g[3 * r + 1]) + fabs(g[3 * r + 2]));
         ni = fmax(ni, fabs(inv[3 * r]) + fabs(inv[3 * r + 1]) + fabs(inv[3 * r + 2]));
     }
-    return ng * ni / fabs(det);
+    return ng * ni;
 }
 
 /* The determinant's terms must stay within this range (either way) for det

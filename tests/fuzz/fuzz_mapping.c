@@ -22,6 +22,18 @@ static int apply(const double h[9], double u, double v, double *x, double *y)
     return isfinite(*x) && isfinite(*y);
 }
 
+/* ||H||_inf ||H^-1||_inf of an accepted mapping, as given. */
+static double condition(const wt_mapping *m)
+{
+    double nh = 0, ni = 0;
+    int r;
+    for (r = 0; r < 3; r++) {
+        nh = fmax(nh, fabs(m->h[3 * r]) + fabs(m->h[3 * r + 1]) + fabs(m->h[3 * r + 2]));
+        ni = fmax(ni, fabs(m->hinv[3 * r]) + fabs(m->hinv[3 * r + 1]) + fabs(m->hinv[3 * r + 2]));
+    }
+    return nh * ni;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     fuzz_bytes b = { data, size };
@@ -47,20 +59,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             for (i = 0; i < 9; i++)
                 if (!isfinite(m.h[i]) || !isfinite(m.hinv[i]))
                     fuzz_fail("perspective: H or its inverse not finite", m.h, 9);
-            double big = 0, nh = 0, ni = 0;
+            double big = 0;
             for (i = 0; i < 8; i++)
                 big = fmax(big, fmax(fabs(src[i]), fabs(dst[i])));
-            for (i = 0; i < 3; i++) {
-                nh = fmax(nh, fabs(m.h[3 * i]) + fabs(m.h[3 * i + 1]) + fabs(m.h[3 * i + 2]));
-                ni = fmax(ni, fabs(m.hinv[3 * i]) + fabs(m.hinv[3 * i + 1]) +
-                                  fabs(m.hinv[3 * i + 2]));
-            }
             /* Points meeting their destinations: checked where every
              * coordinate is moderate (a set mixing 1e161 with 8 determines
              * its small points only to 1e161 times double's precision) and
              * the solved H's condition number is at most 1e8 (two points 2
              * apart sent 1.5e-8 apart make the solve lose 8 digits). */
-            for (i = 0; i < 4 && big < 1e6 && nh * ni <= 1e8; i++) {
+            for (i = 0; i < 4 && big < 1e6 && condition(&m) <= 1e8; i++) {
                 double x, y, scale;
                 if (!apply(m.h, src[2 * i], src[2 * i + 1], &x, &y))
                     continue;   /* a point at the mapping's horizon */
@@ -83,16 +90,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             if (!isfinite(m.hinv[i]))
                 fuzz_fail("homography: inverse not finite", h, 9);
         /* H^-1 H p = p on a point both map finitely (relative to their size) */
-        double lo = INFINITY, hi = 0, nh = 0, ni = 0;
+        double lo = INFINITY, hi = 0;
         for (i = 0; i < 9; i++)
             if (m.h[i] != 0) {
                 lo = fmin(lo, fabs(m.h[i]));
                 hi = fmax(hi, fabs(m.h[i]));
             }
-        for (i = 0; i < 3; i++) {
-            nh = fmax(nh, fabs(m.h[3 * i]) + fabs(m.h[3 * i + 1]) + fabs(m.h[3 * i + 2]));
-            ni = fmax(ni, fabs(m.hinv[3 * i]) + fabs(m.hinv[3 * i + 1]) + fabs(m.hinv[3 * i + 2]));
-        }
         /* Only for matrices whose entries lie within 1e12 of each other,
          * whose condition number (as given) is at most 1e8, so that the
          * round trip keeps 1e-8 of p (double's 1e-16 times it), and whose
@@ -100,7 +103,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
          * 1e-150, or rows parallel to 1e-9, the map sends the unit square
          * onto nearly a line, and no inverse recovers p from its image to
          * 1e-3. Such matrices are checked above for a finite inverse. */
-        if (lo >= 1e-12 * hi && nh * ni <= 1e8 && apply(m.h, 0.5, 0.25, &x, &y) &&
+        if (lo >= 1e-12 * hi && condition(&m) <= 1e8 && apply(m.h, 0.5, 0.25, &x, &y) &&
             apply(m.hinv, x, y, &u, &v) &&
             fabs(x) < 1e100 && fabs(y) < 1e100 && fabs(x) > 1e-100 && fabs(y) > 1e-100 &&
             (fabs(u - 0.5) > 1e-3 || fabs(v - 0.25) > 1e-3))
