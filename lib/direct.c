@@ -127,13 +127,16 @@ static double d6_value(const float *plane, size_t pw, const d6_taps *tx, const d
     return s;
 }
 
-/* Where T_rec is read for the point u of the plane: itself for periodic and
- * mirror (periodic images), clamped onto the texture for clamp; border
- * returns 0 (outside: the border colour). */
+/* Where T_rec is read for the point u of the plane along a side of the
+ * texture: itself for periodic and mirror (periodic images); for clamp,
+ * clamped into [WT_CLAMP_LO, side + WT_CLAMP_HI], where the decomposed
+ * period is the clamp-extended texture and beyond which its T_rec is
+ * constant along the axis (lib/texture.h); border returns 0 (outside: the
+ * border colour). */
 static int d6_coord(wt_wrap wrap, double u, double side, double *uc)
 {
     if (wrap == WT_WRAP_CLAMP) {
-        *uc = u < 0 ? 0 : u > side ? side : u;
+        *uc = u < WT_CLAMP_LO ? WT_CLAMP_LO : u > side + WT_CLAMP_HI ? side + WT_CLAMP_HI : u;
         return 1;
     }
     *uc = u;
@@ -147,8 +150,8 @@ void wt_d6_value_at(const wt_scene *sc, double u, double v, double out[4])
     double uc, vc;
     d6_taps tx, ty;
     int c;
-    if (!d6_coord(tv->wrap, u, (double)tv->pw, &uc) ||
-        !d6_coord(tv->wrap, v, (double)tv->ph, &vc)) {
+    if (!d6_coord(tv->wrap, u, (double)tv->width, &uc) ||
+        !d6_coord(tv->wrap, v, (double)tv->height, &vc)) {
         for (c = 0; c < tv->channels; c++)
             out[c] = sc->params.border[c];
         return;
@@ -198,12 +201,12 @@ static wt_status d6_integral(const wt_scene *sc, const wt_footprint *fp, double 
     }
     for (i = 0; i < nu; i++) {
         double uc;
-        col_in[i] = d6_coord(tv->wrap, bu0 + ((double)i + 0.5) * du, (double)tv->pw, &uc);
+        col_in[i] = d6_coord(tv->wrap, bu0 + ((double)i + 0.5) * du, (double)tv->width, &uc);
         taps_at(uc - 0.5, tv->pw, &cols[i]);
     }
     for (j = 0; j < nv; j++) {
         double v = bv0 + ((double)j + 0.5) * dv, vc;
-        int row_in = d6_coord(tv->wrap, v, (double)tv->ph, &vc);
+        int row_in = d6_coord(tv->wrap, v, (double)tv->height, &vc);
         taps_at(vc - 0.5, tv->ph, &rowt);
         for (i = 0; i < nu; i++) {
             double u = bu0 + ((double)i + 0.5) * du;

@@ -221,9 +221,9 @@ void wt_footprint_far(const wt_scene *sc, double x0, double y0, wt_footprint *fp
 double wt_clamp_outside_mean(const wt_scene *sc, double x0, double y0, double mean[4])
 {
     const double s = sc->filter_half_side, cell = 2 * s / WT_FP_QUAD, area = cell * cell;
-    const double w_side = (double)sc->tex.width, h_side = (double)sc->tex.height;
-    double wsum = 0, asum = 0, acc[4] = { 0, 0, 0, 0 }, aacc[4] = { 0, 0, 0, 0 };
+    double wsum = 0, asum = 0, acc[4] = { 0, 0, 0, 0 }, aacc[4] = { 0, 0, 0, 0 }, rep_box[4];
     int i, j, c, nc = sc->tex.channels;
+    wt_texture_model_box(&sc->tex, rep_box);
     for (j = 0; j < WT_FP_QUAD; j++) {
         double dy = -s + (j + 0.5) * cell;
         for (i = 0; i < WT_FP_QUAD; i++) {
@@ -231,8 +231,8 @@ double wt_clamp_outside_mean(const wt_scene *sc, double x0, double y0, double me
             double w = wt_prefilter_eval(&sc->filter, dx, dy) * area;
             if (w == 0 || classify(sc, x0 + dx, y0 + dy, &u, &v) != NEAR_)
                 continue;
-            if (u >= 0 && v >= 0 && u < w_side && v < h_side)
-                continue;
+            if (u >= rep_box[0] && v >= rep_box[1] && u < rep_box[2] && v < rep_box[3])
+                continue;   /* the represented part */
             wt_d6_value_at(sc, u, v, t);
             wsum += w;
             asum += fabs(w);

@@ -156,7 +156,8 @@ void wt_pixel_nearest_texel(const wt_scene *sc, const wt_footprint *fp, double x
 void wt_d6_value_at(const wt_scene *sc, double u, double v, double out[4]);
 
 /* Clamp wrap, wavelet method: the part of the near footprint whose preimage
- * lies outside the texture, by the footprint's screen quadrature. Returns
+ * lies outside the box its filter representation covers
+ * (wt_texture_model_box), by the footprint's screen quadrature. Returns
  * its quadrature weight and, in mean[], the weighted mean of T_rec at the
  * clamped preimages (lib/footprint.c). */
 double wt_clamp_outside_mean(const wt_scene *sc, double x0, double y0, double mean[4]);

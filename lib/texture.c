@@ -114,6 +114,39 @@ static int full_levels_2d(size_t w, size_t h)
     return lx < ly ? lx : ly;
 }
 
+/* Clamp's period along a side of n texels: n plus a margin of at least
+ * CLAMP_MARGIN, whose first half repeats texel n - 1 and the rest texel 0
+ * (the period wraps the rest onto the indices below 0). T_rec at u reads
+ * the V0 coefficients k in (u - 5.5, u - 0.5] (phi's support), each made
+ * from texels k .. k + 4 (the projection's taps), so texels (u - 5.5,
+ * u + 3.5]: with 9 on each side the period's T_rec is the clamp-extended
+ * texture's on [WT_CLAMP_LO, n + WT_CLAMP_HI] = [-3, n + 5], and past -2.5
+ * and n + 3.5 it reads edge texels only. Rounded up to m 2^j, 6 <= m <= 12,
+ * so that the level rule halves it evenly to its coarsest level (at most
+ * a sixth more). */
+#define CLAMP_MARGIN 18
+static size_t clamp_period(size_t n)
+{
+    size_t need = n + CLAMP_MARGIN, step = 1;
+    while (12 * step <= need)
+        step *= 2;
+    return (need + step - 1) / step * step;
+}
+
+/* The texel of a side of n whose value index x of the wrap's period holds:
+ * mirror, the half-sample symmetric extension (period 2n); clamp, the
+ * margin's edge texels (clamp_period); otherwise x itself. */
+static size_t period_source(wt_wrap wrap, size_t x, size_t n, size_t period)
+{
+    if (x < n)
+        return x;
+    if (wrap == WT_WRAP_MIRROR)
+        return 2 * n - 1 - x;
+    if (wrap == WT_WRAP_CLAMP)
+        return x - n < (period - n + 1) / 2 ? n - 1 : 0;
+    return x % n;
+}
+
 /* The top-left corner of band b in a Mallat layout whose level blocks are
  * bw x bh: v right of s, h below it, d diagonal. */
 static void mallat_corner(int b, size_t bw, size_t bh, size_t *x0, size_t *y0)
@@ -353,11 +386,12 @@ static wt_status decompose(wt_context *ctx, wt_texture *t)
     }
     for (ch = 0; ch < channels; ch++) {
         const double *result = gen ? gen : work;
-        /* Mirror: half-sample symmetric extension, period 2w x 2h. */
+        /* Mirror: half-sample symmetric extension, period 2w x 2h; clamp:
+         * the texture and its margin (clamp_period). */
         for (y = 0; y < t->ph; y++) {
-            size_t sy = y < height ? y : 2 * height - 1 - y;
+            size_t sy = period_source(t->wrap, y, height, t->ph);
             for (x = 0; x < t->pw; x++) {
-                size_t sx = x < width ? x : 2 * width - 1 - x;
+                size_t sx = period_source(t->wrap, x, width, t->pw);
                 work[y * t->pw + x] = pixels[(sy * width + sx) * (size_t)channels + (size_t)ch];
             }
         }
@@ -445,9 +479,13 @@ wt_status wt_texture_require(wt_context *ctx, const wt_texture *tex)
 int wt_texture_levels_max(size_t width, size_t height, wt_wrap wrap, size_t *period_w,
                           size_t *period_h)
 {
-    /* Mirror decomposes the half-sample symmetric extension periodically. */
-    size_t pw = wrap == WT_WRAP_MIRROR ? 2 * width : width;
-    size_t ph = wrap == WT_WRAP_MIRROR ? 2 * height : height;
+    /* Mirror decomposes the half-sample symmetric extension periodically,
+     * clamp the texture with a margin holding its clamp extension. */
+    size_t pw = wrap == WT_WRAP_MIRROR ? 2 * width : wrap == WT_WRAP_CLAMP ? clamp_period(width)
+                                                                          : width;
+    size_t ph = wrap == WT_WRAP_MIRROR   ? 2 * height
+                : wrap == WT_WRAP_CLAMP ? clamp_period(height)
+                                        : height;
     if ((int)wrap < 0 || wrap > WT_WRAP_BORDER)
         return -1;
     if (period_w)
@@ -517,7 +555,9 @@ wt_status wt_texture_create(wt_context *ctx, const float *pixels, size_t width, 
         wt_status fail = wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
                        "texture: %d levels requested; the %zu x %zu%s image allows at most %d",
                        p.levels, t->pw, t->ph,
-                       p.wrap == WT_WRAP_MIRROR ? " mirror-extended" : "", max);
+                       p.wrap == WT_WRAP_MIRROR  ? " mirror-extended"
+                       : p.wrap == WT_WRAP_CLAMP ? " clamp-extended"
+                                                 : "", max);
         free(t);
         return fail;
     }
@@ -582,6 +622,19 @@ void wt_texture_get_view(const wt_texture *tex, wt_texture_view *view)
     pthread_mutex_unlock(&((wt_texture *)(uintptr_t)tex)->lock);
     for (ch = 0; ch < 4; ch++)
         view->mean[ch] = ch < tex->channels ? tex->mean[ch] : 0.0;
+}
+
+int wt_texture_model_box(const wt_texture_view *tv, double box[4])
+{
+    const double lo = tv->wrap == WT_WRAP_CLAMP ? WT_CLAMP_LO : 0.0;
+    const double hi = tv->wrap == WT_WRAP_CLAMP ? WT_CLAMP_HI : 0.0;
+    if (tv->wrap != WT_WRAP_CLAMP && tv->wrap != WT_WRAP_BORDER)
+        return 0;
+    box[0] = lo;
+    box[1] = lo;
+    box[2] = (double)tv->width + hi;
+    box[3] = (double)tv->height + hi;
+    return 1;
 }
 
 const wt_crs *wt_texture_band(const wt_texture *tex, int level, wt_subband band)
@@ -828,38 +881,50 @@ wt_status wt_psnr(const float *reference, const float *approx, size_t n, double 
 
 /* Level 0 of a pyramid: the period's texels (texel model; the
  * reconstruction when compressed) or its V0 coefficients (D6 model), as
- * channels float planes of pw * ph. */
+ * channels float planes of *bw x *bh: the period, or for the bounded wraps
+ * the texture itself (the pyramid applies clamp and border; clamp's
+ * decomposed period has a margin, which it crops). */
 static wt_status pyramid_base(wt_context *ctx, wt_texture *t, wt_texel_model model,
-                              float **planes)
+                              float **planes, size_t *bw, size_t *bh)
 {
-    const size_t plane = t->pw * t->ph;
+    const int bounded = t->wrap == WT_WRAP_CLAMP || t->wrap == WT_WRAP_BORDER;
+    const size_t w = bounded ? t->width : t->pw, h = bounded ? t->height : t->ph;
+    const size_t plane = w * h;
     size_t x, y;
     int ch;
     wt_status st;
+    *bw = w;
+    *bh = h;
     *planes = malloc(plane * (size_t)t->channels * sizeof **planes);
     if (!*planes)
         return WT_ERR_OUT_OF_MEMORY;
     if (t->compressed || model == WT_MODEL_D6) {
-        double *dense;
-        if ((st = decompose(ctx, t)) != WT_OK ||
-            (!t->compressed && model == WT_MODEL_D6)) {
-            if (st == WT_OK)
-                memcpy(*planes, t->v0, plane * (size_t)t->channels * sizeof **planes);
+        const size_t period = t->pw * t->ph;
+        double *dense = NULL;
+        const float *v0 = NULL;
+        if ((st = decompose(ctx, t)) != WT_OK)
             return st;
-        }
-        if ((st = reconstruct_planes(t, model == WT_MODEL_TEXEL, &dense)) != WT_OK)
+        if (t->compressed)
+            st = reconstruct_planes(t, model == WT_MODEL_TEXEL, &dense);
+        else
+            v0 = t->v0;
+        if (st != WT_OK)
             return st;
-        for (x = 0; x < plane * (size_t)t->channels; x++)
-            (*planes)[x] = (float)dense[x];
+        for (ch = 0; ch < t->channels; ch++)
+            for (y = 0; y < h; y++)
+                for (x = 0; x < w; x++) {
+                    size_t i = (size_t)ch * period + y * t->pw + x;
+                    (*planes)[(size_t)ch * plane + y * w + x] = dense ? (float)dense[i] : v0[i];
+                }
         free(dense);
         return WT_OK;
     }
     for (ch = 0; ch < t->channels; ch++)
-        for (y = 0; y < t->ph; y++) {
-            size_t sy = y < t->height ? y : 2 * t->height - 1 - y;
-            for (x = 0; x < t->pw; x++) {
-                size_t sx = x < t->width ? x : 2 * t->width - 1 - x;
-                (*planes)[(size_t)ch * plane + y * t->pw + x] =
+        for (y = 0; y < h; y++) {
+            size_t sy = period_source(t->wrap, y, t->height, h);
+            for (x = 0; x < w; x++) {
+                size_t sx = period_source(t->wrap, x, t->width, w);
+                (*planes)[(size_t)ch * plane + y * w + x] =
                     t->pixels[(sy * t->width + sx) * (size_t)t->channels + (size_t)ch];
             }
         }
@@ -937,8 +1002,8 @@ wt_status wt_texture_pyramid_bands(wt_context *ctx, const wt_texture *tex, wt_te
     }
     if (!p) {
         float *planes = NULL;
-        size_t pw = t->pw, ph = t->ph;
-        st = pyramid_base(ctx, t, model, &planes);
+        size_t pw = 0, ph = 0;
+        st = pyramid_base(ctx, t, model, &planes, &pw, &ph);
         if (st == WT_OK && shear != 0) {
             /* The sheared texture's period (lib/interp_shear.c): periodic. */
             float *sheared;
@@ -947,8 +1012,7 @@ wt_status wt_texture_pyramid_bands(wt_context *ctx, const wt_texture *tex, wt_te
             planes = sheared;
         }
         if (st == WT_OK) {
-            /* Clamp and border: the texture itself; the level-0 planes are the
-             * period, which for those wraps is the texture. */
+            /* Clamp and border: the level-0 planes are the texture itself. */
             st = wt_pyramid_create(model, shear ? WT_WRAP_PERIODIC : t->wrap, planes, pw, ph,
                                    t->channels, border, &p);
             if (st == WT_OK) {

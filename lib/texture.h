@@ -18,6 +18,21 @@ typedef struct wt_texture_view {
 
 void wt_texture_get_view(const wt_texture *tex, wt_texture_view *view);
 
+/* Clamp: the decomposed period is the texture with a margin holding the
+ * clamp extension (lib/texture.c), so the D6 image T_rec of the period is
+ * the clamp-extended texture's on [WT_CLAMP_LO, side + WT_CLAMP_HI] along
+ * each axis, and beyond that it is constant along the axis (the edge row
+ * or column's). The D6 methods read T_rec at a point clamped into it. */
+#define WT_CLAMP_LO (-3.0)
+#define WT_CLAMP_HI 5.0
+
+/* Where the wavelet method's filter representation reads the decomposition
+ * under the bounded wraps, box = {u0, v0, u1, v1}: clamp, the box above
+ * (the rest of the filter's weight takes T_rec's constant extension);
+ * border, the texture (the rest takes the border colour). 0 for periodic
+ * and mirror, whose decomposition serves everywhere. */
+int wt_texture_model_box(const wt_texture_view *tv, double box[4]);
+
 /* The projection, decomposition and CRS matrices, built on first need
  * (the wavelet and direct-d6 methods, compression, wt_texture_band). The
  * view's v0 is valid only after it. Thread-safe. */

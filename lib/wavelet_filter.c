@@ -49,6 +49,8 @@ typedef struct window {
 struct wt_filter_build {
     const wt_scene *sc;
     double x0, y0;
+    int bounded;               /* clamp or border: F is cut to box (wt_texture_model_box) */
+    double box[4];
     /* Seeds: wavelet coordinates of preimages of screen points where h > 0,
      * each with the texture distance to its grid neighbours. A thin
      * (anisotropic) footprint can slip between the probes of a coarse cell;
@@ -225,10 +227,9 @@ static double eval_f(wt_filter_build *b, double tx, double ty)
 {
     double u = tx + 0.5, v = ty + 0.5, f;
     /* border and clamp wraps: the texture's representation serves inside
-     * the texture only; the rest of the filter's weight takes the border
-     * colour or the clamped edge (lib/wavelet_pixel.c) */
-    if ((b->sc->tex.wrap == WT_WRAP_BORDER || b->sc->tex.wrap == WT_WRAP_CLAMP) &&
-        !(u >= 0 && v >= 0 && u < (double)b->sc->tex.width && v < (double)b->sc->tex.height))
+     * its box only (wt_texture_model_box); the rest of the filter's weight
+     * takes the border colour or the clamped edge (lib/wavelet_pixel.c) */
+    if (b->bounded && !(u >= b->box[0] && v >= b->box[1] && u < b->box[2] && v < b->box[3]))
         return 0.0;
     f = wt_warped_filter_near(b->sc, b->x0, b->y0, u, v);
     if (fabs(f) > b->fpeak)
@@ -783,6 +784,7 @@ wt_status wt_filter_build_run(wt_filter_build *b, const wt_scene *sc, wt_rho_tab
     b->sc = sc;
     b->x0 = x0;
     b->y0 = y0;
+    b->bounded = wt_texture_model_box(&sc->tex, b->box);
     b->nverts = 0;
     b->fpeak = 0;
     if (++b->stamp == 0) {   /* stamps wrapped: clear once */

@@ -57,21 +57,20 @@ wt_status wt_pixel_wavelet_build(const wt_scene *sc, wt_wavelet_work *w, const w
 {
     double t0 = wt_seconds_now();
     int depth;
-    double near = sc->h_integral - fp->sky_weight - fp->far_weight;
+    double near = sc->h_integral - fp->sky_weight - fp->far_weight, box[4];
     wt_status s = wt_filter_build_run(w->build, sc, w->rho, fp, x0, y0, near > 0 ? near : 0.0,
                                       &w->rep, &depth);
     if (s != WT_OK)
         return s;
     memset(sum, 0, 4 * sizeof *sum);
     *weight = w->rep.integral;
-    if ((sc->tex.wrap == WT_WRAP_BORDER || sc->tex.wrap == WT_WRAP_CLAMP) &&
-        !(fp->u0 >= 0 && fp->v0 >= 0 && fp->u1 <= (double)sc->tex.width &&
-          fp->v1 <= (double)sc->tex.height)) {
-        /* The near weight outside the texture is the whole near weight
-         * (screen space) less the represented part inside. Border: it takes
-         * the border colour. Clamp: the mean of the clamped T_rec over the
-         * outside part by screen quadrature (docs/resampling.md). Either way
-         * a constant texture still comes back exact. */
+    if (wt_texture_model_box(&sc->tex, box) &&
+        !(fp->u0 >= box[0] && fp->v0 >= box[1] && fp->u1 <= box[2] && fp->v1 <= box[3])) {
+        /* The near weight outside the represented box is the whole near
+         * weight (screen space) less the represented part inside. Border:
+         * it takes the border colour. Clamp: the mean of the clamped T_rec
+         * over the outside part by screen quadrature (docs/resampling.md).
+         * Either way a constant texture still comes back exact. */
         double outside = (near > 0 ? near : 0.0) - w->rep.integral, value[4];
         int c;
         if (outside > 0) {

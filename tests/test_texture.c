@@ -438,7 +438,15 @@ START_TEST(levels_max_follows_the_period)
     ck_assert_int_eq(wt_texture_levels_max(32, 32, WT_WRAP_MIRROR, &pw, &ph), 4);
     ck_assert_uint_eq(pw, 64);
     /* 12: 12 and 6 split, 3 does not; the 2-D count is the smaller */
-    ck_assert_int_eq(wt_texture_levels_max(32, 12, WT_WRAP_CLAMP, NULL, NULL), 2);
+    ck_assert_int_eq(wt_texture_levels_max(32, 12, WT_WRAP_BORDER, NULL, NULL), 2);
+    /* clamp: the side plus its 18-texel margin, rounded up to m 2^j with
+     * 6 <= m <= 12: 50 -> 56 (7 x 8), 30 -> 32 (8 x 4); 56 gives 4, 32 3 */
+    ck_assert_int_eq(wt_texture_levels_max(32, 12, WT_WRAP_CLAMP, &pw, &ph), 3);
+    ck_assert_uint_eq(pw, 56);
+    ck_assert_uint_eq(ph, 32);
+    ck_assert_int_eq(wt_texture_levels_max(512, 1, WT_WRAP_CLAMP, &pw, &ph), 2);
+    ck_assert_uint_eq(pw, 576);   /* 530 -> 9 x 64 */
+    ck_assert_uint_eq(ph, 20);    /* 19 -> 10 x 2, which gives 2 */
     /* sides that do not halve evenly: 7 -> 4 and 9 -> 5, one level */
     ck_assert_int_eq(wt_texture_levels_max(7, 9, WT_WRAP_BORDER, NULL, NULL), 1);
     ck_assert_int_eq(wt_texture_levels_max(451, 300, WT_WRAP_PERIODIC, NULL, NULL), 6);

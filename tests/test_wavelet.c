@@ -336,6 +336,57 @@ START_TEST(clamp_texture_against_ground_truth)
 }
 END_TEST
 
+/* Clamp repeats the edge texels for every method: the D6 methods'
+ * decomposition holds the clamp extension in a margin (lib/texture.c,
+ * clamp_period), so they agree with direct, whose texels repeat. A texture
+ * 0 on its left half and 1 on its right, shown at half size in the middle
+ * of a 32 x 32 view: before the margin, the D6 methods read the periodic
+ * image and blended the opposite edge outside it (9.2 dB against direct). */
+START_TEST(clamp_repeats_the_edge_texels)
+{
+    static const wt_method methods[2] = { WT_METHOD_WAVELET, WT_METHOD_DIRECT_D6 };
+    const double h[9] = { 0.5, 0, 8, 0, 0.5, 8, 0, 0, 1 };
+    float px[WT_TEX * WT_TEX], truth[32 * 32], out[32 * 32];
+    wt_texture_params tp;
+    wt_texture *t = NULL;
+    wt_mapping m;
+    wt_prefilter f;
+    wt_warp_params p;
+    int i, k, y;
+    for (i = 0; i < WT_TEX * WT_TEX; i++)
+        px[i] = i % WT_TEX < WT_TEX / 2 ? 0.0f : 1.0f;
+    wt_texture_params_defaults(&tp);
+    tp.wrap = WT_WRAP_CLAMP;
+    ck_assert_int_eq(wt_texture_create(NULL, px, WT_TEX, WT_TEX, 1, &tp, &t), WT_OK);
+    ck_assert_int_eq(wt_mapping_homography(NULL, h, &m), WT_OK);
+    wt_prefilter_defaults(&f, WT_FILTER_GAUSSIAN);
+    wt_warp_params_defaults(&p);
+    p.method = WT_METHOD_DIRECT;
+    ck_assert_int_eq(wt_warp(NULL, t, &m, &f, 32, 32, &p, truth, NULL), WT_OK);
+    for (k = 0; k < 2; k++) {
+        p.method = methods[k];
+        ck_assert_int_eq(wt_warp(NULL, t, &m, &f, 32, 32, &p, out, NULL), WT_OK);
+        /* 45.7 and 45.6 dB measured: what is left is the D6 model's
+         * smoothing of the middle step, which the periodic wrap shares
+         * (39.8 dB there, where the step meets the opposite edge too) */
+        ck_assert_msg(psnr_of(out, truth, 32 * 32) >= 40.0, "method %d: %.2f dB", k,
+                      psnr_of(out, truth, 32 * 32));
+        /* Columns 0-1 and 30-31 see texture space beyond u = -7 and
+         * u = 39 only, where clamp's image is the edge column itself: 0 and
+         * 1 to rounding (1e-6: float output of sums of a few hundred
+         * weights) */
+        for (y = 0; y < 32; y++)
+            for (i = 0; i < 2; i++) {
+                ck_assert_msg(fabs(out[y * 32 + i]) <= 1e-6, "method %d (%d, %d): %g", k, i, y,
+                              out[y * 32 + i]);
+                ck_assert_msg(fabs(out[y * 32 + 31 - i] - 1) <= 1e-6, "method %d (%d, %d): %g",
+                              k, 31 - i, y, out[y * 32 + 31 - i]);
+            }
+    }
+    wt_texture_free(t);
+}
+END_TEST
+
 /* Border wrap: inside the texture the texture's representation, outside the
  * border colour; footprints here straddle the texture's edges. */
 START_TEST(border_texture_against_ground_truth)
@@ -415,6 +466,7 @@ Suite *suite_wavelet(void)
     tcase_add_test(tc, callbacks_equal_the_homography);
     tcase_add_test(tc, mirror_texture_against_ground_truth);
     tcase_add_test(tc, clamp_texture_against_ground_truth);
+    tcase_add_test(tc, clamp_repeats_the_edge_texels);
     tcase_add_test(tc, border_texture_against_ground_truth);
     tcase_add_test(tc, thin_footprint_is_found);
     suite_add_tcase(s, tc);

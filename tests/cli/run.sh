@@ -893,7 +893,9 @@ for t in "border:--wrap border --border 0.25,0.5,0.75" "clamp:--wrap clamp"; do
     else
         t_why "OUT not written"
     fi
-    grep -q "^input: const.pfm, 24x16, 3 channels; levels 2, wrap ${t%%:*}" \
+    # levels: clamp decomposes the texture with its 18-texel margin, 44x36
+    lv=2; [ "${t%%:*}" = clamp ] && lv=3
+    grep -q "^input: const.pfm, 24x16, 3 channels; levels $lv, wrap ${t%%:*}" \
         "$RES/warp-constant-${t%%:*}.out" || t_why "input line: $(head -n 1 "$RES/warp-constant-${t%%:*}.out")"
     if [ "${t%%:*}" = border ]; then
         grep -q ', wrap border, border 0.25,0.5,0.75$' "$RES/warp-constant-border.out" ||

@@ -119,15 +119,21 @@ for wrap in periodic mirror clamp border; do
     done
 done
 # Across the edge: clamp and border with the texel-centre methods, whose
-# edge rules are direct's (interp to rounding); periodic and mirror with
-# the D6 ones against direct-d6. (Clamp and border with the D6 methods
-# still blend the opposite edge: docs/reliability.md, "Not yet done".)
+# edge rules are direct's (interp to rounding), and with the D6 ones (their
+# decomposition holds clamp's extension in a margin; measured on this scene:
+# clamp wavelet 62 against direct-d6, direct-d6 and wavelet 54 against
+# direct; border 52, 51, 49); periodic and mirror with the D6 ones.
 EDGE="--homography 0.3,0.05,2,-0.05,0.3,3,0,0,1 --size 24x24"
 for wrap in clamp "border --border 0.2,0.4,0.6"; do
-    for spec in interp:direct:100 ewa:direct:25 trilinear:direct:15 bilinear:direct:10; do
+    for spec in interp:direct:100 ewa:direct:25 trilinear:direct:15 bilinear:direct:10 \
+                direct-d6:direct:45 wavelet:direct:45; do
         m=${spec%%:*} rest=${spec#*:}
         run_case edge "${wrap%% *}-$m" 0 - "psnr>=${rest#*:}" \
             "warp tex.pfm out.pfm $EDGE --wrap $wrap --method $m --backend cpu --compare ${rest%%:*}"
+    done
+    for be in $backends; do
+        run_case edge "${wrap%% *}-wavelet-d6-$be" 0 - "psnr>=45" \
+            "warp tex.pfm out.pfm $EDGE --wrap $wrap --method wavelet --backend $be --compare direct-d6"
     done
 done
 for wrap in periodic mirror; do
@@ -135,6 +141,15 @@ for wrap in periodic mirror; do
         "warp tex.pfm out.pfm $EDGE --wrap $wrap --method wavelet --backend cpu --compare direct-d6"
     run_case edge "$wrap-interp" 0 - "psnr>=100" \
         "warp tex.pfm out.pfm $EDGE --wrap $wrap --method interp --backend cpu --compare direct"
+done
+# Clamp repeats the edge texels for every method: a texture whose left
+# half is 0 and right half 1, shown at half size in the middle of the view
+# (7.5 to 9 dB against direct when the D6 methods blended the opposite
+# edge; 45.7 measured now, the rest the D6 model's smoothing of the middle
+# step, which periodic shares).
+for m in wavelet direct-d6; do
+    run_case edge "clamp-halves-$m" 0 - "psnr>=40" \
+        "warp halves.pfm out.pfm --scale 0.5 --size 32x32 --wrap clamp --method $m --backend cpu --compare direct"
 done
 
 if [ "$(snapshot)" != "$BEFORE" ]; then
