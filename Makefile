@@ -224,7 +224,9 @@ sanitize:
 	ASAN_OPTIONS=detect_leaks=1 CK_EXCLUDE_TAGS=opencl CK_FORK=no CK_DEFAULT_TIMEOUT=300 $(BUILD)/asan/check_wavetex
 
 # Every allocation along a small scene failed in turn (tests/alloc/,
-# docs/reliability.md): clean statuses, no leak, under ASan and UBSan.
+# docs/reliability.md): clean statuses, no leak, under ASan and UBSan; then
+# every allocation of six CLI commands, the whole process's (an LD_PRELOAD
+# shim): exit 0 with the right image or 1 with OUT untouched.
 .PHONY: alloc-sweep
 alloc-sweep:
 	$(MAKE) BUILD=$(BUILD)/asan SANITIZE=1 OPT="-O1 -g" $(BUILD)/asan/libwavetex.a
@@ -232,6 +234,28 @@ alloc-sweep:
 	    tests/alloc/alloc_sweep.c $(BUILD)/asan/libwavetex.a -o $(BUILD)/asan/alloc_sweep \
 	    -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -pthread $(CL_LIBS) -lm
 	ASAN_OPTIONS=detect_leaks=1 $(BUILD)/asan/alloc_sweep
+	$(MAKE) $(CLI)
+	$(CC) -std=c99 -O1 -g -Wall -Wextra -shared -fPIC tests/alloc/fail_alloc.c \
+	    -o $(BUILD)/fail_alloc.so
+	sh tests/alloc/cli_sweep.sh $(CLI) $(BUILD)/fail_alloc.so
+
+# Every OpenCL call a device can fail along a small device scene failed in
+# turn, as an exhausted device, a buffer too large and a lost queue
+# (tests/faults/, docs/reliability.md), under ASan and UBSan; exit 77 (a
+# skip) where there is no OpenCL device.
+CL_FAULT_WRAPS := clCreateBuffer clReleaseMemObject clCreateKernel clReleaseKernel \
+                  clBuildProgram clCreateProgramWithSource clReleaseProgram clReleaseEvent \
+                  clEnqueueWriteBuffer clEnqueueReadBuffer clEnqueueNDRangeKernel clFinish \
+                  clFlush clWaitForEvents
+.PHONY: opencl-faults
+opencl-faults:
+	$(MAKE) BUILD=$(BUILD)/asan SANITIZE=1 OPT="-O1 -g" $(BUILD)/asan/libwavetex.a
+	$(CC) -std=c99 -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -Iinclude \
+	    -DCL_TARGET_OPENCL_VERSION=120 $(CL_CFLAGS) tests/faults/opencl_faults.c \
+	    $(BUILD)/asan/libwavetex.a -o $(BUILD)/asan/opencl_faults \
+	    $(foreach f,$(CL_FAULT_WRAPS),-Wl,--wrap=$(f)) -pthread $(CL_LIBS) -lm
+	ASAN_OPTIONS=detect_leaks=0 $(BUILD)/asan/opencl_faults; rc=$$?; \
+	    if [ $$rc = 77 ]; then echo "opencl-faults: skipped (no OpenCL device)"; else exit $$rc; fi
 
 # BENCH_QUICK=1 makes scripts/bench_interp.sh small (a check of the script).
 bench: $(CLI) $(OIIO_MOD) $(MERGEBENCH)

@@ -287,8 +287,9 @@ int cli_parse_double_list(const char *option, const char *text, double min, doub
     char *item;
     int n = 0, rc = 0;
     if (buf == NULL) {
-        cli_error("out of memory");
-        return -1;
+        /* Not a usage error: exit 1 at once (nothing is written yet). */
+        cli_error("%s: out of memory", option);
+        exit(CLI_EXIT_FAILURE);
     }
     memcpy(buf, text, len + 1);
     item = buf;

@@ -203,8 +203,9 @@ static int parse_perspective_commas(const char *word, size_t len, double src[8],
         return -1;
     }
     if ((buf = malloc(len + 1)) == NULL) {
-        cli_error("out of memory");
-        return -1;
+        /* Not a usage error: exit 1 at once (nothing is written yet). */
+        cli_error("--perspective: out of memory");
+        exit(CLI_EXIT_FAILURE);
     }
     memcpy(buf, word, len);
     buf[len] = '\0';

@@ -168,10 +168,11 @@ wt_status wt_dwt2d_opencl(wt_context *ctx, wt_precision precision, wt_direction 
         /* Blocking: also the point where errors of the kernels above surface. */
         err = clEnqueueReadBuffer(ctx->queue, a, CL_TRUE, 0, bytes, plane, 0, NULL, NULL);
         st = wt_cl_check(ctx, err, "clEnqueueReadBuffer(plane)");
-    } else {
-        /* The write may still be reading `plane`: let it finish before returning. */
-        clFinish(ctx->queue);
     }
+    if (st != WT_OK)
+        /* The write may still be reading `plane` (a failed read too leaves
+         * it running): let it finish before the caller frees it. */
+        clFinish(ctx->queue);
 
     if (a)
         clReleaseMemObject(a);
