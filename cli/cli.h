@@ -168,6 +168,7 @@ typedef struct cli_pixel_opts {
 typedef struct cli_pixel_state {
     int decoded;                /* colour channels were turned into linear light */
     double gamma;               /* > 0: by v^gamma (a "GammaCorrected" file); else sRGB */
+    int rec709;                 /* 1: by BT.709's transfer (a "Rec709" file) */
     char space[64];             /* the input's space as reported ("sRGB", "linear", ...) */
     int alpha_channel;          /* -1: none */
     int premultiplied;          /* colour holds alpha times colour while filtering */
@@ -295,6 +296,7 @@ typedef struct cli_warp_plan {
     const wt_prefilter *filter;
     const wt_warp_params *params; /* with the run's method and backend */
     const char *backend;      /* cli_backend_describe's text */
+    const struct cli_work *work; /* the work bound's result; NULL: none (--force) */
 } cli_warp_plan;
 /* The footprint range over a grid of at most 64x64 pixel centres: the
  * singular values of the inverse mapping's Jacobian (texels per output pixel)
@@ -315,6 +317,15 @@ typedef struct cli_pilot {
     double call_ms;     /* a call's own cost: a 1x1 warp at each crop's corner */
     double pixel_ms;    /* the crops' time beyond it, per pixel */
 } cli_pilot;
+/* Where a pilot's crops of cw x ch pixels sit: up to CLI_PILOT_CROPS, one
+ * in each eighth of the rows and of the columns, the overlapping ones
+ * dropped; returns how many. */
+#define CLI_PILOT_CROPS 8
+int cli_pilot_crops(size_t out_w, size_t out_h, size_t cw, size_t ch, size_t x0[CLI_PILOT_CROPS],
+                    size_t y0[CLI_PILOT_CROPS]);
+/* The mapping of the crop whose pixel (0, 0) is the output's (x0, y0). */
+wt_status cli_crop_mapping(wt_context *ctx, const wt_mapping *map, size_t x0, size_t y0,
+                           wt_mapping *crop);
 wt_status cli_warp_pilot(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
                          const wt_prefilter *filter, size_t out_w, size_t out_h,
                          const wt_warp_params *params, cli_pilot *pilot);
@@ -327,8 +338,36 @@ void cli_print_warp_plan(FILE *f, wt_context *ctx, const wt_texture *tex,
 int cli_bench_trade(int argc, char **argv);
 void cmd_bench_trade_help(FILE *f);
 
+/* The work bound (cli/work_bound.c): a pilot in a child process times up
+ * to 8 crops of the output's pixels one by one, for each of `methods`, on
+ * the C path with one thread, and is stopped as soon as the pixels timed
+ * put the warp past limit_ms. Returns 1 with *w filled (complete, or
+ * stopped), 0 when there is no estimate (no child, or its warp failed: the
+ * warp itself then says why). */
+struct cli_work {
+    double limit_ms;
+    double estimate_ms;   /* the warp on `threads` threads (stopped: at least the limit) */
+    double pixel_ms;      /* per pixel, all methods, one thread */
+    size_t total;         /* the output's pixels */
+    size_t sample, timed; /* pilot pixel times planned and taken (pixels x methods) */
+    int threads, nmethods, complete, stopped;
+};
+typedef struct cli_work cli_work;
+int cli_work_bound(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
+                   const wt_prefilter *filter, size_t out_w, size_t out_h,
+                   const wt_warp_params *params, const int *methods, int nmethods, int threads,
+                   double limit_ms, cli_work *w);
+/* "about 13 h 2 min for 262144 pixels on 2 threads (...)" */
+void cli_work_describe(const cli_work *w, char *buf, size_t len);
+/* The warp's time limit without --force. */
+#define CLI_WORK_LIMIT_MS (10 * 60e3)
+/* The threads a warp uses, by the library's rule (0: every online core). */
+int cli_thread_count(int requested);
+
 /* ---- Time. */
 double cli_now_ms(void); /* CLOCK_MONOTONIC */
+/* "0.562 ms", "3.2 s", "3 min 20 s", "13 h 2 min", "4.2 days" */
+void cli_format_duration(double ms, char *buf, size_t len);
 
 /* ---- Commands: argv[0] is the command name. */
 int cmd_info(int argc, char **argv);

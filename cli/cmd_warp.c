@@ -29,7 +29,7 @@ void cmd_warp_help(FILE *f)
     fprintf(f,
             "Usage: wavetex warp IN OUT (--homography H | --perspective POINTS |\n"
             "                            TRANSFORM... [--origin center|corner])\n"
-            "                    [--verbose] [--dry-run]\n"
+            "                    [--verbose] [--dry-run] [--force]\n"
             "                    [--size WxH] [--filter NAME] [--sigma S] [--radius R]\n"
             "                    [--method interp|wavelet|direct|direct-d6|bilinear|\n"
             "                              trilinear|ewa] [--tol T] [--max-aniso A]\n"
@@ -198,6 +198,8 @@ void cmd_warp_help(FILE *f)
             "                      work starts\n"
             "  --dry-run           read IN, resolve the warp and print it on stdout, then\n"
             "                      exit 0 without writing OUT or the error map\n"
+            "  --force             run a warp estimated to take more than 10 minutes\n"
+            "                      (below: the work bound)\n"
             "  -h, --help          show this help and exit\n"
             "\n"
             "OpenCL runs the interp method (see --interp-device), the texture's\n"
@@ -224,11 +226,21 @@ void cmd_warp_help(FILE *f)
             "(one-time work such as building the texture's pyramid is done before the\n"
             "timing and not counted).\n"
             "\n"
+            "The work bound: before the warp, a pilot in a child process times up to 8\n"
+            "crops of at most 4x4 output pixels one by one (each method, --compare's\n"
+            "too, on the C path, one thread); the warp's estimate is their mean time\n"
+            "per pixel times its pixels over its threads. Past 10 minutes the warp is\n"
+            "refused (exit 2, the estimate named) unless --force is given; the pilot\n"
+            "stops as soon as the pixels it has timed pass that, so a warp of hours is\n"
+            "refused in about a second. WAVETEX_WORK_LIMIT=S sets the limit to S\n"
+            "seconds.\n"
+            "\n"
             "Exit status: 0 ok; 1 I/O, bad image data, a failure of the resampler or of\n"
             "the OpenCL device (none with --backend opencl, WAVETEX_DEVICE matching\n"
             "nothing, a build or run failure) without --fallback-cpu;\n"
             "2 usage error (bad option or number, singular homography, degenerate\n"
-            "perspective points, colour count not matching the channels).\n"
+            "perspective points, colour count not matching the channels, a warp\n"
+            "estimated past 10 minutes without --force).\n"
             "\n"
             "Examples (docs/cli.md has more, with pictures):\n"
             "  wavetex warp photo.png plane.png --size 512x384 --perspective '0,0 192,240  512,0 320,240  512,512 512,384  0,512 0,384'\n"
@@ -276,7 +288,8 @@ enum {
     OPT_AFFINE,
     OPT_ORIGIN,
     OPT_VERBOSE,
-    OPT_DRY_RUN
+    OPT_DRY_RUN,
+    OPT_FORCE
 };
 
 static const char *const wrap_names[] = { "periodic", "mirror", "clamp", "border", NULL };
@@ -463,6 +476,7 @@ int cmd_warp(int argc, char **argv)
         { "origin", required_argument, NULL, OPT_ORIGIN },
         { "verbose", no_argument, NULL, OPT_VERBOSE },
         { "dry-run", no_argument, NULL, OPT_DRY_RUN },
+        { "force", no_argument, NULL, OPT_FORCE },
         CLI_BACKEND_LONGOPTS,
         CLI_PIXEL_LONGOPTS,
         { "help", no_argument, NULL, 'h' },
@@ -510,7 +524,10 @@ int cmd_warp(int argc, char **argv)
     wt_status st;
     /* The common transforms, composed once the sizes are known. */
     cli_transforms xforms;
-    int origin_corner = 0, have_origin = 0, verbose = 0, dry_run = 0;
+    int origin_corner = 0, have_origin = 0, verbose = 0, dry_run = 0, force = 0;
+    cli_work work;
+    int have_work = 0;
+    wt_texture_info tinfo;   /* wavelet, direct-d6: filled before the warp */
     char mapping_text[512];
 
     xforms.count = 0;
@@ -707,6 +724,9 @@ int cmd_warp(int argc, char **argv)
         case OPT_VERBOSE:
             verbose = 1;
             break;
+        case OPT_FORCE:
+            force = 1;
+            break;
         case OPT_DRY_RUN:
             dry_run = 1;
             break;
@@ -863,6 +883,51 @@ int cmd_warp(int argc, char **argv)
      * would build the decomposition that interp and direct never use. */
     tex_levels = levels_opt >= 0 ? (int)levels_opt
                                  : wt_texture_levels_max(w, h, (wt_wrap)wrap, NULL, NULL);
+    if (method == WT_METHOD_WAVELET || method == WT_METHOD_DIRECT_D6 ||
+        (method == WT_METHOD_INTERP && model == WT_MODEL_D6) || compare == WT_METHOD_DIRECT_D6) {
+        /* The decomposition those methods use, built here by a 1x1 warp on
+         * the C path (its failure said as the warp's, with the library's
+         * detail), before the work bound's pilot, whose child would
+         * otherwise build it and throw it away. */
+        wt_warp_params wp = params;
+        float one[4];
+        int m = compare == WT_METHOD_DIRECT_D6 && method != WT_METHOD_WAVELET &&
+                        method != WT_METHOD_DIRECT_D6 && method != WT_METHOD_INTERP
+                    ? compare
+                    : method;
+        wp.method = (wt_method)m;
+        wp.backend = WT_BACKEND_CPU;
+        wp.error_map = NULL;
+        if ((st = wt_warp(ctx, tex, &map, &filter, 1, 1, &wp, one, NULL)) != WT_OK) {
+            rc = cli_status_error(ctx, st, "warping (%s method%s)", cli_method_names[m],
+                                  m == method ? "" : ", for --compare");
+            goto done;
+        }
+        if ((st = wt_texture_get_info(tex, &tinfo)) != WT_OK) {
+            rc = cli_status_error(ctx, st, "decomposing '%s'", in);
+            goto done;
+        }
+    }
+    if (!force) {
+        /* The work bound (cli/work_bound.c): refused past the limit. */
+        int methods[2], nmethods = 0;
+        wt_warp_params wp = params;
+        methods[nmethods++] = method;
+        if (compare >= 0)
+            methods[nmethods++] = compare;
+        double limit_ms = CLI_WORK_LIMIT_MS;
+        const char *env = getenv("WAVETEX_WORK_LIMIT");
+        if (env && *env) {
+            double v;
+            if (cli_parse_positive("WAVETEX_WORK_LIMIT", env, HUGE_VAL, 0, &v) != 0) {
+                rc = CLI_EXIT_USAGE;
+                goto done;
+            }
+            limit_ms = v * 1e3;
+        }
+        have_work = cli_work_bound(ctx, tex, &map, &filter, out_w, out_h, &wp, methods,
+                                   nmethods, cli_thread_count((int)threads), limit_ms, &work);
+    }
     if (verbose || dry_run) {
         /* The summary; --dry-run stops after it, with nothing written. */
         cli_warp_plan plan;
@@ -886,20 +951,28 @@ int cmd_warp(int argc, char **argv)
         plan.params = &pp;
         cli_backend_describe(&be, backend_text, sizeof backend_text);
         plan.backend = backend_text;
+        plan.work = have_work ? &work : NULL;
         cli_print_warp_plan(dry_run ? stdout : stderr, ctx, tex, &plan);
         if (dry_run) {
             rc = CLI_EXIT_OK;
             goto done;
         }
     }
+    if (have_work && work.estimate_ms > work.limit_ms) {
+        char why[512];
+        cli_work_describe(&work, why, sizeof why);
+        rc = cli_usage_error("this warp would take %s; give --force to run it anyway, or "
+                             "ask for less work (a smaller --size or --radius, a larger "
+                             "--tol, another --method)", why);
+        goto done;
+    }
     if (method == WT_METHOD_WAVELET) {
-        /* Its decomposition (built here, where the warp would build it) can
+        /* Its decomposition (built above, where the warp would build it) can
          * hold several times the texels when a side does not halve evenly
          * (docs/math.md, section 6): said where that is over 4 times and
          * over 16 MB. */
-        wt_texture_info ti;
-        if (wt_texture_get_info(tex, &ti) == WT_OK &&
-            (double)ti.coefficients > 4.0 * (double)ti.period_w * (double)ti.period_h &&
+        const wt_texture_info ti = tinfo;
+        if ((double)ti.coefficients > 4.0 * (double)ti.period_w * (double)ti.period_h &&
             ti.bytes > (size_t)16000000)
             cli_error("note: the %zux%zu texture's decomposition holds %.1f times its "
                       "period's texels (%zu coefficients per channel, %.0f MB): a side that "
@@ -1023,13 +1096,10 @@ int cmd_warp(int argc, char **argv)
     if (stats_opt) {
         printf("stats %s: %zu pixels\n", cli_method_names[method], stats.pixels);
         cli_print_warp_stats("  ", (wt_method)method, &stats);
-        if (method == WT_METHOD_WAVELET) {
-            wt_texture_info ti;
-            if (wt_texture_get_info(tex, &ti) == WT_OK)
-                printf("  decomposition levels: %d, %zu coefficients per channel (%.2f times "
-                       "the period's texels)\n", ti.levels, ti.coefficients,
-                       (double)ti.coefficients / ((double)ti.period_w * (double)ti.period_h));
-        }
+        if (method == WT_METHOD_WAVELET)
+            printf("  decomposition levels: %d, %zu coefficients per channel (%.2f times "
+                   "the period's texels)\n", tinfo.levels, tinfo.coefficients,
+                   (double)tinfo.coefficients / ((double)tinfo.period_w * (double)tinfo.period_h));
         if (compare >= 0) {
             printf("stats %s: %zu pixels\n", cli_method_names[compare], ref_stats.pixels);
             cli_print_warp_stats("  ", (wt_method)compare, &ref_stats);

@@ -260,6 +260,20 @@ double cli_now_ms(void)
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
+void cli_format_duration(double ms, char *buf, size_t len)
+{
+    if (ms < 1e3)
+        snprintf(buf, len, "%.3g ms", ms);
+    else if (ms < 60e3)
+        snprintf(buf, len, "%.3g s", ms / 1e3);
+    else if (ms < 3600e3)
+        snprintf(buf, len, "%.0f min %02.0f s", floor(ms / 60e3), floor(fmod(ms / 1e3, 60.0)));
+    else if (ms < 86400e3 * 2)
+        snprintf(buf, len, "%.0f h %02.0f min", floor(ms / 3600e3), floor(fmod(ms / 60e3, 60.0)));
+    else
+        snprintf(buf, len, "%.3g days", ms / 86400e3);
+}
+
 int cli_parse_positive(const char *option, const char *text, double max, int max_inclusive,
                        double *out)
 {

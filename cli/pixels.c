@@ -92,6 +92,19 @@ static double linear_to_srgb(double v)
     return v <= 0.0031308 ? v * 12.92 : 1.055 * pow(v, 1.0 / 2.4) - 0.055;
 }
 
+/* ITU-R BT.709's transfer function (what OpenImageIO's "Rec709" colour
+ * space names): V = 4.5 L below L = 0.018, else 1.099 L^0.45 - 0.099; the
+ * linear part serves negatives. */
+static double rec709_to_linear(double v)
+{
+    return v < 0.081 ? v / 4.5 : pow((v + 0.099) / 1.099, 1.0 / 0.45);
+}
+
+static double linear_to_rec709(double v)
+{
+    return v < 0.018 ? v * 4.5 : 1.099 * pow(v, 0.45) - 0.099;
+}
+
 static double gamma_to_linear(double v, double g)
 {
     return v > 0 ? pow(v, g) : v;
@@ -112,7 +125,8 @@ static void lower_copy(const char *s, char *buf, size_t cap)
 }
 
 /* What the file's colour-space name means: 1 sRGB, 0 linear, 2 a pure
- * gamma (*gamma set), -1 a space wavetex does not convert. */
+ * gamma (*gamma set), 3 BT.709's transfer, -1 a space wavetex does not
+ * convert. */
 static int classify_space(const char *name, double file_gamma, double *gamma)
 {
     char cs[64];
@@ -122,6 +136,8 @@ static int classify_space(const char *name, double file_gamma, double *gamma)
         return 0;
     if (strstr(cs, "srgb") != NULL)
         return 1;
+    if (strcmp(cs, "rec709") == 0 || strcmp(cs, "bt709") == 0 || strcmp(cs, "rec.709") == 0)
+        return 3;
     if (strncmp(cs, "gamma", 5) == 0) {
         double g = file_gamma;
         if (!(g > 0)) {
@@ -169,8 +185,9 @@ int cli_pixels_decode(const char *path, wtio_image *img, const cli_pixel_opts *o
          * file tagged linear. */
     }
     s->decoded = kind != 0;
+    s->rec709 = kind == 3;
     snprintf(s->space, sizeof s->space, "%s",
-             kind == 1 ? "sRGB" : kind == 2 ? img->colorspace : "linear");
+             kind == 1 ? "sRGB" : kind >= 2 ? img->colorspace : "linear");
     s->premultiplied = a >= 0 && o->premultiply;
     s->associated_on_read = s->premultiplied && !img->alpha_associated;
     if (!s->decoded && !s->associated_on_read)
@@ -189,7 +206,9 @@ int cli_pixels_decode(const char *path, wtio_image *img, const cli_pixel_opts *o
             if (undo)
                 v /= alpha;
             if (s->decoded)
-                v = kind == 2 ? gamma_to_linear(v, s->gamma) : srgb_to_linear(v);
+                v = kind == 2   ? gamma_to_linear(v, s->gamma)
+                    : kind == 3 ? rec709_to_linear(v)
+                                : srgb_to_linear(v);
             if (undo || (s->premultiplied && !img->alpha_associated))
                 v *= alpha;
             px[k] = (float)v;
@@ -209,6 +228,34 @@ wtio_type cli_pixels_output_type(const char *out, const cli_pixel_opts *o,
 static int encodes(wtio_type t, const cli_pixel_state *s)
 {
     return s->decoded && (t == WTIO_TYPE_UINT8 || t == WTIO_TYPE_UINT16);
+}
+
+/* Values the output cannot hold, said in a note before they are written:
+ * half saturates at +-65504 (here: the conversion would make them
+ * infinite), and a format that stores neither float nor integer samples
+ * (HDR's RGBE) writes negatives as 0. Integer types clamp to [0, 1], as
+ * --help says, without a note (a sharpening filter's ringing does it on
+ * ordinary images). */
+static void note_range(const char *out, float *px, size_t count, wtio_type type)
+{
+    const float half_max = 65504.0f;
+    size_t i, beyond = 0;
+    if (type == WTIO_TYPE_HALF) {
+        for (i = 0; i < count; ++i)
+            if (px[i] > half_max || px[i] < -half_max) {
+                px[i] = px[i] > 0 ? half_max : -half_max;
+                ++beyond;
+            }
+        if (beyond)
+            cli_error("note: %zu of %zu values of OUT '%s' lie beyond half's +-65504: "
+                      "written as +-65504", beyond, count, out);
+    } else if (type == WTIO_TYPE_FLOAT && wtio_output_kind(out) == WTIO_KIND_OTHER) {
+        for (i = 0; i < count; ++i)
+            beyond += px[i] < 0;
+        if (beyond)
+            cli_error("note: %zu of %zu values of OUT '%s' are negative, which its format "
+                      "cannot hold: written as 0", beyond, count, out);
+    }
 }
 
 int cli_pixels_write(const char *out, float *pixels, int width, int height, int channels,
@@ -249,19 +296,22 @@ int cli_pixels_write(const char *out, float *pixels, int width, int height, int 
                 else if (associated_work && s->premultiplied)
                     v = 0.0;
                 if (encode)
-                    v = s->gamma > 0 ? linear_to_gamma(v, s->gamma) : linear_to_srgb(v);
+                    v = s->gamma > 0 ? linear_to_gamma(v, s->gamma)
+                        : s->rec709  ? linear_to_rec709(v)
+                                     : linear_to_srgb(v);
                 if (divide && !unassociate)
                     v *= alpha;
                 px[k] = (float)v;
             }
         }
     }
+    note_range(out, pixels, n * c, type);
     memset(&wo, 0, sizeof wo);
     wo.type = type;
     wo.alpha_channel = a;
     wo.alpha_associated = associated_out;
     if (encode) {
-        wo.colorspace = s->gamma > 0 ? in->colorspace : "sRGB";
+        wo.colorspace = s->gamma > 0 || s->rec709 ? in->colorspace : "sRGB";
         wo.gamma = s->gamma;
     } else {
         wo.colorspace = s->decoded ? "Linear" : (in->colorspace[0] ? in->colorspace : NULL);
@@ -302,7 +352,8 @@ void cli_pixel_help(FILE *f)
     fprintf(f,
             "  --colorspace C      how IN's values encode light: auto (default: sRGB for\n"
             "                      8- and 16-bit files tagged sRGB or untagged, linear for\n"
-            "                      half and float files and files tagged linear), srgb\n"
+            "                      half and float files and files tagged linear; a file\n"
+            "                      tagged GammaX.Y or Rec709 by its own curve), srgb\n"
             "                      (decoded to linear light before filtering, encoded back\n"
             "                      for 8- and 16-bit outputs) or linear (filtered as\n"
             "                      they are)\n"

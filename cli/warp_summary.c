@@ -10,9 +10,8 @@
 
 /* The footprint is sampled on at most this many pixel centres per axis. */
 #define FOOTPRINT_GRID 64
-/* The pilot: up to PILOT_CROPS crops of PILOT_SIDE x PILOT_SIDE pixels. */
+/* The pilot: up to CLI_PILOT_CROPS crops of PILOT_SIDE x PILOT_SIDE pixels. */
 #define PILOT_SIDE 16
-#define PILOT_CROPS 8
 
 /* Sample k of n over 0 .. size - 1, both ends included. */
 static size_t grid_at(size_t k, size_t n, size_t size)
@@ -68,28 +67,16 @@ void cli_footprint_range(const wt_mapping *map, size_t out_w, size_t out_h, cli_
         fp->s_min = 0.0;
 }
 
-wt_status cli_warp_pilot(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
-                         const wt_prefilter *filter, size_t out_w, size_t out_h,
-                         const wt_warp_params *params, cli_pilot *pilot)
+int cli_pilot_crops(size_t out_w, size_t out_h, size_t cw, size_t ch, size_t x0[CLI_PILOT_CROPS],
+                    size_t y0[CLI_PILOT_CROPS])
 {
     /* x spread as a Latin square over the y eighths, so that the crops see
      * every eighth of the rows (a horizon's cost varies with y, steeply
      * near it) and of the columns. */
-    static const int fx[PILOT_CROPS] = { 1, 11, 5, 15, 3, 13, 7, 9 },
-                     fy[PILOT_CROPS] = { 1, 3, 5, 7, 9, 11, 13, 15 };
-    float out[PILOT_SIDE * PILOT_SIDE * 4]; /* the most channels there are */
-    const size_t cw = out_w < PILOT_SIDE ? out_w : PILOT_SIDE;
-    const size_t ch = out_h < PILOT_SIDE ? out_h : PILOT_SIDE;
-    size_t x0[PILOT_CROPS], y0[PILOT_CROPS];
-    double call_ms = 0.0, crop_ms = 0.0;
-    wt_warp_params p = *params;
-    wt_warp_stats stats;
-    int n = 0, k, i, pass;
-    wt_status st;
-    p.progress = NULL;
-    p.progress_user = NULL;
-    p.error_map = NULL;
-    for (k = 0; k < PILOT_CROPS; ++k) {
+    static const int fx[CLI_PILOT_CROPS] = { 1, 11, 5, 15, 3, 13, 7, 9 },
+                     fy[CLI_PILOT_CROPS] = { 1, 3, 5, 7, 9, 11, 13, 15 };
+    int n = 0, k, i;
+    for (k = 0; k < CLI_PILOT_CROPS; ++k) {
         const size_t x = (out_w - cw) * (size_t)fx[k] / 16, y = (out_h - ch) * (size_t)fy[k] / 16;
         int overlaps = 0;
         /* Distinct pixels only: a small output gets fewer crops (one when
@@ -103,6 +90,37 @@ wt_status cli_warp_pilot(wt_context *ctx, const wt_texture *tex, const wt_mappin
             ++n;
         }
     }
+    return n;
+}
+
+wt_status cli_crop_mapping(wt_context *ctx, const wt_mapping *map, size_t x0, size_t y0,
+                           wt_mapping *crop)
+{
+    const double *h = map->h, dx = (double)x0, dy = (double)y0;
+    /* T(-x0, -y0) H: the crop's pixel (x, y) is the output's (x0 + x, y0 + y). */
+    const double hc[9] = { h[0] - dx * h[6], h[1] - dx * h[7], h[2] - dx * h[8],
+                           h[3] - dy * h[6], h[4] - dy * h[7], h[5] - dy * h[8],
+                           h[6],             h[7],             h[8] };
+    return wt_mapping_homography(ctx, hc, crop);
+}
+
+wt_status cli_warp_pilot(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
+                         const wt_prefilter *filter, size_t out_w, size_t out_h,
+                         const wt_warp_params *params, cli_pilot *pilot)
+{
+    float out[PILOT_SIDE * PILOT_SIDE * 4]; /* the most channels there are */
+    const size_t cw = out_w < PILOT_SIDE ? out_w : PILOT_SIDE;
+    const size_t ch = out_h < PILOT_SIDE ? out_h : PILOT_SIDE;
+    size_t x0[CLI_PILOT_CROPS], y0[CLI_PILOT_CROPS];
+    double call_ms = 0.0, crop_ms = 0.0;
+    wt_warp_params p = *params;
+    wt_warp_stats stats;
+    const int n = cli_pilot_crops(out_w, out_h, cw, ch, x0, y0);
+    int k, pass;
+    wt_status st;
+    p.progress = NULL;
+    p.progress_user = NULL;
+    p.error_map = NULL;
     memset(pilot, 0, sizeof *pilot);
     pilot->crops = n;
     /* Pass 0 warms what the warp caches; pass 1 times each crop and a 1x1
@@ -110,15 +128,9 @@ wt_status cli_warp_pilot(wt_context *ctx, const wt_texture *tex, const wt_mappin
      * threads' start), paid once by the whole warp. */
     for (pass = 0; pass < 2; ++pass) {
         for (k = 0; k < n; ++k) {
-            const double *h = map->h;
-            const double dx = (double)x0[k], dy = (double)y0[k];
-            /* T(-x0, -y0) H: the crop's pixel (x, y) is the output's (x0 + x, y0 + y). */
-            const double hc[9] = { h[0] - dx * h[6], h[1] - dx * h[7], h[2] - dx * h[8],
-                                   h[3] - dy * h[6], h[4] - dy * h[7], h[5] - dy * h[8],
-                                   h[6],             h[7],             h[8] };
             wt_mapping crop;
             double t0, t1;
-            if ((st = wt_mapping_homography(ctx, hc, &crop)) != WT_OK)
+            if ((st = cli_crop_mapping(ctx, map, x0[k], y0[k], &crop)) != WT_OK)
                 return st;
             t0 = cli_now_ms();
             if (pass == 1 && (st = wt_warp(ctx, tex, &crop, filter, 1, 1, &p, out, NULL)) != WT_OK)
@@ -142,8 +154,7 @@ wt_status cli_warp_pilot(wt_context *ctx, const wt_texture *tex, const wt_mappin
     return WT_OK;
 }
 
-/* The threads a warp uses, by the library's rule, where no pilot said. */
-static int thread_count(int requested)
+int cli_thread_count(int requested)
 {
     long n;
     if (requested > 0)
@@ -156,12 +167,9 @@ static int thread_count(int requested)
 
 static void print_duration(FILE *f, double ms)
 {
-    if (ms < 1e3)
-        fprintf(f, "%.3g ms", ms);
-    else if (ms < 60e3)
-        fprintf(f, "%.3g s", ms / 1e3);
-    else
-        fprintf(f, "%.0f min %02.0f s", floor(ms / 60e3), floor(fmod(ms / 1e3, 60.0)));
+    char text[64];
+    cli_format_duration(ms, text, sizeof text);
+    fputs(text, f);
 }
 
 void cli_print_warp_plan(FILE *f, wt_context *ctx, const wt_texture *tex,
@@ -213,11 +221,24 @@ void cli_print_warp_plan(FILE *f, wt_context *ctx, const wt_texture *tex,
                 "horizon)\n",
                 fp.s_min, fp.s_max, fp.grid_w, fp.grid_h, fp.beyond);
 
+    if (plan->work && plan->work->estimate_ms > plan->work->limit_ms) {
+        /* Past the limit: the work bound's estimate, not a longer pilot. */
+        char why[512];
+        cli_work_describe(plan->work, why, sizeof why);
+        fprintf(f, "  backend: %s; threads %d\n", plan->backend, plan->work->threads);
+        fprintf(f, "  estimate: %s: the warp needs --force\n", why);
+        return;
+    }
+    if (plan->work) {
+        char why[512];
+        cli_work_describe(plan->work, why, sizeof why);
+        fprintf(f, "  work bound: %s\n", why);
+    }
     /* The pilot runs before the backend line, which gives the threads it used. */
     st = cli_warp_pilot(ctx, tex, plan->map, plan->filter, plan->out_w, plan->out_h, params,
                         &pilot);
     fprintf(f, "  backend: %s; threads %d\n", plan->backend,
-            st == WT_OK ? pilot.threads : thread_count(params->threads));
+            st == WT_OK ? pilot.threads : cli_thread_count(params->threads));
     if (st != WT_OK) {
         fprintf(f, "  estimate: unavailable (the pilot warp failed: %s (%s))\n",
                 wt_status_string(st), wt_status_name(st));

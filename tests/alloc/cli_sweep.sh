@@ -25,11 +25,14 @@ cd "$WORK" || exit 1
 python3 "$HERE/../extremes/fixtures.py" "$WORK" || { echo "cli-sweep: no fixtures" >&2; exit 1; }
 
 # PFM in and out (the tool's own reader and writer), the C path, one
-# thread: every run of a command makes the same allocations.
+# thread: every run of a command makes the same allocations. The first
+# runs the work bound's pilot (a child process, whose own allocations are
+# not counted: a failure there leaves the warp unbounded, which the warp's
+# result checks); the others skip it (--force) to keep the sweep short.
 COMMANDS="warp tex.pfm out.pfm --scale 0.25 --size 8x8 --backend cpu --threads 1
-warp tex.pfm out.pfm --rotate 20 --scale 0.3 --size 6x6 --method wavelet --wrap clamp --backend cpu --threads 1 --stats
-warp gray.pfm out.pfm --perspective 0,0,0,2,48,0,8,2,48,32,8,8,0,32,0,8 --size 8x8 --method direct-d6 --compare direct --backend cpu --threads 1
-warp tex.pfm out.pfm --scale 0.2 --size 6x6 --method ewa --backend cpu --threads 1
+warp tex.pfm out.pfm --rotate 20 --scale 0.3 --size 6x6 --method wavelet --wrap clamp --backend cpu --threads 1 --stats --force
+warp gray.pfm out.pfm --perspective 0,0,0,2,48,0,8,2,48,32,8,8,0,32,0,8 --size 8x8 --method direct-d6 --compare direct --backend cpu --threads 1 --force
+warp tex.pfm out.pfm --scale 0.2 --size 6x6 --method ewa --backend cpu --threads 1 --force
 dwt gray.pfm out.pfm --backend cpu
 compress tex.pfm out.pfm --keep 0.2 --backend cpu"
 

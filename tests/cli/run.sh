@@ -1088,13 +1088,15 @@ t_end
 # --dry-run: the summary on stdout (its golden without the estimate's line,
 # which holds times), exit 0, neither OUT nor the error map written.
 ESTIMATE='^  estimate: ([0-9.e+]+ (ms|s)|[0-9]+ min [0-9]+ s) for [0-9]+ pixels? \([0-9.e+-]+ ms per call and [0-9.e+-]+ ms per pixel, from [0-9]+ pilot pixels? in [0-9]+ crops?\)$'
+WORKLINE='^  work bound: [0-9.e+]+ (ms|s) for [0-9]+ pixels? on [0-9]+ threads? \([0-9.e+-]+ ms per pixel on one thread, from [0-9]+ of [0-9]+ pilot pixel times?\); the limit without --force is 10 min 00 s$'
 rm -f "$WORK/dry.pfm" "$WORK/dry-err.pfm"
 expect_ok warp-dry-run "$BIN" warp gray.pfm dry.pfm --rotate 30 --translate 5,0 --error-map dry-err.pfm \
     --dry-run --threads 2 --backend cpu
 [ -e "$WORK/dry.pfm" ] && t_why "OUT was written"
 [ -e "$WORK/dry-err.pfm" ] && t_why "the error map was written"
 grep -Eq "$ESTIMATE" "$RES/warp-dry-run.out" || t_why "estimate line: $(grep estimate "$RES/warp-dry-run.out")"
-grep -v '^  estimate: ' "$RES/warp-dry-run.out" >"$RES/warp-dry-run-stable.out"
+grep -Eq "$WORKLINE" "$RES/warp-dry-run.out" || t_why "work bound line: $(grep 'work bound' "$RES/warp-dry-run.out")"
+grep -v '^  estimate: \|^  work bound: ' "$RES/warp-dry-run.out" >"$RES/warp-dry-run-stable.out"
 golden_stream warp-dry-run-stable warp-dry-run out
 t_end
 
@@ -1108,11 +1110,40 @@ run warp-verbose "$BIN" warp checker.pfm verbose.pfm --perspective "$HORIZON" --
 [ "$RC" = 0 ] || t_why "exit $RC: $(head -n 2 "$RES/warp-verbose.err" | tr '\n' ' ')"
 cmp -s "$WORK/quiet.pfm" "$WORK/verbose.pfm" || t_why "--verbose changed the image"
 grep -Eq "$ESTIMATE" "$RES/warp-verbose.err" || t_why "estimate line: $(grep estimate "$RES/warp-verbose.err")"
-grep -v '^  estimate: ' "$RES/warp-verbose.err" >"$RES/warp-verbose-stable.err"
+grep -Eq "$WORKLINE" "$RES/warp-verbose.err" || t_why "work bound line: $(grep 'work bound' "$RES/warp-verbose.err")"
+grep -v '^  estimate: \|^  work bound: ' "$RES/warp-verbose.err" >"$RES/warp-verbose-stable.err"
 golden_stream warp-verbose-stable warp-verbose err
 [ "$(grep -v '^time \|^wrote: ' "$RES/warp-verbose.out")" = "$(grep -v '^time \|^wrote: ' "$RES/warp-verbose-quiet.out")" ] ||
     t_why "--verbose changed the report on stdout"
 [ -s "$RES/warp-verbose-quiet.err" ] && t_why "stderr without --verbose: $(head -n 1 "$RES/warp-verbose-quiet.err")"
+t_end
+
+# The work bound: a warp of hours (--radius 1024 makes each interp pixel
+# sample the whole 2048-pixel support: ~0.2 s each, 262144 pixels) is
+# refused, exit 2, the estimate named, in about a second (the timeout is
+# the check that it was not run); --dry-run prints that estimate instead
+# of its longer pilot; WAVETEX_WORK_LIMIT lowers the limit, --force runs
+# past it.
+expect_failure warp-work-bound 2 checker.pfm out.pfm \
+    '^wavetex: warp: this warp would take about ([0-9]+ h [0-9]+ min|[0-9]+ min [0-9]+ s|[0-9.]+ days) for 262144 pixels on 2 threads \([0-9.e+-]+ ms per pixel on one thread, from [0-9]+ of 128 pilot pixel times, the pilot stopped when those passed the limit\); the limit without --force is 10 min 00 s; give --force to run it anyway' \
+    timeout 120 "$BIN" warp checker.pfm out.pfm --scale 2 --size 512x512 --radius 1024 --threads 2 --backend cpu
+t_begin warp-work-bound-dry-run
+run warp-work-bound-dry-run timeout 120 "$BIN" warp checker.pfm out.pfm --scale 2 --size 512x512 --radius 1024 \
+    --threads 2 --backend cpu --dry-run
+[ "$RC" = 0 ] || t_why "exit $RC"
+grep -Eq '^  estimate: about [^;]* for 262144 pixels .*: the warp needs --force$' "$RES/warp-work-bound-dry-run.out" ||
+    t_why "estimate line: $(grep estimate "$RES/warp-work-bound-dry-run.out")"
+t_end
+expect_failure warp-work-limit 2 checker.pfm out.pfm '^wavetex: warp: this warp would take .*; the limit without --force is 0\.001 ms; give --force' \
+    env WAVETEX_WORK_LIMIT=1e-6 "$BIN" warp checker.pfm out.pfm --scale 0.5 --size 16x16 --backend cpu
+expect_failure warp-work-limit-bad 2 checker.pfm out.pfm '^wavetex: warp: WAVETEX_WORK_LIMIT: -3 is out of range \(must be > 0\)' \
+    env WAVETEX_WORK_LIMIT=-3 "$BIN" warp checker.pfm out.pfm --scale 0.5 --size 16x16 --backend cpu
+rm -f "$WORK/forced.pfm" "$WORK/unforced.pfm"
+t_begin warp-work-force
+run warp-work-force env WAVETEX_WORK_LIMIT=1e-6 "$BIN" warp checker.pfm forced.pfm --scale 0.5 --size 16x16 --backend cpu --force
+[ "$RC" = 0 ] || t_why "exit $RC: $(head -n 1 "$RES/warp-work-force.err")"
+run warp-work-unforced "$BIN" warp checker.pfm unforced.pfm --scale 0.5 --size 16x16 --backend cpu
+cmp -s "$WORK/forced.pfm" "$WORK/unforced.pfm" || t_why "--force changed the image"
 t_end
 
 # Bad values: exit 2, nothing written, each with its message.
@@ -1359,6 +1390,23 @@ else
         t_end
     done
 
+    # A file tagged Rec709 (what oiiotool tags a PNG made from a PFM):
+    # decoded by BT.709's transfer and encoded back by it, so a constant
+    # comes back as it was (value 100 of 255 everywhere), the tag kept.
+    "$OIIOTOOL" --pattern constant:color=0.392157,0.392157,0.392157 8x8 3 -d uint8 \
+        --attrib oiio:ColorSpace Rec709 -o "$WORK/rec709.png" >/dev/null 2>&1
+    rm -f "$WORK/rec709-out.png"
+    t_begin warp-colorspace-rec709
+    run warp-colorspace-rec709 "$BIN" warp rec709.png rec709-out.png --backend cpu --homography "$ID"
+    [ "$RC" = 0 ] || t_why "exit $RC: $(head -n 1 "$RES/warp-colorspace-rec709.err")"
+    grep -q '^pixels: colour Rec709, filtered in linear light, written re-encoded; output uint8$' \
+        "$RES/warp-colorspace-rec709.out" || t_why "pixels line: $(grep '^pixels' "$RES/warp-colorspace-rec709.out")"
+    "$OIIOTOOL" --dumpdata "$WORK/rec709-out.png" | sed -n 's/^ *Pixel ([0-9]*, [0-9]*): \([0-9 ]*\)(.*/\1/p' |
+        awk '$1 != 100 || $2 != 100 || $3 != 100 { bad++ } END { exit !(NR == 64 && bad == 0) }' ||
+        t_why "not 100 100 100 everywhere"
+    "$OIIOTOOL" --info -v "$WORK/rec709-out.png" | grep -q 'oiio:ColorSpace: "Rec709"' || t_why "tag not kept"
+    t_end
+
     "$OIIOTOOL" --pattern constant:color=0.5,0.5,0.5 8x8 3 -d uint8 --attrib oiio:ColorSpace AdobeRGB \
         -o "$WORK/adobe.png" >/dev/null 2>&1
     expect_failure warp-colorspace-unsupported 1 adobe.png adobe-out.png "" \
@@ -1376,6 +1424,32 @@ if [ -n "$OIIOTOOL" ]; then
         "$BIN" warp grey-alpha.exr out.jpg --homography "$ID" --backend cpu
     expect_failure warp-hdr-two-channels 2 grey-alpha.exr out.hdr "" \
         "$BIN" warp grey-alpha.exr out.hdr --homography "$ID" --backend cpu
+fi
+# Values the output cannot hold: a note before they are written as it can
+# (HDR's RGBE has no negatives: 0; half saturates at +-65504 rather than
+# becoming infinite).
+"$PY" - "$WORK/negative.pfm" "$WORK/large.pfm" <<'PYEOF'
+import struct, sys
+for path, v in zip(sys.argv[1:], (-0.5, 1e5)):
+    with open(path, "wb") as f:
+        f.write(b"PF\n8 8\n-1.0\n" + struct.pack("<192f", *([v] * 192)))
+PYEOF
+if [ -n "$OIIOTOOL" ]; then
+    rm -f "$WORK/signed.hdr"
+    t_begin warp-hdr-negative-note
+    run warp-hdr-negative-note "$BIN" warp negative.pfm signed.hdr --homography "$ID" --backend cpu
+    [ "$RC" = 0 ] || t_why "exit $RC"
+    grep -q "^wavetex: warp: note: 192 of 192 values of OUT 'signed.hdr' are negative, which its format cannot hold: written as 0$" \
+        "$RES/warp-hdr-negative-note.err" || t_why "stderr: $(head -n 1 "$RES/warp-hdr-negative-note.err")"
+    t_end
+    rm -f "$WORK/signed-half.exr"
+    t_begin warp-half-beyond-note
+    run warp-half-beyond-note "$BIN" warp large.pfm signed-half.exr --homography "$ID" --backend cpu --type half
+    [ "$RC" = 0 ] || t_why "exit $RC"
+    grep -q "^wavetex: warp: note: 192 of 192 values of OUT 'signed-half.exr' lie beyond half's +-65504: written as +-65504$" \
+        "$RES/warp-half-beyond-note.err" || t_why "stderr: $(head -n 1 "$RES/warp-half-beyond-note.err")"
+    "$OIIOTOOL" --stats "$WORK/signed-half.exr" 2>/dev/null | grep -q "inf" && t_why "infinities written"
+    t_end
 fi
 # A file cut in half is an error, exit 1, not a picture with zeros: TIFF
 # strips (uncompressed and zip), whose decoder returns success and says
