@@ -619,7 +619,13 @@ wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping
     sc->out_h = out_h;
     /* Horizon rule: a point whose output pixel covers more than
      * horizon_periods periods (texture areas for clamp and border). */
-    sc->far_det = 1.0 / (sc->params.horizon_periods * (double)sc->tex.pw * (double)sc->tex.ph);
+    {
+        /* texture areas: clamp's decomposed period has a margin (lib/texture.c) */
+        const int bounded = sc->tex.wrap == WT_WRAP_CLAMP || sc->tex.wrap == WT_WRAP_BORDER;
+        const double area = bounded ? (double)sc->tex.width * (double)sc->tex.height
+                                    : (double)sc->tex.pw * (double)sc->tex.ph;
+        sc->far_det = 1.0 / (sc->params.horizon_periods * area);
+    }
     sc->near_inv_w = sc->map.forward ? 0 : 1.0 / cbrt(fabs(sc->map.det) / sc->far_det);
     for (c = 0; c < 4; c++)
         sc->far_value[c] = sc->tex.wrap == WT_WRAP_BORDER ? (double)sc->params.border[c]

@@ -496,6 +496,40 @@ START_TEST(magnification)
 }
 END_TEST
 
+/* The horizon rule counts texture areas for clamp and border, periods for
+ * periodic and mirror: clamp's decomposed period has a margin (lib/texture.c)
+ * that must not move the horizon (it did once: a near-singular homography
+ * on a 1 x 1 clamp texture then took 5 minutes in direct-d6, a fuzz input). */
+START_TEST(horizon_counts_texture_areas)
+{
+    static const float px[1] = { 0.5f };
+    static const double h[9] = { 0.5, 0, 1, 0, 0.5, 1, 0.01, 0, 1 };
+    const wt_wrap wraps[4] = { WT_WRAP_PERIODIC, WT_WRAP_MIRROR, WT_WRAP_CLAMP, WT_WRAP_BORDER };
+    const double area[4] = { 1, 4, 1, 1 };   /* a 1 x 1 texture; mirror's period is 2 x 2 */
+    int k;
+    for (k = 0; k < 4; k++) {
+        wt_texture_params tp;
+        wt_texture *t = NULL;
+        wt_mapping m;
+        wt_prefilter f;
+        wt_warp_params p;
+        wt_scene sc;
+        wt_texture_params_defaults(&tp);
+        tp.wrap = wraps[k];
+        ck_assert_int_eq(wt_texture_create(NULL, px, 1, 1, 1, &tp, &t), WT_OK);
+        homography(h, &m);
+        wt_prefilter_defaults(&f, WT_FILTER_GAUSSIAN);
+        params_for(&p, WT_METHOD_DIRECT_D6, NULL);
+        ck_assert_int_eq(wt_scene_init(NULL, t, &m, &f, 4, 4, &p, &sc), WT_OK);
+        /* exact: the same product and quotient */
+        ck_assert_msg(sc.far_det == 1.0 / (p.horizon_periods * area[k]), "wrap %d: far_det %g",
+                      k, sc.far_det);
+        wt_scene_release(&sc);
+        wt_texture_free(t);
+    }
+}
+END_TEST
+
 START_TEST(wrap_modes_outside_the_texture)
 {
     /* x50 inside texel (-1, 5) (u in [-0.9, -0.74]): the texel sum returns
@@ -807,6 +841,7 @@ Suite *suite_direct(void)
     tcase_add_test(tc, texel_sum_equals_brute_force);
     tcase_add_test(tc, magnification);
     tcase_add_test(tc, wrap_modes_outside_the_texture);
+    tcase_add_test(tc, horizon_counts_texture_areas);
     tcase_add_test(tc, horizon_sky_progress_and_stats);
     tcase_add_test(tc, bad_input_is_refused);
     suite_add_tcase(s, tc);
