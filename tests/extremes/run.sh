@@ -41,7 +41,9 @@ command -v oiiotool >/dev/null 2>&1 || { echo "extremes: oiiotool is needed (scr
     oiiotool tex.pfm -d uint8 -o whole.jpg >/dev/null &&
     oiiotool tex.pfm -d half -o whole.exr >/dev/null &&
     oiiotool tex.pfm -o whole.hdr >/dev/null &&
-    oiiotool --pattern constant:color=0.5,0.25,0.75,1 8x8 4 -d float -o rgba.exr >/dev/null ||
+    oiiotool --pattern constant:color=0.5,0.25,0.75,1 8x8 4 -d float -o rgba.exr >/dev/null &&
+    oiiotool --pattern constant:color=0.5,0.25 8x8 2 -d float -o two.exr >/dev/null &&
+    oiiotool tex.pfm -d uint8 -o rec709.png >/dev/null ||
     { echo "extremes: oiiotool could not write the fixtures" >&2; exit 1; }
 for f in png tif zip.tif jpg exr hdr; do
     src=whole.$f dst=half.$f
@@ -53,7 +55,7 @@ done
 snapshot() {
     for f in * .[!.]*; do
         [ -e "$f" ] || [ -L "$f" ] || continue
-        case $f in out.pfm | out.png | out.txt | err.txt) continue ;; esac
+        case $f in out.pfm | out.png | out.hdr | out.exr | out.jpg | out.txt | err.txt) continue ;; esac
         if [ -f "$f" ] && [ ! -L "$f" ]; then
             echo "$(stat -c %A "$f") $f $(cksum <"$f")"
         else
@@ -70,13 +72,15 @@ failed=""
 run_case() {
     _class=$1 _name=$2 _code=$3 _pat=$4 _check=$5 _args=$6
     _why=""
-    rm -f out.pfm out.png
+    rm -f out.pfm out.png out.hdr out.exr out.jpg
     eval "\"\$BIN\" $_args" >out.txt 2>err.txt </dev/null
     _rc=$?
     [ "$_rc" = "$_code" ] || _why="exit $_rc, expected $_code"
     if [ -z "$_why" ] && [ "$_code" != 0 ]; then
         [ -s err.txt ] || _why="no message on stderr"
-        [ -e out.pfm ] || [ -e out.png ] && _why="OUT was created"
+        for _o in out.pfm out.png out.hdr out.exr out.jpg; do
+            [ -e "$_o" ] && _why="OUT ($_o) was created"
+        done
     fi
     if [ -z "$_why" ] && [ "$_pat" != - ] && ! grep -Eq -- "$_pat" err.txt; then
         _why="stderr does not match /$_pat/: $(head -c 300 err.txt | head -n 2 | tr '\n' ' ')"
