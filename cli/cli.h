@@ -339,24 +339,30 @@ int cli_bench_trade(int argc, char **argv);
 void cmd_bench_trade_help(FILE *f);
 
 /* The work bound (cli/work_bound.c): a pilot in a child process times up
- * to 8 crops of the output's pixels one by one, for each of `methods`, on
- * the C path with one thread, and is stopped as soon as the pixels timed
- * put the warp past limit_ms. Returns 1 with *w filled (complete, or
+ * to 8 crops of the output's pixels, for each of `methods`, on the C path
+ * with one thread, and is stopped as soon as the crops timed put the warp
+ * past limit_ms. Returns 1 with *w filled (complete, or
  * stopped), 0 when there is no estimate (no child, or its warp failed: the
  * warp itself then says why). */
 struct cli_work {
     double limit_ms;
-    double estimate_ms;   /* the warp on `threads` threads (stopped: at least the limit) */
+    double estimate_ms;   /* the warp on `threads` threads */
     double pixel_ms;      /* per pixel, all methods, one thread */
     size_t total;         /* the output's pixels */
     size_t sample, timed; /* pilot pixel times planned and taken (pixels x methods) */
     int threads, nmethods, complete, stopped;
+    int lower;            /* stopped within the first crop: estimate_ms is a lower bound */
+    size_t crop_pixels;   /* a crop's pixels timed (less the one its 1x1 call holds) */
+    double pilot_ms;      /* the pilot's time */
 };
 typedef struct cli_work cli_work;
 int cli_work_bound(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
                    const wt_prefilter *filter, size_t out_w, size_t out_h,
                    const wt_warp_params *params, const int *methods, int nmethods, int threads,
                    double limit_ms, cli_work *w);
+/* Whether the warp is past the limit: the pilot was stopped, or its
+ * estimate passes it. */
+int cli_work_over(const cli_work *w);
 /* "about 13 h 2 min for 262144 pixels on 2 threads (...)" */
 void cli_work_describe(const cli_work *w, char *buf, size_t len);
 /* The warp's time limit without --force. */

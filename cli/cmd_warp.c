@@ -227,13 +227,13 @@ void cmd_warp_help(FILE *f)
             "timing and not counted).\n"
             "\n"
             "The work bound: before the warp, a pilot in a child process times up to 8\n"
-            "crops of at most 4x4 output pixels one by one (each method, --compare's\n"
-            "too, on the C path, one thread); the warp's estimate is their mean time\n"
-            "per pixel times its pixels over its threads. Past 10 minutes the warp is\n"
-            "refused (exit 2, the estimate named) unless --force is given; the pilot\n"
-            "stops as soon as the pixels it has timed pass that, so a warp of hours is\n"
-            "refused in about a second. WAVETEX_WORK_LIMIT=S sets the limit to S\n"
-            "seconds.\n"
+            "crops of at most 4x4 output pixels, each after a 1x1 warp (the call's own\n"
+            "cost), for each method, --compare's too, on the C path with one thread;\n"
+            "the warp's estimate is their mean time per pixel times its pixels over its\n"
+            "threads. Past 10 minutes the warp is refused (exit 2, the estimate named)\n"
+            "unless --force is given; the pilot stops once the crops it has timed pass\n"
+            "that (or, within its first crop, after 5 s), so a warp of hours is refused\n"
+            "in seconds. WAVETEX_WORK_LIMIT=S sets the limit to S seconds.\n"
             "\n"
             "Exit status: 0 ok; 1 I/O, bad image data, a failure of the resampler or of\n"
             "the OpenCL device (none with --backend opencl, WAVETEX_DEVICE matching\n"
@@ -958,7 +958,7 @@ int cmd_warp(int argc, char **argv)
             goto done;
         }
     }
-    if (have_work && work.estimate_ms > work.limit_ms) {
+    if (have_work && cli_work_over(&work)) {
         char why[512];
         cli_work_describe(&work, why, sizeof why);
         rc = cli_usage_error("this warp would take %s; give --force to run it anyway, or "

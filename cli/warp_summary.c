@@ -221,7 +221,7 @@ void cli_print_warp_plan(FILE *f, wt_context *ctx, const wt_texture *tex,
                 "horizon)\n",
                 fp.s_min, fp.s_max, fp.grid_w, fp.grid_h, fp.beyond);
 
-    if (plan->work && plan->work->estimate_ms > plan->work->limit_ms) {
+    if (plan->work && cli_work_over(plan->work)) {
         /* Past the limit: the work bound's estimate, not a longer pilot. */
         char why[512];
         cli_work_describe(plan->work, why, sizeof why);

@@ -1088,7 +1088,7 @@ t_end
 # --dry-run: the summary on stdout (its golden without the estimate's line,
 # which holds times), exit 0, neither OUT nor the error map written.
 ESTIMATE='^  estimate: ([0-9.e+]+ (ms|s)|[0-9]+ min [0-9]+ s) for [0-9]+ pixels? \([0-9.e+-]+ ms per call and [0-9.e+-]+ ms per pixel, from [0-9]+ pilot pixels? in [0-9]+ crops?\)$'
-WORKLINE='^  work bound: [0-9.e+]+ (ms|s) for [0-9]+ pixels? on [0-9]+ threads? \([0-9.e+-]+ ms per pixel on one thread, from [0-9]+ of [0-9]+ pilot pixel times?\); the limit without --force is 10 min 00 s$'
+WORKLINE='^  work bound: [0-9.e+]+ (ms|s) for [0-9]+ pixels? on [0-9]+ threads? \([0-9.e+-]+ ms per pixel on one thread, from [0-9]+ pilot pixels\); the limit without --force is 10 min 00 s$'
 rm -f "$WORK/dry.pfm" "$WORK/dry-err.pfm"
 expect_ok warp-dry-run "$BIN" warp gray.pfm dry.pfm --rotate 30 --translate 5,0 --error-map dry-err.pfm \
     --dry-run --threads 2 --backend cpu
@@ -1125,13 +1125,13 @@ t_end
 # of its longer pilot; WAVETEX_WORK_LIMIT lowers the limit, --force runs
 # past it.
 expect_failure warp-work-bound 2 checker.pfm out.pfm \
-    '^wavetex: warp: this warp would take about ([0-9]+ h [0-9]+ min|[0-9]+ min [0-9]+ s|[0-9.]+ days) for 262144 pixels on 2 threads \([0-9.e+-]+ ms per pixel on one thread, from [0-9]+ of 128 pilot pixel times, the pilot stopped when those passed the limit\); the limit without --force is 10 min 00 s; give --force to run it anyway' \
+    '^wavetex: warp: this warp would take (about|more than) ([0-9]+ h [0-9]+ min|[0-9]+ min [0-9]+ s|[0-9.]+ days) for 262144 pixels on 2 threads \((at least )?[0-9.e+-]+ ms per pixel on one thread(, from [0-9]+ pilot pixels, the pilot stopped once they passed the limit|: the pilot.s first crop of 15 pixels had not finished after [0-9.]+ s)\); the limit without --force is 10 min 00 s; give --force to run it anyway' \
     timeout 120 "$BIN" warp checker.pfm out.pfm --scale 2 --size 512x512 --radius 1024 --threads 2 --backend cpu
 t_begin warp-work-bound-dry-run
 run warp-work-bound-dry-run timeout 120 "$BIN" warp checker.pfm out.pfm --scale 2 --size 512x512 --radius 1024 \
     --threads 2 --backend cpu --dry-run
 [ "$RC" = 0 ] || t_why "exit $RC"
-grep -Eq '^  estimate: about [^;]* for 262144 pixels .*: the warp needs --force$' "$RES/warp-work-bound-dry-run.out" ||
+grep -Eq '^  estimate: (about|more than) [^;]* for 262144 pixels .*: the warp needs --force$' "$RES/warp-work-bound-dry-run.out" ||
     t_why "estimate line: $(grep estimate "$RES/warp-work-bound-dry-run.out")"
 t_end
 expect_failure warp-work-limit 2 checker.pfm out.pfm '^wavetex: warp: this warp would take .*; the limit without --force is 0\.001 ms; give --force' \
