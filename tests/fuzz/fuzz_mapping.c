@@ -40,7 +40,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const int mode = fuzz_u8(&b) % 3;
     double h[9], src[8], dst[8];
     wt_mapping m;
-    int i;
+    int i, k;
     if (mode == 0) {
         for (i = 0; i < 9; i++)
             h[i] = fuzz_double_bits(&b);
@@ -71,7 +71,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 double x, y, scale;
                 if (!apply(m.h, src[2 * i], src[2 * i + 1], &x, &y))
                     continue;   /* a point at the mapping's horizon */
-                scale = 1 + fabs(dst[2 * i]) + fabs(dst[2 * i + 1]);
+                /* the set's magnitude, not the point's own: a fit's error is
+                 * relative to the largest coordinate it solves for (a point
+                 * at 7e-9 beside one at 4.6e5 misses by 1e-6, a fuzz input) */
+                for (scale = 1, k = 0; k < 8; k++)
+                    scale = fmax(scale, 1 + fabs(dst[k]));
                 if (fabs(x - dst[2 * i]) > 1e-6 * scale || fabs(y - dst[2 * i + 1]) > 1e-6 * scale)
                     if (fabs(dst[2 * i]) < 1e12 && fabs(dst[2 * i + 1]) < 1e12 &&
                         fabs(src[2 * i]) < 1e12 && fabs(src[2 * i + 1]) < 1e12) {
