@@ -891,10 +891,11 @@ int cmd_warp(int argc, char **argv)
          * otherwise build it and throw it away. */
         wt_warp_params wp = params;
         float one[4];
-        int m = compare == WT_METHOD_DIRECT_D6 && method != WT_METHOD_WAVELET &&
-                        method != WT_METHOD_DIRECT_D6 && method != WT_METHOD_INTERP
-                    ? compare
-                    : method;
+        /* the method whose warp builds it: the main one if it needs it,
+         * else --compare's direct-d6 */
+        const int main_needs = method == WT_METHOD_WAVELET || method == WT_METHOD_DIRECT_D6 ||
+                               (method == WT_METHOD_INTERP && model == WT_MODEL_D6);
+        int m = main_needs ? method : compare;
         wp.method = (wt_method)m;
         wp.backend = WT_BACKEND_CPU;
         wp.error_map = NULL;
