@@ -52,8 +52,10 @@ EXTRA_CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanit
 EXTRA_LDFLAGS += -fsanitize=address,undefined
 endif
 
-LIB_SRC   := $(sort $(wildcard lib/*.c))
-KERNELS   := $(sort $(wildcard kernels/*.cl))
+# lib/ has a folder per pipeline stage (docs/architecture.md).
+LIB_SRC   := $(sort $(wildcard lib/*/*.c))
+LIB_HDR   := $(wildcard lib/*/*.h lib/*/*.inc)
+KERNELS   := $(sort $(wildcard kernels/*/*.cl))
 CLI_SRC   := $(sort $(wildcard cli/*.c))
 CLI_CXX   := $(sort $(wildcard cli/*.cpp))
 TEST_SRC  := $(sort $(wildcard tests/*.c))
@@ -75,7 +77,7 @@ PCFILE    := $(BUILD)/wavetex.pc
 .PHONY: all check check-unit check-cli check-pywt check-oclgrind sanitize tsan bench bench-sizes trade recipes demo install clean
 all: $(SHLIB) $(STLIB) $(CLI) $(OIIO_MOD) $(PCFILE) $(MERGEBENCH)
 
-$(BUILD)/obj/lib/%.o: lib/%.c include/wavetex.h $(wildcard lib/*.h lib/*.inc)
+$(BUILD)/obj/lib/%.o: lib/%.c include/wavetex.h $(LIB_HDR)
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC      $<")
 	$(Q)$(CC) $(CFLAGS_ALL) -fPIC -fvisibility=hidden -DWT_BUILDING_LIBRARY -c $< -o $@
@@ -86,7 +88,7 @@ $(BUILD)/gen/kernels_embedded.c: $(KERNELS) scripts/embed-kernels.sh
 	@$(if $(Q),echo "  EMBED   $(KERNELS)")
 	$(Q)sh scripts/embed-kernels.sh $@ $(KERNELS)
 
-$(BUILD)/obj/gen/kernels_embedded.o: $(BUILD)/gen/kernels_embedded.c lib/kernels.h
+$(BUILD)/obj/gen/kernels_embedded.o: $(BUILD)/gen/kernels_embedded.c lib/opencl/kernel_sources.h
 	@mkdir -p $(dir $@)
 	$(Q)$(CC) $(CFLAGS_ALL) -fPIC -fvisibility=hidden -c $< -o $@
 
@@ -100,7 +102,7 @@ $(BUILD)/obj/cli/%.o: cli/%.cpp $(wildcard cli/*.h)
 	@$(if $(Q),echo "  CXX     $<")
 	$(Q)$(CXX) $(CXXFLAGS_ALL) -fPIC -Icli -c $< -o $@
 
-$(BUILD)/obj/tests/%.o: tests/%.c include/wavetex.h $(wildcard lib/*.h tests/*.h)
+$(BUILD)/obj/tests/%.o: tests/%.c include/wavetex.h $(LIB_HDR) $(wildcard tests/*.h)
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC      $<")
 	$(Q)$(CC) $(CFLAGS_ALL) $(CHECK_CFLAGS) -Itests -c $< -o $@
@@ -130,14 +132,14 @@ $(TESTBIN): $(TEST_OBJ) $(STLIB)
 	$(Q)$(CC) -o $@ $(TEST_OBJ) $(STLIB) $(LDFLAGS_ALL) $(CHECK_LIBS) $(CL_LIBS) -lm
 
 # The merge benchmark links the static library (internal functions).
-$(MERGEBENCH): bench/merge_bench.c $(STLIB) include/wavetex.h $(wildcard lib/*.h)
+$(MERGEBENCH): bench/merge_bench.c $(STLIB) include/wavetex.h $(LIB_HDR)
 	@$(if $(Q),echo "  CCLD    $@")
 	$(Q)$(CC) $(CFLAGS_ALL) -o $@ bench/merge_bench.c $(STLIB) $(LDFLAGS_ALL) $(CL_LIBS) -lm
 
 # The portability program links the static library too (internal functions).
 PORT_SRC  := $(sort $(wildcard tests/portability/*.c))
 PORTBIN   := $(BUILD)/portability
-$(PORTBIN): $(PORT_SRC) $(STLIB) include/wavetex.h $(wildcard lib/*.h tests/*.h tests/portability/*.h)
+$(PORTBIN): $(PORT_SRC) $(STLIB) include/wavetex.h $(LIB_HDR) $(wildcard tests/*.h tests/portability/*.h)
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CCLD    $@")
 	$(Q)$(CC) $(CFLAGS_ALL) -Itests -o $@ $(PORT_SRC) $(STLIB) $(LDFLAGS_ALL) $(CL_LIBS) -lm
@@ -152,8 +154,14 @@ $(PCFILE): Makefile include/wavetex.h
 # the kernels under Oclgrind.
 # (fuzz-regress: the fuzzing corpora and saved crashes replayed, where clang
 # is installed: scripts/setup.sh installs it.)
-check: check-unit check-cli check-extremes check-pywt check-oclgrind check-portability \
+check: check-layers check-unit check-cli check-extremes check-pywt check-oclgrind check-portability \
        $(if $(shell command -v clang 2>/dev/null),fuzz-regress)
+
+# lib/'s stages (docs/architecture.md): no include or call reaches a later
+# stage, and no files include or call each other in a circle.
+.PHONY: check-layers
+check-layers: $(SHLIB)
+	$(PYTHON) scripts/lib_layers.py -v $(BUILD)/obj/lib
 
 check-unit: $(TESTBIN)
 	CK_DEFAULT_TIMEOUT=300 CK_FORK=no $(TESTBIN)

@@ -1,4 +1,4 @@
-/* The merge alone, on an idle machine: the C merge of the warp (lib/merge.c,
+/* The merge alone, on an idle machine: the C merge of the warp (lib/merge/merge.c,
  * per pixel and band) against the OpenCL kernel on the same filters, packed
  * as the pipeline packs them. In a warp the kernel shares the cores with the
  * threads that build the next tile, so its time there is not the kernel's
@@ -10,11 +10,13 @@
  * Usage: build/merge_bench [N [TOL [STRIDE]]]   (defaults 1024, 1e-2, 16)
  * Prints per work-group size (0: the library's default) the kernel time (profiling events), the wall
  * time of start + finish, and the ratio against the C merge. */
-#include "context.h"
-#include "merge.h"
-#include "merge_tile.h"
-#include "resample.h"
-#include "wavelet.h"
+#include "common/context.h"
+#include "merge/merge.h"
+#include "merge/merge_tile.h"
+#include "methods/wavelet.h"
+#include "scene/scene.h"
+#include "common/clock.h"
+#include "warp/warp.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -108,7 +110,7 @@ int main(int argc, char **argv)
             wt_pixel_stats ps;
             wt_footprint fp;
             double sum[4] = { 0, 0, 0, 0 }, t0;
-            st = wt_warp_pixel(&sc, work, NULL, 0, p % (size_t)n_out, p / (size_t)n_out, &part, &ps,
+            st = wt_warp_pixel(&sc, work, 0, p % (size_t)n_out, p / (size_t)n_out, &part, &ps,
                                &fp);
             if (st != WT_OK)
                 return fail(ctx, "pixel", st);
@@ -128,13 +130,13 @@ int main(int argc, char **argv)
     printf("merge bench: %dx%d plane, tol %g, %zu of %zu tiles of %d pixels (%zu pixels, "
            "%.0f filter entries per pixel)\n",
            n_out, n_out, tol, ntiles, ntiles_all, TILE, pixels, (double)entries / (double)pixels);
-    printf("C merge (lib/merge.c, one thread): %.1f ms, %.2f us per pixel\n", 1e3 * c_seconds,
+    printf("C merge (lib/merge/merge.c, one thread): %.1f ms, %.2f us per pixel\n", 1e3 * c_seconds,
            1e6 * c_seconds / (double)pixels);
     {
         double t0 = wt_seconds_now();
         for (t = 0; t < ntiles; t++)
             wt_merge_pack_cpu(&packs[t], pix[t], TILE, tex, sums, pairs);
-        printf("C merge on the packed tiles (lib/merge_tile.c, one thread): %.1f ms\n",
+        printf("C merge on the packed tiles (lib/merge/merge_tile.c, one thread): %.1f ms\n",
                1e3 * (wt_seconds_now() - t0));
     }
 

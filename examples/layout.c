@@ -32,6 +32,7 @@ int main(void)
     FIELD(wt_prefilter, radius);
     FIELD(wt_prefilter, eval);
     FIELD(wt_prefilter, user);
+    FIELD(wt_prefilter, reserved);
 
     SIZE(wt_warp_params);
     FIELD(wt_warp_params, method);
@@ -57,6 +58,7 @@ int main(void)
     FIELD(wt_warp_params, threads);
     FIELD(wt_warp_params, tile_pixels);
     FIELD(wt_warp_params, merge_precision);
+    FIELD(wt_warp_params, reserved);
     printf("\n");
     return 0;
 }

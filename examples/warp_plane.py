@@ -2,7 +2,7 @@
 """warp_plane.py: examples/warp_plane.c through ctypes alone (no compiled module).
 
 Loads the installed libwavetex (its directory from `pkg-config --variable=libdir
-wavetex`, the file its soname, libwavetex.so.0), builds the same seeded 128 x 128
+wavetex`, the file its soname, libwavetex.so.1), builds the same seeded 128 x 128
 RGB checkerboard, warps it onto a 64 x 64 plane towards the horizon with a
 gaussian prefilter by the default method (interp) and by the `direct` ground
 truth, and prints the PSNR between them and a CRC-32 of the interp image's
@@ -26,7 +26,7 @@ import zlib
 
 # The ABI these declarations mirror: a library with another soname may lay its
 # structs out differently, so it is not loaded.
-SONAME = "libwavetex.so.0"
+SONAME = "libwavetex.so.1"
 
 TEX, SQUARE, OUT, CHANNELS = 128, 16, 64, 3
 SEED = 12345
@@ -70,6 +70,7 @@ class wt_prefilter(ctypes.Structure):
         ("radius", ctypes.c_double),
         ("eval", FILTER_EVAL),
         ("user", ctypes.c_void_p),
+        ("reserved", ctypes.c_uint64 * 3),  # room to grow (docs/abi.md)
     ]
 
 
@@ -98,6 +99,7 @@ class wt_warp_params(ctypes.Structure):
         ("threads", ctypes.c_int),
         ("tile_pixels", ctypes.c_size_t),
         ("merge_precision", ctypes.c_int),  # wt_precision
+        ("reserved", ctypes.c_uint64 * 10),  # room to grow (docs/abi.md)
     ]
 
 

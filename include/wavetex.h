@@ -97,8 +97,8 @@ extern "C" {
 /* The one place the version is set: the Makefile reads these three lines
  * for the soname (libwavetex.so.MAJOR) and the pkg-config file's Version,
  * and WT_VERSION_STRING is made from them. */
-#define WT_VERSION_MAJOR 0
-#define WT_VERSION_MINOR 1
+#define WT_VERSION_MAJOR 1
+#define WT_VERSION_MINOR 0
 #define WT_VERSION_PATCH 0
 #define WT_VERSION_STR_(x) #x
 #define WT_VERSION_XSTR_(x) WT_VERSION_STR_(x)
@@ -110,7 +110,7 @@ extern "C" {
 #define WT_VERSION_NUMBER \
     (WT_VERSION_MAJOR * 10000 + WT_VERSION_MINOR * 100 + WT_VERSION_PATCH)
 
-/* "0.1.0": the version of the library actually loaded. */
+/* "1.0.0": the version of the library actually loaded. */
 WT_API const char *wt_version_string(void);
 WT_API int wt_version_number(void);
 
@@ -214,6 +214,7 @@ typedef struct wt_device_info {
     int compute_units;
     uint64_t global_mem_bytes;
     size_t max_work_group_size;
+    uint64_t reserved[8];   /* zero; room to grow (docs/abi.md, "Growing a struct") */
 } wt_device_info;
 
 /* Fills up to `capacity` entries for every OpenCL device of every platform;
@@ -287,6 +288,7 @@ typedef struct wt_texture_params {
     wt_backend backend; /* where the decomposition runs (double precision):
                            WT_BACKEND_CPU (default) or WT_BACKEND_OPENCL, which
                            needs a ctx and a device with fp64 */
+    uint64_t reserved[6];   /* zero; room to grow (docs/abi.md, "Growing a struct") */
 } wt_texture_params;
 
 WT_API void wt_texture_params_defaults(wt_texture_params *params);
@@ -322,6 +324,7 @@ typedef struct wt_texture_info {
                                     level, more otherwise (docs/math.md) */
     size_t kept;                 /* positions stored in the CRS matrices */
     size_t bytes;                /* bytes of all CRS matrices */
+    uint64_t reserved[7];   /* zero; room to grow (docs/abi.md, "Growing a struct") */
 } wt_texture_info;
 
 /* Builds the decomposition on first need (under the texture's lock), so a
@@ -351,6 +354,7 @@ typedef struct wt_compress_params {
     size_t keep_count;
     double keep_fraction;  /* in [0, 1] */
     double threshold;      /* >= 0 */
+    uint64_t reserved[4];   /* zero; room to grow (docs/abi.md, "Growing a struct") */
 } wt_compress_params;
 
 WT_API void wt_compress_params_defaults(wt_compress_params *params);
@@ -362,6 +366,7 @@ typedef struct wt_compress_report {
     int levels;
     /* kept positions per level (0..levels) and subband; s only at [levels][S] */
     size_t kept_per_band[WT_MAX_LEVELS + 1][4];
+    uint64_t reserved[8];   /* zero; room to grow (docs/abi.md, "Growing a struct") */
 } wt_compress_report;
 
 /* Thread safety: needs tex to itself: no warp or other call on tex may be
@@ -448,6 +453,7 @@ typedef struct wt_prefilter {
     double (*eval)(void *user, double r);   /* WT_FILTER_USER; wt_warp may call
                                                it on several threads at once */
     void *user;
+    uint64_t reserved[3];   /* zero; room to grow (docs/abi.md, "Growing a struct") */
 } wt_prefilter;
 
 /* Defaults for a kind. */
@@ -567,6 +573,7 @@ typedef struct wt_warp_params {
                                 where the device has fp64, else float with
                                 compensated (Kahan) summation; FLOAT forces the
                                 latter. The CPU merge always uses double. */
+    uint64_t reserved[10];   /* zero; room to grow (docs/abi.md, "Growing a struct") */
 } wt_warp_params;
 
 /* Defaults for tol = 1e-3. */
@@ -600,6 +607,7 @@ typedef struct wt_warp_stats {
     int threads;              /* host worker threads used */
     wt_backend backend;       /* where the merge ran */
     wt_precision merge_precision; /* accumulation of the merge that ran */
+    uint64_t reserved[15];   /* zero; room to grow (docs/abi.md, "Growing a struct") */
 } wt_warp_stats;
 
 /* Resamples `tex` through `map` with prefilter `filter` into an out_w x out_h

@@ -2,7 +2,7 @@
  * the pyramid against block means, constants through every method, each
  * baseline against `direct` under magnification and minification, the
  * anisotropy clamp, bad input. */
-#include "mip.h"
+#include "texture/mip.h"
 #include "suites.h"
 #include "test_util.h"
 #include "wavetex.h"

@@ -1,5 +1,5 @@
 /* CRS matrices: the paper's 5 x 5 example, channels, row search. */
-#include "crs.h"
+#include "texture/crs.h"
 #include "suites.h"
 #include "test_util.h"
 

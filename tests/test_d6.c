@@ -1,5 +1,5 @@
 /* The D6 constants: filter identities, lifting closed forms, phi(n). */
-#include "d6.h"
+#include "common/d6.h"
 #include "suites.h"
 #include "test_util.h"
 #include "wavetex.h"

@@ -1,10 +1,12 @@
 /* wt_warp with the direct methods (texel-centre sum, D6 reconstruction
  * integral): constants, the blur of a narrow filter, brute force, the
  * horizon rule, the wrap modes, bad input. */
-#include "resample.h"
+#include "scene/scene.h"
+#include "transform/phi.h"
+#include "warp/warp.h"
 #include "suites.h"
 #include "test_util.h"
-#include "texture.h"
+#include "texture/texture.h"
 #include "wavetex.h"
 
 #include <math.h>
@@ -439,7 +441,7 @@ START_TEST(texel_sum_equals_brute_force)
 END_TEST
 
 /* T_rec(u, v) = sum_k T0[k] phi(u - 1/2 - kx) phi(v - 1/2 - ky), written
- * out independently of lib/direct.c (periodic image of period pw x ph). */
+ * out independently of lib/methods/direct.c (periodic image of period pw x ph). */
 static double t_rec(const wt_texture_view *tv, double u, double v)
 {
     long kx, ky, bx = (long)floor(u - 0.5), by = (long)floor(v - 0.5);
@@ -497,7 +499,7 @@ START_TEST(magnification)
 END_TEST
 
 /* The horizon rule counts texture areas for clamp and border, periods for
- * periodic and mirror: clamp's decomposed period has a margin (lib/texture.c)
+ * periodic and mirror: clamp's decomposed period has a margin (lib/texture/texture.c)
  * that must not move the horizon (it did once: a near-singular homography
  * on a 1 x 1 clamp texture then took 5 minutes in direct-d6, a fuzz input). */
 START_TEST(horizon_counts_texture_areas)

@@ -1,6 +1,6 @@
 /* The plain periodic D6 transform on the CPU: level rule, perfect
  * reconstruction, Parseval, vanishing moments, layout, bad input. */
-#include "d6.h"
+#include "common/d6.h"
 #include "suites.h"
 #include "test_util.h"
 #include "wavetex.h"

@@ -6,13 +6,16 @@
  *
  * Set WAVETEX_TEST_VERBOSE=1 to print the measured figures (PSNRs, errors)
  * that the tolerances below were chosen against. */
-#include "d6.h"
-#include "interp.h"
-#include "pyramid.h"
-#include "resample.h"
+#include "common/d6.h"
+#include "methods/interp.h"
+#include "texture/pyramid.h"
+#include "scene/scene.h"
+#include "scene/texel.h"
+#include "transform/phi.h"
+#include "warp/warp.h"
 #include "suites.h"
 #include "test_util.h"
-#include "texture.h"
+#include "texture/texture.h"
 #include "wavetex.h"
 
 #include <math.h>
@@ -167,7 +170,7 @@ static void img_photo(float *px, size_t w, size_t h, int ch, uint64_t seed)
 /* ==== 1. The pyramid against its definition ============================= */
 
 /* Deslauriers-Dubuc mask a[n], n = -5..5, written out here independently of
- * lib/pyramid.c. */
+ * lib/texture/pyramid.c. */
 static const double DD[11] = { 3.0 / 256, 0, -25.0 / 256, 0, 150.0 / 256, 1.0,
                                150.0 / 256, 0, -25.0 / 256, 0, 3.0 / 256 };
 
@@ -881,7 +884,7 @@ START_TEST(interp_matches_direct_d6_model)
 END_TEST
 
 /* The D6 model's integral for pixel (x, y) by the midpoint rule of step
- * 1 / n texel over the footprint box: F_near (lib/footprint.c) times T_rec
+ * 1 / n texel over the footprint box: F_near (lib/scene/footprint.c) times T_rec
  * (wt_d6_value_at, the reconstruction direct-d6 integrates), normalised. */
 static double d6_fine(const wt_scene *sc, size_t x, size_t y, int n)
 {
@@ -1202,7 +1205,7 @@ START_TEST(level_rule_spends_the_budget_on_one_axis)
     /* The per-axis rule keeps each axis' term q^6 <= 1, q = 2^j |D tau e|
      * / (alpha sigma_eff); the sum of both is what bounds the interpolation
      * error (at most 2), so one axis takes the next level where that sum
-     * stays within 2 (lib/interp_filter.c, spend_budget). On a rotated
+     * stays within 2 (lib/methods/interp_filter.c, spend_budget). On a rotated
      * uniform minification by s (both columns 1 / s; gaussian sigma 0.5,
      * alpha 1: q = 2^j / (0.5 s)), over 400 scales from 1 to 2000, at the
      * centre texel: (1) both terms within 2 (1e-9: the rule's slack) where the
@@ -1615,7 +1618,7 @@ START_TEST(anisotropy_1000)
 }
 END_TEST
 
-/* ==== 5b. Integer shears (lib/interp_shear.c) =========================== */
+/* ==== 5b. Integer shears (lib/methods/interp_shear.c) =========================== */
 
 START_TEST(shear_index_and_planes)
 {
@@ -1712,7 +1715,7 @@ START_TEST(sheared_footprints_against_direct)
         ck_assert_uint_eq(st0.sheared_pixels, 0);
         /* An exact direction (atan 1, atan 1/2) saves most of the samples;
          * 33 degrees lies between two, where a shear is chosen when it
-         * saves about half (lib/interp_shear.c), and the lattice's powers
+         * saves about half (lib/methods/interp_shear.c), and the lattice's powers
          * of two make that 0.50 here. */
         ck_assert_msg(st.samples_mean <= (k < 2 ? 0.25 : 0.55) * st0.samples_mean,
                       "case %zu: sheared %.2f samples per pixel, plain %.2f", k, st.samples_mean,
@@ -1924,7 +1927,7 @@ static int same_crs(const wt_crs *a, const wt_crs *b)
 START_TEST(lazy_decomposition)
 {
     /* The observable: the view's V0 coefficients exist only once the
-     * texture is decomposed (lib/texture.h). A fresh CPU texture is not
+     * texture is decomposed (lib/texture/texture.h). A fresh CPU texture is not
      * decomposed; an interp warp (texel model), and a direct warp, leave it
      * so; what needs the decomposition afterwards (bands, info, the wavelet
      * method) works and equals what an eagerly decomposed twin gives, and
@@ -2039,7 +2042,7 @@ START_TEST(error_estimate)
         wt_pixel_part part;
         wt_pixel_stats ps;
         wt_footprint fp;
-        ck_assert_int_eq(wt_warp_pixel(&sc, NULL, iw, 1, i % ow, i / ow, &part, &ps, &fp), WT_OK);
+        ck_assert_int_eq(wt_warp_pixel(&sc, iw, 1, i % ow, i / ow, &part, &ps, &fp), WT_OK);
         if (!(emap[i] == (float)ps.error))
             ck_abort_msg("error_map[%zu] = %g, the pixel's estimate %g", i, emap[i], ps.error);
         ck_assert(emap[i] >= 0);
@@ -2350,7 +2353,7 @@ static void *race_worker(void *arg)
 
 START_TEST(concurrent_warps_on_one_texture)
 {
-    /* Warps on one texture may run at once (lib/texture.c). Two cases, two
+    /* Warps on one texture may run at once (lib/texture/texture.c). Two cases, two
      * threads each, 24 warps per thread: a border texture warped with two
      * border colours (each warp's far corner must be its own colour), and
      * a periodic texture warped by one thread with one view (bit-identical

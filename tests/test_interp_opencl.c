@@ -1,5 +1,5 @@
-/* The interp method with the OpenCL backend (lib/interp_opencl.c,
- * kernels/interp.cl, lib/warp_tiles.c), on every device, against the C
+/* The interp method with the OpenCL backend (lib/methods/interp_opencl.c,
+ * kernels/methods/interp.cl, lib/warp/tiles.c), on every device, against the C
  * path:
  *   MERGE:  the host builds, the device merges: in double the same sums in
  *           the same order as the C merge, so the same image bit for bit;
@@ -297,7 +297,7 @@ START_TEST(sample_matches_cpu_depth0)
 END_TEST
 
 /* Footprints along a diagonal (4 x 120 texels at 45 degrees) sample in a
- * sheared texture on the host (lib/interp_shear.c): the SAMPLE kernel
+ * sheared texture on the host (lib/methods/interp_shear.c): the SAMPLE kernel
  * leaves them to it (FLAG_SHEAR) and MERGE merges them on the host, so
  * both modes give the C path's image, the same pixels sheared; bit for bit
  * in double where every pixel is the host's, as here. */

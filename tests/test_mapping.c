@@ -1,6 +1,6 @@
 /* Mappings: the four-point perspective solve, inverse, jacobian, callbacks,
  * and refusal of degenerate input. */
-#include "resample.h"
+#include "scene/scene.h"
 #include "suites.h"
 #include "test_util.h"
 #include "wavetex.h"

@@ -6,8 +6,8 @@
 #include "suites.h"
 #include "test_util.h"
 
-#include "context.h"
-#include "opencl_internal.h"
+#include "common/context.h"
+#include "opencl/device.h"
 #include "wavetex.h"
 
 #include <ctype.h>

@@ -1,7 +1,7 @@
-/* The D6 scaling function table (lib/phi_table.c): exact at its dyadic
+/* The D6 scaling function table (lib/transform/phi.c): exact at its dyadic
  * nodes, linear between them. */
-#include "d6.h"
-#include "resample.h"
+#include "common/d6.h"
+#include "transform/phi.h"
 #include "suites.h"
 #include "test_util.h"
 

@@ -1,4 +1,4 @@
-/* lib/warp_tiles.c: the output does not depend on the thread count or the
+/* lib/warp/tiles.c: the output does not depend on the thread count or the
  * tile size; the OpenCL merge agrees with the C merge on every device; device
  * failures are statuses with a message. */
 #include "suites.h"

@@ -1,5 +1,5 @@
 /* Screen-space prefilters: values, supports, names. */
-#include "resample.h"
+#include "scene/scene.h"
 #include "suites.h"
 #include "test_util.h"
 #include "wavetex.h"

@@ -1,5 +1,5 @@
 /* Eq. (8) projection T0[k] = sum_n T(k+n) phi(n) and its exact inverse. */
-#include "d6.h"
+#include "common/d6.h"
 #include "suites.h"
 #include "test_util.h"
 #include "wavetex.h"

@@ -48,6 +48,53 @@ START_TEST(context_lifecycle)
 }
 END_TEST
 
+/* The growth rule (docs/abi.md, "Growing a struct"): a public struct keeps
+ * its size when a member takes reserved space. These are the sizes on
+ * LP64 (x86-64, aarch64); a change here is an ABI break unless the soname
+ * is raised with it. */
+START_TEST(public_structs_keep_their_sizes)
+{
+    if (sizeof(void *) != 8 || sizeof(long) != 8)
+        return;   /* the sizes below are LP64's */
+    ck_assert_uint_eq(sizeof(wt_device_info), 552);
+    ck_assert_uint_eq(sizeof(wt_texture_params), 64);
+    ck_assert_uint_eq(sizeof(wt_texture_info), 128);
+    ck_assert_uint_eq(sizeof(wt_compress_params), 64);
+    ck_assert_uint_eq(sizeof(wt_compress_report), 1088);
+    ck_assert_uint_eq(sizeof(wt_prefilter), 64);
+    ck_assert_uint_eq(sizeof(wt_warp_params), 256);
+    ck_assert_uint_eq(sizeof(wt_warp_stats), 320);
+}
+END_TEST
+
+/* The reserved space an old caller passes holds the defaults a newer
+ * library writes there, and zero today: every initialiser clears it. */
+START_TEST(defaults_clear_the_reserved_space)
+{
+    wt_warp_params wp;
+    wt_texture_params tp;
+    wt_compress_params cp;
+    wt_prefilter f;
+    size_t i;
+    memset(&wp, 0xab, sizeof wp);
+    memset(&tp, 0xab, sizeof tp);
+    memset(&cp, 0xab, sizeof cp);
+    memset(&f, 0xab, sizeof f);
+    wt_warp_params_defaults(&wp);
+    wt_texture_params_defaults(&tp);
+    wt_compress_params_defaults(&cp);
+    wt_prefilter_defaults(&f, WT_FILTER_GAUSSIAN);
+    for (i = 0; i < sizeof wp.reserved / sizeof wp.reserved[0]; i++)
+        ck_assert_uint_eq(wp.reserved[i], 0);
+    for (i = 0; i < sizeof tp.reserved / sizeof tp.reserved[0]; i++)
+        ck_assert_uint_eq(tp.reserved[i], 0);
+    for (i = 0; i < sizeof cp.reserved / sizeof cp.reserved[0]; i++)
+        ck_assert_uint_eq(cp.reserved[i], 0);
+    for (i = 0; i < sizeof f.reserved / sizeof f.reserved[0]; i++)
+        ck_assert_uint_eq(f.reserved[i], 0);
+}
+END_TEST
+
 Suite *suite_status(void)
 {
     Suite *s = suite_create("status");
@@ -55,6 +102,8 @@ Suite *suite_status(void)
     tcase_add_test(tc, status_strings_cover_the_table);
     tcase_add_test(tc, version_matches_macros);
     tcase_add_test(tc, context_lifecycle);
+    tcase_add_test(tc, public_structs_keep_their_sizes);
+    tcase_add_test(tc, defaults_clear_the_reserved_space);
     suite_add_tcase(s, tc);
     return s;
 }

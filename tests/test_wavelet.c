@@ -1,11 +1,11 @@
 /* The wavelet method's pieces: rho's precomputed representation and its
  * reindexing, and the merge of Fig. 1. */
-#include "crs.h"
-#include "d6.h"
-#include "merge.h"
+#include "texture/crs.h"
+#include "common/d6.h"
+#include "merge/merge.h"
 #include "suites.h"
 #include "test_util.h"
-#include "wavelet.h"
+#include "methods/wavelet.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -337,7 +337,7 @@ START_TEST(clamp_texture_against_ground_truth)
 END_TEST
 
 /* Clamp repeats the edge texels for every method: the D6 methods'
- * decomposition holds the clamp extension in a margin (lib/texture.c,
+ * decomposition holds the clamp extension in a margin (lib/texture/texture.c,
  * clamp_period), so they agree with direct, whose texels repeat. A texture
  * 0 on its left half and 1 on its right, shown at half size in the middle
  * of a 32 x 32 view: before the margin, the D6 methods read the periodic

@@ -721,7 +721,7 @@ expect_failure warp-missing-input 1 - out.png "" "$BIN" warp missing.png out.png
 # PFM still works.
 mkdir -p "$TMP/nomod"
 cp "$BIN" "$TMP/nomod/wavetex"
-cp "$(dirname "$BIN")/libwavetex.so.0" "$TMP/nomod/"
+cp "$(dirname "$BIN")"/libwavetex.so.[0-9]* "$TMP/nomod/"   # the soname's file
 if [ -f "$WORK/image.png" ]; then
     expect_failure warp-no-oiio-module 1 image.png out.pfm \
         "^wavetex: warp: cannot read 'image.png': OpenImageIO could not be loaded: wavetex-oiio.so was not found" \

@@ -1,4 +1,4 @@
-/* The interp method's kernels (kernels/interp.cl through lib/interp_opencl.c)
+/* The interp method's kernels (kernels/methods/interp.cl through lib/methods/interp_opencl.c)
  * against their C references, on random scenes: textures of 1 to 4
  * channels in every wrap (odd sizes among them), random homographies and
  * every built-in filter.
@@ -45,10 +45,11 @@
 #include "portability.h"
 #include "test_util.h"
 
-#include "interp.h"
-#include "interp_opencl.h"
-#include "pyramid.h"
-#include "resample.h"
+#include "methods/interp.h"
+#include "methods/interp_opencl.h"
+#include "texture/pyramid.h"
+#include "scene/scene.h"
+#include "warp/warp.h"
 
 #include <float.h>
 #include <math.h>
@@ -313,7 +314,7 @@ static int tile_build(port_interp_fixture *fx, wt_interp_work *iw, uint64_t *rng
                 wt_pixel_part part;
                 wt_pixel_stats ps;
                 wt_footprint fp;
-                st = wt_warp_pixel(&fx->sc, NULL, iw, 0, q % fx->sc.out_w, q / fx->sc.out_w,
+                st = wt_warp_pixel(&fx->sc, iw, 0, q % fx->sc.out_w, q / fx->sc.out_w,
                                    &part, &ps, &fp);
                 if (st == WT_OK && fp.has_near && wt_interp_work_rep(iw)->weight != 0)
                     rep = wt_interp_work_rep(iw);
@@ -396,7 +397,7 @@ static int sample_refs(port_interp_fixture *fx, wt_interp_work *iw, port_tally *
         wt_footprint fp;
         const wt_interp_rep *rep = wt_interp_work_rep(iw);
         int c;
-        wt_status st = wt_warp_pixel(&sc0, NULL, iw, 1, i % sc0.out_w, i / sc0.out_w, &part,
+        wt_status st = wt_warp_pixel(&sc0, iw, 1, i % sc0.out_w, i / sc0.out_w, &part,
                                      &ps, &fp);
         if (st != WT_OK) {
             port_case(host, 0, 0, "%s: pixel %zu: C path: %s", fx->label, i, wt_status_name(st));

@@ -1,4 +1,4 @@
-/* The lifting transform (kernels/dwt.cl) on one device against the C path:
+/* The lifting transform (kernels/transform/dwt.cl) on one device against the C path:
  * forward, and inverse of the C coefficients (with the round trip), for
  * every level count 1..max of each size (0 = identity where the level rule
  * allows none), per work-group size, in float and, with fp64, double. */

@@ -1,4 +1,4 @@
-/* The merge (kernels/merge.cl through lib/merge_opencl.c) against its C
+/* The merge (kernels/merge/merge.cl through lib/merge/merge_opencl.c) against its C
  * references, on random sparse filters over real textures.
  *
  * Host side, once per run: textures from seeded random pixels (some
@@ -6,7 +6,7 @@
  * random filter representations packed with wt_merge_pack_add, and three
  * C results per tile that must agree exactly:
  *   (1) wt_merge_pack_cpu, the kernel's C reference on the packed data,
- *   (2) wt_crs_merge (lib/merge.c) summed over the bands, the original merge,
+ *   (2) wt_crs_merge (lib/merge/merge.c) summed over the bands, the original merge,
  *   (3) an entry-by-entry search for the pairs (no merge walk) for the pair
  *       counts; it also gives sum |terms|, the scale of the tolerances.
  * (1) and (2) add the same products in the same order, so they agree bit
@@ -17,10 +17,10 @@
 #include "portability.h"
 #include "test_util.h"
 
-#include "crs.h"
-#include "merge.h"
-#include "merge_tile.h"
-#include "wavelet.h"
+#include "texture/crs.h"
+#include "merge/merge.h"
+#include "merge/merge_tile.h"
+#include "methods/wavelet.h"
 
 #include <float.h>
 #include <math.h>
@@ -462,7 +462,7 @@ void port_merge_fixtures_free(port_merge_fixture *fx, int count)
 /* ---- Device side. */
 
 /* A copy of a tile's packed arrays, handed to wt_cl_merge_start and then
- * overwritten: the start copies them at once (lib/merge_tile.h), so the
+ * overwritten: the start copies them at once (lib/merge/merge_tile.h), so the
  * device must not see the garbage. */
 typedef struct tile_copy {
     wt_merge_pack pack;
@@ -672,7 +672,7 @@ void port_merge(const port_device *d, const port_merge_fixture *fx, int count)
 
         port_tally_init(&tally, "device [%d] merge %s", d->index, port_precision_name(prec));
         if (prec == WT_PRECISION_DOUBLE && !d->info->has_fp64) {
-            /* Double falls back to compensated float there (lib/merge_tile.h):
+            /* Double falls back to compensated float there (lib/merge/merge_tile.h):
              * the float line covers that kernel. Check only the fallback. */
             port_tally fallback;
             static const port_wg runtime_wg = { 0, 0 };

@@ -16,10 +16,10 @@
  * fresh_contexts in tests/test_opencl.c for the Oclgrind behaviour). */
 #include "portability.h"
 
-#include "context.h"
-#include "interp.h"
-#include "kernels.h"
-#include "opencl_internal.h"
+#include "common/context.h"
+#include "methods/interp.h"
+#include "opencl/kernel_sources.h"
+#include "opencl/device.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -144,15 +144,15 @@ typedef struct build_variant {
     int needs_fp64;
 } build_variant;
 
-/* interp.cl's level-rule slack, as lib/interp_opencl.c passes it. */
+/* interp.cl's level-rule slack, as lib/methods/interp_opencl.c passes it. */
 #define STRINGIFY_(x) #x
 #define STRINGIFY(x) STRINGIFY_(x)
 #define SLACK " -DWT_INTERP_LEVEL_SLACK=" STRINGIFY(WT_INTERP_LEVEL_SLACK)
 
 static const build_variant build_variants[] = {
-    { "dwt.cl", "-DREAL=float", 0 },               /* lib/dwt_opencl.c */
+    { "dwt.cl", "-DREAL=float", 0 },               /* lib/transform/dwt_opencl.c */
     { "dwt.cl", "-DREAL=double -DWT_FP64", 1 },
-    { "merge.cl", "-DWT_CHANNELS=1", 0 },          /* lib/merge_opencl.c */
+    { "merge.cl", "-DWT_CHANNELS=1", 0 },          /* lib/merge/merge_opencl.c */
     { "merge.cl", "-DWT_CHANNELS=2", 0 },
     { "merge.cl", "-DWT_CHANNELS=3", 0 },
     { "merge.cl", "-DWT_CHANNELS=4", 0 },
@@ -160,7 +160,7 @@ static const build_variant build_variants[] = {
     { "merge.cl", "-DWT_CHANNELS=2 -DWT_ACC_DOUBLE", 1 },
     { "merge.cl", "-DWT_CHANNELS=3 -DWT_ACC_DOUBLE", 1 },
     { "merge.cl", "-DWT_CHANNELS=4 -DWT_ACC_DOUBLE", 1 },
-    { "interp.cl", "-DWT_CHANNELS=1" SLACK, 0 },   /* lib/interp_opencl.c */
+    { "interp.cl", "-DWT_CHANNELS=1" SLACK, 0 },   /* lib/methods/interp_opencl.c */
     { "interp.cl", "-DWT_CHANNELS=2" SLACK, 0 },
     { "interp.cl", "-DWT_CHANNELS=3" SLACK, 0 },
     { "interp.cl", "-DWT_CHANNELS=4" SLACK, 0 },

@@ -1,0 +1,11 @@
+/* Monotonic wall clock (lib/common/clock.h). */
+#include "common/clock.h"
+
+#include <time.h>
+
+double wt_seconds_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
