@@ -170,6 +170,12 @@ check-cli: $(CLI) $(OIIO_MOD)
 	sh tests/cli/run.sh $(CLI)
 	sh tests/cli/examples.sh $(CLI)
 
+# docs/cli.md's option reference, rewritten from the option table through
+# every command's --help (check-cli fails while it is stale).
+.PHONY: cli-doc
+cli-doc: $(CLI)
+	sh scripts/cli_options_doc.sh $(CLI)
+
 # The catalogue of extreme and bad input (docs/reliability.md), on the C
 # path and on OpenCL where a device exists.
 .PHONY: check-extremes

@@ -4,11 +4,10 @@
  * never touched; --fallback-cpu turns a device failure (at the start or in
  * the middle of the work) into a note and the C path. */
 #include "cli.h"
+#include "option_table.h"
 
 #include <stdarg.h>
 #include <string.h>
-
-static const char *const backend_names[] = { "cpu", "opencl", NULL };
 
 void cli_backend_hint(void)
 {
@@ -24,17 +23,12 @@ void cli_backend_init(cli_backend *b)
     b->backend = WT_BACKEND_CPU;
 }
 
-int cli_backend_option(cli_backend *b, int opt, const char *arg)
+void cli_backend_from_options(cli_backend *b, const cli_opts *o)
 {
-    int choice;
-    if (opt == CLI_OPT_FALLBACK_CPU) {
-        b->fallback_cpu = 1;
-        return 0;
-    }
-    if (cli_parse_choice("--backend", arg, backend_names, &choice) != 0)
-        return -1;
-    b->requested = choice; /* the index is the wt_backend value */
-    return 0;
+    cli_backend_init(b);
+    /* --backend's index is the wt_backend value */
+    b->requested = cli_opt_index(o, CLI_O_BACKEND, -1);
+    b->fallback_cpu = cli_opt_given(o, CLI_O_FALLBACK_CPU);
 }
 
 const char *cli_backend_name(wt_backend backend)
@@ -182,15 +176,4 @@ int cli_backend_error(const cli_backend *b, const wt_context *ctx, wt_status st,
     if (b->backend == WT_BACKEND_OPENCL && cli_device_status(st))
         cli_backend_hint();
     return CLI_EXIT_FAILURE;
-}
-
-void cli_backend_help(FILE *f)
-{
-    fprintf(f,
-            "  --backend B         opencl or cpu (default: opencl when a device exists,\n"
-            "                      else cpu with a note on stderr); the device is the\n"
-            "                      one WAVETEX_DEVICE selects (see 'wavetex info')\n"
-            "  --fallback-cpu      when the OpenCL device cannot be opened or fails\n"
-            "                      during the work, say so on stderr and do the work on\n"
-            "                      the C path (default: exit 1)\n");
 }

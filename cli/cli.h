@@ -78,16 +78,11 @@ typedef struct cli_backend {
     wt_device_info device;
 } cli_backend;
 
-/* getopt_long entries; the values lie above every command's own options. */
-#define CLI_OPT_BACKEND 1000
-#define CLI_OPT_FALLBACK_CPU 1001
-#define CLI_BACKEND_LONGOPTS                                          \
-    { "backend", required_argument, NULL, CLI_OPT_BACKEND },          \
-    { "fallback-cpu", no_argument, NULL, CLI_OPT_FALLBACK_CPU }
-
 void cli_backend_init(cli_backend *b);
-/* CLI_OPT_BACKEND or CLI_OPT_FALLBACK_CPU; -1 after a usage message. */
-int cli_backend_option(cli_backend *b, int opt, const char *arg);
+/* cli_backend_init, then --backend and --fallback-cpu as parsed
+ * (cli/option_table.h). */
+struct cli_opts;
+void cli_backend_from_options(cli_backend *b, const struct cli_opts *o);
 /* Applies the rule, opening the device unless --backend cpu, and prints the
  * note when the work goes to the C path. `needs_fp64`: the work is in double,
  * so a device without fp64 sends an unasked backend to the C path. Returns
@@ -116,8 +111,6 @@ const char *cli_backend_name(wt_backend backend); /* "cpu", "opencl" */
 /* "cpu", "opencl, device [I] NAME (PLATFORM)", or after cli_backend_retry
  * "cpu (the OpenCL device failed; --fallback-cpu)". */
 void cli_backend_describe(const cli_backend *b, char *buf, size_t cap);
-/* The --backend and --fallback-cpu lines of a command's --help. */
-void cli_backend_help(FILE *f);
 
 /* ---- Images (cli/images.c). Each prints its own error and returns an exit
  * status (0 when fine). */
@@ -176,17 +169,8 @@ typedef struct cli_pixel_state {
     wtio_type in_type;
 } cli_pixel_state;
 
-#define CLI_OPT_NO_PREMULTIPLY 1010
-#define CLI_OPT_COLORSPACE 1011
-#define CLI_OPT_TYPE 1012
-#define CLI_PIXEL_LONGOPTS                                              \
-    { "no-premultiply", no_argument, NULL, CLI_OPT_NO_PREMULTIPLY },    \
-    { "colorspace", required_argument, NULL, CLI_OPT_COLORSPACE },      \
-    { "type", required_argument, NULL, CLI_OPT_TYPE }
-
-void cli_pixel_opts_init(cli_pixel_opts *o);
-/* One of CLI_OPT_NO_PREMULTIPLY, _COLORSPACE, _TYPE; -1 after a usage message. */
-int cli_pixel_option(cli_pixel_opts *o, int opt, const char *arg);
+/* The defaults, then --no-premultiply, --colorspace and --type as parsed. */
+void cli_pixel_opts_from_options(cli_pixel_opts *p, const struct cli_opts *o);
 /* Usage error when --type names a type OUT's format does not hold. */
 int cli_pixels_check_output(const char *out, const cli_pixel_opts *o);
 /* Into linear light and premultiplied alpha, in place; an exit status (1
@@ -204,8 +188,6 @@ wtio_type cli_pixels_output_type(const char *out, const cli_pixel_opts *o,
                                  const cli_pixel_state *s);
 void cli_pixels_describe(const char *out, const cli_pixel_opts *o, const cli_pixel_state *s,
                          char *buf, size_t cap);
-/* The three options' lines of a command's --help. */
-void cli_pixel_help(FILE *f);
 
 /* ---- Levels: the rule, for messages. */
 #define CLI_LEVEL_RULE \
@@ -235,7 +217,8 @@ void cli_demo_scene(float *rgb, size_t width, size_t height);
 void cli_checker_texture(float *rgb, size_t side, size_t cells, uint64_t seed);
 
 /* ---- Resampling helpers shared by warp and bench warp (cli/cmd_warp.c). */
-/* "wavelet", "direct", "direct-d6", NULL: indexed by wt_method. */
+/* "wavelet", "direct", "direct-d6", ..., NULL: indexed by wt_method
+ * (cli/option_table.c: --method's choices). */
 extern const char *const cli_method_names[];
 /* params.progress for wt_warp: draws cli/progress.c's bar in output rows.
  * user points to a cli_warp_bar from cli_warp_bar_begin(); end the bar with
@@ -367,6 +350,9 @@ int cli_work_over(const cli_work *w);
 void cli_work_describe(const cli_work *w, char *buf, size_t len);
 /* The warp's time limit without --force. */
 #define CLI_WORK_LIMIT_MS (10 * 60e3)
+/* The limit in force: CLI_WORK_LIMIT_MS, or WAVETEX_WORK_LIMIT seconds;
+ * -1 after a usage message naming a bad WAVETEX_WORK_LIMIT. */
+int cli_work_limit(double *limit_ms);
 /* The threads a warp uses, by the library's rule (0: every online core). */
 int cli_thread_count(int requested);
 

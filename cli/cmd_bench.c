@@ -1,8 +1,8 @@
 /* wavetex bench: bench dwt times the full forward 2-D decomposition, bench
  * warp the resampler on a built-in checkerboard. */
 #include "cli.h"
+#include "option_table.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,10 +11,20 @@
 #define M_PI 3.14159265358979323846
 #endif
 
+/* The option lines of the help page, from cli/option_table.c. */
+static const cli_opt bench_dwt_help[] = {
+    CLI_O_BDWT_SIZE, CLI_O_BDWT_PRECISION, CLI_O_BDWT_RUNS, CLI_O_BDWT_LEVELS,
+    CLI_O_BACKEND,   CLI_O_FALLBACK_CPU,   CLI_O_HELP,      CLI_O_END
+};
+static const cli_opt bench_warp_help[] = {
+    CLI_O_BWARP_METHOD,  CLI_O_BWARP_SCENE,   CLI_O_BWARP_SCALE,  CLI_O_BWARP_ANISO,
+    CLI_O_BWARP_ANGLE,   CLI_O_BWARP_SIZE,    CLI_O_BWARP_TEXTURE, CLI_O_BWARP_TOL,
+    CLI_O_BWARP_HORIZON, CLI_O_THREADS,       CLI_O_TILE,         CLI_O_BACKEND,
+    CLI_O_FALLBACK_CPU,  CLI_O_END
+};
+
 void cmd_bench_help(FILE *f)
 {
-    wt_warp_params d;
-    wt_warp_params_defaults(&d);
     fprintf(f,
             "Usage: wavetex bench dwt --size N [--backend cpu|opencl] [--fallback-cpu]\n"
             "                         [--precision float|double] [--runs R] [--levels L]\n"
@@ -35,15 +45,9 @@ void cmd_bench_help(FILE *f)
             "'median_ms=<number>'. When the device fails and --fallback-cpu is given, the\n"
             "runs start again on the CPU (a second 'backend:' line says so).\n"
             "\n"
-            "Options of bench dwt:\n"
-            "  --size N            plane side, 1 to 16384 (required)\n"
-            "  --precision P       float (default) or double (on OpenCL it needs fp64:\n"
-            "                      without it the default backend is cpu)\n"
-            "  --runs R            timed runs, 1 to 1000 (default 7)\n"
-            "  --levels L          levels (default: as many as the size allows)\n");
-    cli_backend_help(f);
+            "Options of bench dwt:\n");
+    cli_options_help(f, bench_dwt_help);
     fprintf(f,
-            "  -h, --help          show this help and exit\n"
             "\n"
             "bench warp: times one wt_warp call (gaussian prefilter, sigma 0.5, radius 2)\n"
             "of a seeded RGB checkerboard texture (8 x 8 squares, periodic, decomposed\n"
@@ -59,38 +63,14 @@ void cmd_bench_help(FILE *f)
             "wall clock per output pixel). The backend runs the decomposition (where the\n"
             "device has fp64) and the merge, as for 'wavetex warp'.\n"
             "\n"
-            "Options of bench warp:\n"
-            "  --method M          interp (default), wavelet, direct, direct-d6 or the\n"
-            "                      baselines bilinear, trilinear, ewa (as warp's)\n"
-            "  --scene S           minify (default) or horizon\n"
-            "  --scale S           texels per output pixel along an axis, 0.01 to 100000\n"
-            "                      (default 1)\n"
-            "  --aniso A           minify only: anisotropy, the footprint stretched by A\n"
-            "                      along v, 1 to 100000 (default 1)\n"
-            "  --angle DEG         minify only: the footprint's axes rotated by DEG\n"
-            "                      degrees in the texture, -360 to 360 (default 0)\n"
-            "  --size N            output side, 1 to 4096 (default 64)\n"
-            "  --texture N         texture side, 8 to 8192 (default 256)\n"
-            "  --tol T             quality knob of interp and wavelet, 0 < T < 1\n"
-            "                      (default %g)\n"
-            "  --horizon-periods K an output pixel covering more than K texture periods\n"
-            "                      gets the texture's average (default %g); a large K\n"
-            "                      makes minify integrate the whole S^2 footprint at\n"
-            "                      every S\n"
-            "  --threads N         host worker threads, 0 (default: every core) to 256\n"
-            "  --tile N            output pixels per tile, 0 (default: 1024) to 1048576\n",
-            d.tol, d.horizon_periods);
-    cli_backend_help(f);
+            "Options of bench warp:\n");
+    cli_options_help(f, bench_warp_help);
     fprintf(f,
             "\n"
             "Exit status: 0 ok; 1 resampler failure, or the OpenCL device (none with\n"
             "--backend opencl, WAVETEX_DEVICE matching nothing, a build or run failure)\n"
             "without --fallback-cpu; 2 usage error.\n");
 }
-
-enum { OPT_SIZE = 256, OPT_PRECISION, OPT_RUNS, OPT_LEVELS };
-
-static const char *const precision_names[] = { "float", "double", NULL };
 
 static int compare_double(const void *a, const void *b)
 {
@@ -137,18 +117,10 @@ static wt_status time_dwt(wt_context *ctx, wt_backend backend, wt_precision prec
 
 static int bench_dwt(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        { "size", required_argument, NULL, OPT_SIZE },
-        { "precision", required_argument, NULL, OPT_PRECISION },
-        { "runs", required_argument, NULL, OPT_RUNS },
-        { "levels", required_argument, NULL, OPT_LEVELS },
-        CLI_BACKEND_LONGOPTS,
-        { "help", no_argument, NULL, 'h' },
-        { NULL, 0, NULL, 0 },
-    };
-    long size = -1, runs = 7, levels_opt = -1;
-    int precision = WT_PRECISION_FLOAT;
-    int c, r, rc = CLI_EXIT_FAILURE, levels, max_levels;
+    cli_opts o;
+    long size, runs, levels_opt;
+    int precision;
+    int r, rc = CLI_EXIT_FAILURE, levels, max_levels;
     size_t n, i, elem;
     void *source = NULL, *work = NULL;
     double *times = NULL, median;
@@ -159,40 +131,16 @@ static int bench_dwt(int argc, char **argv)
     char backend_text[400];
     int failed_run = 0;
 
-    cli_backend_init(&be);
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
-        switch (c) {
-        case OPT_SIZE:
-            if (cli_parse_long("--size", optarg, 1, 16384, &size) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case CLI_OPT_BACKEND:
-        case CLI_OPT_FALLBACK_CPU:
-            if (cli_backend_option(&be, c, optarg) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_PRECISION:
-            if (cli_parse_choice("--precision", optarg, precision_names, &precision) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_RUNS:
-            if (cli_parse_long("--runs", optarg, 1, 1000, &runs) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_LEVELS:
-            if (cli_parse_long("--levels", optarg, 0, WT_MAX_LEVELS, &levels_opt) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'h':
-            cmd_bench_help(stdout);
-            return CLI_EXIT_OK;
-        default:
-            return cli_getopt_error(c, argv, longopts);
-        }
-    }
-    if (optind < argc)
-        return cli_usage_error("unexpected argument '%s'", argv[optind]);
+    if ((rc = cli_options_parse(argc, argv, CLI_CMD_BENCH_DWT, cmd_bench_help, &o)) !=
+            CLI_OPTS_PARSED ||
+        (rc = cli_options_no_operands(argc, argv)) != CLI_EXIT_OK)
+        return rc;
+    size = cli_opt_long(&o, CLI_O_BDWT_SIZE, -1);
+    runs = cli_opt_long(&o, CLI_O_BDWT_RUNS, 7);
+    levels_opt = cli_opt_long(&o, CLI_O_BDWT_LEVELS, -1);
+    /* --precision's choices are in wt_precision's order */
+    precision = cli_opt_index(&o, CLI_O_BDWT_PRECISION, WT_PRECISION_FLOAT);
+    cli_backend_from_options(&be, &o);
     if (size < 0)
         return cli_usage_error("missing --size N");
     n = (size_t)size * (size_t)size;
@@ -225,8 +173,8 @@ static int bench_dwt(int argc, char **argv)
     }
 
     printf("bench dwt: %ldx%ld %s, %d level%s (max %d), %d timed run%s after 1 warm-up\n",
-           size, size, precision_names[precision], levels, levels == 1 ? "" : "s",
-           max_levels, (int)runs, runs == 1 ? "" : "s");
+           size, size, cli_opt_choices(CLI_O_BDWT_PRECISION)[precision], levels,
+           levels == 1 ? "" : "s", max_levels, (int)runs, runs == 1 ? "" : "s");
     cli_backend_describe(&be, backend_text, sizeof backend_text);
     printf("backend: %s\n", backend_text);
     fflush(stdout);
@@ -263,22 +211,6 @@ done:
     return rc;
 }
 
-enum {
-    OPT_METHOD = 300,
-    OPT_SCENE,
-    OPT_SCALE,
-    OPT_WSIZE,
-    OPT_TEXTURE,
-    OPT_TOL,
-    OPT_HORIZON,
-    OPT_THREADS,
-    OPT_TILE,
-    OPT_ANISO,
-    OPT_ANGLE
-};
-
-static const char *const scene_names[] = { "minify", "horizon", NULL };
-
 /* The horizon scene on an n x n output: with W = 1 + v / D, texture (u, v) goes
  * to x = n/2 + (u - uc) / (S W), y = yh + (n - yh) / W: v = 0 is the bottom
  * edge, v -> infinity the horizon row yh = n / 4; D = (n - yh) S makes the
@@ -299,27 +231,12 @@ static void horizon_homography(double n, double scale, double texture, double hm
 
 static int bench_warp(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        { "method", required_argument, NULL, OPT_METHOD },
-        { "scene", required_argument, NULL, OPT_SCENE },
-        { "scale", required_argument, NULL, OPT_SCALE },
-        { "size", required_argument, NULL, OPT_WSIZE },
-        { "texture", required_argument, NULL, OPT_TEXTURE },
-        { "tol", required_argument, NULL, OPT_TOL },
-        { "horizon-periods", required_argument, NULL, OPT_HORIZON },
-        { "threads", required_argument, NULL, OPT_THREADS },
-        { "tile", required_argument, NULL, OPT_TILE },
-        { "aniso", required_argument, NULL, OPT_ANISO },
-        { "angle", required_argument, NULL, OPT_ANGLE },
-        CLI_BACKEND_LONGOPTS,
-        { "help", no_argument, NULL, 'h' },
-        { NULL, 0, NULL, 0 },
-    };
-    int method = WT_METHOD_INTERP, scene = 0, c, rc = CLI_EXIT_FAILURE;
-    long size = 64, side = 256, threads = 0, tile = 0;
-    double scale = 1.0, tol = -1.0, horizon = -1.0, aniso = 1.0, angle = 0.0, hm[9], t0, ms,
-           pixels;
-    int aniso_given = 0, angle_given = 0;
+    cli_opts o;
+    const char *const *scene_names = cli_opt_choices(CLI_O_BWARP_SCENE);
+    int method, scene, rc = CLI_EXIT_FAILURE;
+    long size, side, threads, tile;
+    double scale, tol, horizon, aniso, angle, hm[9], t0, ms, pixels;
+    int aniso_given, angle_given;
     float *texels = NULL, *out = NULL;
     wt_context *ctx = NULL;
     wt_texture *tex = NULL;
@@ -334,70 +251,25 @@ static int bench_warp(int argc, char **argv)
     cli_backend be;
     char backend_text[400];
 
-    cli_backend_init(&be);
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
-        switch (c) {
-        case OPT_METHOD:
-            if (cli_parse_choice("--method", optarg, cli_method_names, &method) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_SCENE:
-            if (cli_parse_choice("--scene", optarg, scene_names, &scene) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_SCALE:
-            if (cli_parse_double("--scale", optarg, 0.01, 100000.0, &scale) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_WSIZE:
-            if (cli_parse_long("--size", optarg, 1, 4096, &size) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_TEXTURE:
-            if (cli_parse_long("--texture", optarg, 8, 8192, &side) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_TOL:
-            if (cli_parse_positive("--tol", optarg, 1.0, 0, &tol) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_HORIZON:
-            if (cli_parse_positive("--horizon-periods", optarg, HUGE_VAL, 1, &horizon) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_THREADS:
-            if (cli_parse_long("--threads", optarg, 0, CLI_MAX_THREADS, &threads) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_TILE:
-            if (cli_parse_long("--tile", optarg, 0, CLI_MAX_TILE, &tile) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_ANISO:
-            if (cli_parse_double("--aniso", optarg, 1.0, 100000.0, &aniso) != 0)
-                return CLI_EXIT_USAGE;
-            aniso_given = 1;
-            break;
-        case OPT_ANGLE:
-            if (cli_parse_double("--angle", optarg, -360.0, 360.0, &angle) != 0)
-                return CLI_EXIT_USAGE;
-            angle_given = 1;
-            break;
-        case CLI_OPT_BACKEND:
-        case CLI_OPT_FALLBACK_CPU:
-            if (cli_backend_option(&be, c, optarg) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'h':
-            cmd_bench_help(stdout);
-            return CLI_EXIT_OK;
-        default:
-            return cli_getopt_error(c, argv, longopts);
-        }
-    }
-    if (optind < argc)
-        return cli_usage_error("unexpected argument '%s'", argv[optind]);
+    if ((rc = cli_options_parse(argc, argv, CLI_CMD_BENCH_WARP, cmd_bench_help, &o)) !=
+            CLI_OPTS_PARSED ||
+        (rc = cli_options_no_operands(argc, argv)) != CLI_EXIT_OK)
+        return rc;
+    rc = CLI_EXIT_FAILURE;
+    method = cli_opt_index(&o, CLI_O_BWARP_METHOD, WT_METHOD_INTERP);
+    scene = cli_opt_index(&o, CLI_O_BWARP_SCENE, 0);
+    scale = cli_opt_double(&o, CLI_O_BWARP_SCALE, 1.0);
+    size = cli_opt_long(&o, CLI_O_BWARP_SIZE, 64);
+    side = cli_opt_long(&o, CLI_O_BWARP_TEXTURE, 256);
+    tol = cli_opt_double(&o, CLI_O_BWARP_TOL, -1.0);
+    horizon = cli_opt_double(&o, CLI_O_BWARP_HORIZON, -1.0);
+    threads = cli_opt_long(&o, CLI_O_THREADS, 0);
+    tile = cli_opt_long(&o, CLI_O_TILE, 0);
+    aniso_given = cli_opt_given(&o, CLI_O_BWARP_ANISO);
+    aniso = cli_opt_double(&o, CLI_O_BWARP_ANISO, 1.0);
+    angle_given = cli_opt_given(&o, CLI_O_BWARP_ANGLE);
+    angle = cli_opt_double(&o, CLI_O_BWARP_ANGLE, 0.0);
+    cli_backend_from_options(&be, &o);
     if (scene != 0 && (aniso_given || angle_given))
         return cli_usage_error("%s applies to the minify scene only",
                                aniso_given ? "--aniso" : "--angle");

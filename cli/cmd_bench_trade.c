@@ -5,10 +5,10 @@
  * per pixel, and which points are on the Pareto front (no other point both
  * faster and more accurate). A table on stdout, optionally a CSV. */
 #include "cli.h"
+#include "option_table.h"
 
 #include <errno.h>
 #include <fcntl.h>
-#include <getopt.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -23,32 +23,8 @@ extern char **environ;
 #define M_PI 3.14159265358979323846
 #endif
 
-enum {
-    OPT_T_TEXTURE = 256,
-    OPT_T_SCENE,
-    OPT_T_PERSPECTIVE,
-    OPT_T_HOMOGRAPHY,
-    OPT_T_SIZE,
-    OPT_T_FILTER,
-    OPT_T_RUNS,
-    OPT_T_THREADS,
-    OPT_T_CSV,
-    OPT_T_CACHE,
-    OPT_T_NO_CACHE,
-    OPT_T_QUICK,
-    OPT_T_NO_PEERS,
-    OPT_T_PLOT,
-    OPT_T_CROPS,
-    OPT_T_METHODS,
-    OPT_T_TOLS
-};
-
 static const char *const texture_names[] = { "photo", "checker", NULL };
-static const char *const trade_scene_names[] = { "plane", "steep", "rotation", "horizon", NULL };
-/* --methods: the library's methods and the peers, in the table's order */
-static const char *const trade_method_names[] = { "interp", "wavelet", "ewa", "trilinear",
-                                                  "bilinear", "imagemagick", "openimageio",
-                                                  NULL };
+/* --methods' names (cli/option_table.c), in this order: */
 enum {
     TM_INTERP,
     TM_WAVELET,
@@ -60,29 +36,13 @@ enum {
     TM_COUNT
 };
 
-/* Parses --methods' comma-separated names into a bit per trade_method_names
- * entry: 0, or CLI_EXIT_USAGE after a message naming the bad one. */
-static int parse_methods(const char *text, unsigned *mask)
-{
-    const char *p = text;
-    *mask = 0;
-    for (;;) {
-        const char *end = strchr(p, ',');
-        const size_t len = end ? (size_t)(end - p) : strlen(p);
-        int k;
-        for (k = 0; trade_method_names[k]; k++)
-            if (strlen(trade_method_names[k]) == len && strncmp(trade_method_names[k], p, len) == 0)
-                break;
-        if (!trade_method_names[k])
-            return cli_usage_error("--methods: unknown method '%.*s' (interp, wavelet, ewa, "
-                                   "trilinear, bilinear, imagemagick, openimageio)",
-                                   (int)(len > 64 ? 64 : len), p);
-        *mask |= 1u << k;
-        if (!end)
-            return 0;
-        p = end + 1;
-    }
-}
+static const cli_opt trade_help[] = {
+    CLI_O_TRADE_TEXTURE, CLI_O_TRADE_SCENE,   CLI_O_TRADE_PERSPECTIVE, CLI_O_TRADE_HOMOGRAPHY,
+    CLI_O_TRADE_SIZE,    CLI_O_TRADE_FILTER,  CLI_O_TRADE_RUNS,        CLI_O_TRADE_THREADS,
+    CLI_O_TRADE_CSV,     CLI_O_TRADE_PLOT,    CLI_O_TRADE_CROPS,       CLI_O_TRADE_METHODS,
+    CLI_O_TRADE_TOLS,    CLI_O_TRADE_NO_PEERS, CLI_O_TRADE_CACHE,      CLI_O_TRADE_NO_CACHE,
+    CLI_O_TRADE_QUICK,   CLI_O_HELP,          CLI_O_END
+};
 
 void cmd_bench_trade_help(FILE *f)
 {
@@ -114,45 +74,9 @@ void cmd_bench_trade_help(FILE *f)
             "Prints the scene and a table; --csv writes the same rows as CSV, --plot\n"
             "draws them with gnuplot.\n"
             "\n"
-            "Options of bench trade:\n"
-            "  --texture T         photo (default: the 256x256 photograph-like scene of\n"
-            "                      'wavetex demo', periodic), checker (128x128, squares\n"
-            "                      of 8 texels, periodic) or an image FILE (1 to 4\n"
-            "                      channels, periodic)\n"
-            "  --scene S           plane (default: a plane to a horizon inside the\n"
-            "                      image), steep (horizon just above the image,\n"
-            "                      anisotropy 1 to 20), rotation (30 degrees, minified\n"
-            "                      4x), horizon (horizon a quarter of the way down)\n"
-            "  --perspective P     instead of --scene: four pairs 'u,v x,y' (as warp's)\n"
-            "  --homography H      instead of --scene: nine numbers (as warp's)\n"
-            "  --size N            output N x N, 8..2048 (default 256; --quick 64)\n"
-            "  --filter NAME       prefilter (default gaussian, sigma 0.5, radius 2)\n"
-            "  --runs R            timed runs per point, 1..99 (default 3; --quick 1)\n"
-            "  --threads N         worker threads, 0 = every core (default 0)\n"
-            "  --csv FILE          also write the rows as CSV (replaced whole, or not at\n"
-            "                      all when the run fails)\n"
-            "  --plot FILE         time (log) against PSNR, a curve per method, the Pareto\n"
-            "                      front dashed, drawn by gnuplot: PNG for a name ending\n"
-            "                      in .png, else SVG (replaced whole)\n"
-            "  --crops FILE        a crop of the ground truth and of each method at its\n"
-            "                      default (interp tol 1e-3, wavelet 1e-2, ewa 8, the\n"
-            "                      peer), each with its difference from the ground\n"
-            "                      truth times 20 below, where bilinear errs most;\n"
-            "                      gnuplot, PNG or SVG as --plot\n"
-            "  --methods LIST      only these, comma-separated: interp, wavelet, ewa,\n"
-            "                      trilinear, bilinear, imagemagick, openimageio\n"
-            "                      (default: all)\n"
-            "  --tols LIST         interp's tolerances, comma-separated, 1e-12..1, at\n"
-            "                      most 16 (default 0.1,0.03,0.01,0.003,0.001,1e-4,\n"
-            "                      1e-5,1e-6; --quick 0.01,0.001,1e-5)\n"
-            "  --no-peers          leave the peers out\n"
-            "  --cache DIR         where the ground truth is kept (default\n"
-            "                      $XDG_CACHE_HOME/wavetex, else ~/.cache/wavetex;\n"
-            "                      1- and 3-channel textures)\n"
-            "  --no-cache          compute the ground truth every time\n"
-            "  --quick             a short run: size 64, one run per point, fewer points\n"
-            "  -h, --help          show this help and exit\n"
-            "All work runs on the C path.\n");
+            "Options of bench trade:\n");
+    cli_options_help(f, trade_help);
+    fprintf(f, "All work runs on the C path.\n");
 }
 
 /* One point of the sweep. */
@@ -507,7 +431,8 @@ static void gnuplot_terminal(FILE *f, const char *path, int w, int h, int font)
 static int plot_svg(const char *dir, const char *path, const char *title, const trade_point *pt,
                     int npt)
 {
-    const char *const *names = trade_method_names;   /* a series each, in this order */
+    /* a series each, in this order */
+    const char *const *names = cli_opt_choices(CLI_O_TRADE_METHODS);
     /* gnuplot writes next to PATH, which then replaces PATH (one file system) */
     const size_t svg_len = strlen(path) + 32;
     char *dat = path_in(dir, "trade.dat"), *gp = path_in(dir, "trade.gp"), *svg = malloc(svg_len);
@@ -817,42 +742,22 @@ static int csv_finish(csv_out *c, const char *path, const char *scene, const cha
 
 int cli_bench_trade(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        { "texture", required_argument, NULL, OPT_T_TEXTURE },
-        { "scene", required_argument, NULL, OPT_T_SCENE },
-        { "perspective", required_argument, NULL, OPT_T_PERSPECTIVE },
-        { "homography", required_argument, NULL, OPT_T_HOMOGRAPHY },
-        { "size", required_argument, NULL, OPT_T_SIZE },
-        { "filter", required_argument, NULL, OPT_T_FILTER },
-        { "runs", required_argument, NULL, OPT_T_RUNS },
-        { "threads", required_argument, NULL, OPT_T_THREADS },
-        { "csv", required_argument, NULL, OPT_T_CSV },
-        { "cache", required_argument, NULL, OPT_T_CACHE },
-        { "no-cache", no_argument, NULL, OPT_T_NO_CACHE },
-        { "quick", no_argument, NULL, OPT_T_QUICK },
-        { "no-peers", no_argument, NULL, OPT_T_NO_PEERS },
-        { "plot", required_argument, NULL, OPT_T_PLOT },
-        { "crops", required_argument, NULL, OPT_T_CROPS },
-        { "methods", required_argument, NULL, OPT_T_METHODS },
-        { "tols", required_argument, NULL, OPT_T_TOLS },
-        { "help", no_argument, NULL, 'h' },
-        { NULL, 0, NULL, 0 },
-    };
     static const double tols_full[] = { 1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4, 1e-5, 1e-6 };
     static const double tols_quick[] = { 1e-2, 1e-3, 1e-5 };
     static const double wavelet_tols[] = { 1e-2, 1e-3 };
     static const double anisos_full[] = { 1, 2, 4, 8, 16, 32, 64 };
     static const double anisos_quick[] = { 1, 8 };
-    int texture = 0, scene = 0, c, rc = CLI_EXIT_FAILURE, quick = 0, no_cache = 0;
-    int have_hom = 0, have_persp = 0, no_peers = 0;
-    unsigned methods = (1u << TM_COUNT) - 1;
+    cli_opts o;
+    int texture = 0, scene, rc = CLI_EXIT_FAILURE, quick, no_cache;
+    int have_hom, have_persp, no_peers;
+    unsigned methods;
     double user_tols[16];
-    int n_user_tols = 0;
+    int n_user_tols;
     const char *scene_label;
-    int have_scene = 0, channels = 3, npt = 0, i, k, nt, na;
-    long size = -1, runs = -1, threads = 0;
-    const char *texture_file = NULL, *csv = NULL, *cache_dir = NULL, *texture_label, *plot = NULL;
-    const char *crops = NULL;
+    int have_scene, channels = 3, npt = 0, i, k, nt, na;
+    long size, runs, threads;
+    const char *texture_file = NULL, *csv, *cache_dir, *texture_label, *plot;
+    const char *crops;
     char tmpdir[4096] = "";
     char *cache_file = NULL, *cache_default = NULL;
     double hom[9], src[8], dst[8], gt_ms;
@@ -870,95 +775,47 @@ int cli_bench_trade(int argc, char **argv)
 
     memset(&img, 0, sizeof img);
     wt_prefilter_defaults(&filter, WT_FILTER_GAUSSIAN);
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
-        int count;
-        switch (c) {
-        case OPT_T_TEXTURE:
-            if (strcmp(optarg, "photo") == 0 || strcmp(optarg, "checker") == 0) {
-                texture = strcmp(optarg, "photo") == 0 ? 0 : 1;
-                texture_file = NULL;
-            } else {
-                texture = 2;
-                texture_file = optarg;
-            }
-            break;
-        case OPT_T_SCENE:
-            if (cli_parse_choice("--scene", optarg, trade_scene_names, &scene) != 0)
-                return CLI_EXIT_USAGE;
-            have_scene = 1;
-            break;
-        case OPT_T_PERSPECTIVE:
-            if (cli_parse_perspective(optarg, src, dst) != 0)
-                return CLI_EXIT_USAGE;
-            have_persp = 1;
-            break;
-        case OPT_T_HOMOGRAPHY:
-            if (cli_parse_double_list("--homography", optarg, -1e300, 1e300, NULL, hom, 9,
-                                      &count) != 0)
-                return CLI_EXIT_USAGE;
-            if (count != 9)
-                return cli_usage_error("--homography: expected 9 numbers, got %d", count);
-            have_hom = 1;
-            break;
-        case OPT_T_SIZE:
-            if (cli_parse_long("--size", optarg, 8, 2048, &size) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_T_FILTER:
-            if (wt_prefilter_by_name(optarg, &filter) != WT_OK)
-                return cli_usage_error("--filter: unknown prefilter '%s'", optarg);
-            break;
-        case OPT_T_RUNS:
-            if (cli_parse_long("--runs", optarg, 1, 99, &runs) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_T_THREADS:
-            if (cli_parse_long("--threads", optarg, 0, CLI_MAX_THREADS, &threads) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_T_CSV:
-            csv = optarg;
-            break;
-        case OPT_T_CACHE:
-            cache_dir = optarg;
-            break;
-        case OPT_T_NO_CACHE:
-            no_cache = 1;
-            break;
-        case OPT_T_QUICK:
-            quick = 1;
-            break;
-        case OPT_T_NO_PEERS:
-            no_peers = 1;
-            break;
-        case OPT_T_PLOT:
-            plot = optarg;
-            break;
-        case OPT_T_CROPS:
-            crops = optarg;
-            break;
-        case OPT_T_TOLS:
-            if (cli_parse_double_list("--tols", optarg, 1e-12, 1, NULL, user_tols, 16,
-                                      &n_user_tols) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_T_METHODS:
-            if (parse_methods(optarg, &methods) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'h':
-            cmd_bench_trade_help(stdout);
-            return CLI_EXIT_OK;
-        default:
-            return cli_getopt_error(c, argv, longopts);
+    if ((rc = cli_options_parse(argc, argv, CLI_CMD_BENCH_TRADE, cmd_bench_trade_help, &o)) !=
+            CLI_OPTS_PARSED ||
+        (rc = cli_options_no_operands(argc, argv)) != CLI_EXIT_OK)
+        return rc;
+    rc = CLI_EXIT_FAILURE;
+    if (cli_opt_given(&o, CLI_O_TRADE_TEXTURE)) {
+        const char *t = cli_opt_string(&o, CLI_O_TRADE_TEXTURE, NULL);
+        if (strcmp(t, "photo") == 0 || strcmp(t, "checker") == 0)
+            texture = strcmp(t, "photo") == 0 ? 0 : 1;
+        else {
+            texture = 2;
+            texture_file = t;
         }
     }
-    if (optind < argc)
-        return cli_usage_error("unexpected argument '%s'", argv[optind]);
+    have_scene = cli_opt_given(&o, CLI_O_TRADE_SCENE);
+    scene = cli_opt_index(&o, CLI_O_TRADE_SCENE, 0);
+    have_persp = cli_opt_given(&o, CLI_O_TRADE_PERSPECTIVE);
+    memcpy(src, o.v[CLI_O_TRADE_PERSPECTIVE].list, sizeof src);
+    memcpy(dst, o.v[CLI_O_TRADE_PERSPECTIVE].list + 8, sizeof dst);
+    have_hom = cli_opt_given(&o, CLI_O_TRADE_HOMOGRAPHY);
+    memcpy(hom, o.v[CLI_O_TRADE_HOMOGRAPHY].list, sizeof hom);
+    size = cli_opt_long(&o, CLI_O_TRADE_SIZE, -1);
+    if (cli_opt_given(&o, CLI_O_TRADE_FILTER))
+        wt_prefilter_by_name(cli_opt_string(&o, CLI_O_TRADE_FILTER, NULL), &filter);
+    runs = cli_opt_long(&o, CLI_O_TRADE_RUNS, -1);
+    threads = cli_opt_long(&o, CLI_O_TRADE_THREADS, 0);
+    csv = cli_opt_string(&o, CLI_O_TRADE_CSV, NULL);
+    cache_dir = cli_opt_string(&o, CLI_O_TRADE_CACHE, NULL);
+    no_cache = cli_opt_given(&o, CLI_O_TRADE_NO_CACHE);
+    quick = cli_opt_given(&o, CLI_O_TRADE_QUICK);
+    no_peers = cli_opt_given(&o, CLI_O_TRADE_NO_PEERS);
+    plot = cli_opt_string(&o, CLI_O_TRADE_PLOT, NULL);
+    crops = cli_opt_string(&o, CLI_O_TRADE_CROPS, NULL);
+    n_user_tols = o.v[CLI_O_TRADE_TOLS].count;
+    memcpy(user_tols, o.v[CLI_O_TRADE_TOLS].list, sizeof user_tols);
+    methods = (unsigned)cli_opt_long(&o, CLI_O_TRADE_METHODS, (1L << TM_COUNT) - 1);
     if (have_scene + have_hom + have_persp > 1)
         return cli_usage_error("--scene, --perspective and --homography are exclusive");
-    scene_label = have_hom ? "homography" : have_persp ? "perspective" : trade_scene_names[scene];
+    scene_label = have_hom     ? "homography"
+                  : have_persp ? "perspective"
+                               : cli_opt_choices(CLI_O_TRADE_SCENE)[scene];
     if (no_cache && cache_dir)
         return cli_usage_error("--cache and --no-cache are exclusive");
     n = (size_t)(size > 0 ? size : quick ? 64 : 256);

@@ -1,10 +1,15 @@
 /* wavetex compress: decompose a texture, keep the largest coefficients,
  * reconstruct, report what was kept and the PSNR. */
 #include "cli.h"
+#include "option_table.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
+
+static const cli_opt compress_help[] = { CLI_O_COMPRESS_KEEP,   CLI_O_COMPRESS_THRESHOLD,
+                                         CLI_O_COMPRESS_LEVELS, CLI_O_COMPRESS_WRAP,
+                                         CLI_O_BACKEND,         CLI_O_FALLBACK_CPU,
+                                         CLI_O_HELP,            CLI_O_END };
 
 void cmd_compress_help(FILE *f)
 {
@@ -22,17 +27,9 @@ void cmd_compress_help(FILE *f)
             "(peak 1.0; \"inf\" when exact), the positions kept per level and subband\n"
             "and the backend of the decomposition (in double: OpenCL needs fp64).\n"
             "\n"
-            "Options (exactly one of --keep and --threshold):\n"
-            "  --keep FRACTION     keep round(FRACTION * positions) largest, FRACTION in [0, 1]\n"
-            "  --threshold T       keep positions of magnitude > T, T >= 0\n"
-            "  --levels N          levels (default: as many as the period allows; "
-            "a level\n"
-            "                      halves each side, rounding up, while it is >= 6)\n"
-            "  --wrap W            periodic (default): IN is one period; mirror: the\n"
-            "                      symmetric 2w x 2h extension of IN is decomposed\n");
-    cli_backend_help(f);
+            "Options (exactly one of --keep and --threshold):\n");
+    cli_options_help(f, compress_help);
     fprintf(f,
-            "  -h, --help          show this help and exit\n"
             "\n"
             "Exit status: 0 ok; 1 I/O, bad image data (NaN, infinity, channel count) or\n"
             "the OpenCL device (none with --backend opencl, WAVETEX_DEVICE matching\n"
@@ -40,9 +37,6 @@ void cmd_compress_help(FILE *f)
             "error.\n");
 }
 
-enum { OPT_KEEP = 256, OPT_THRESHOLD, OPT_LEVELS, OPT_WRAP };
-
-static const char *const wrap_names[] = { "periodic", "mirror", NULL };
 static const char band_letters[4] = { 's', 'h', 'v', 'd' };
 
 static void print_report(const wt_compress_report *r)
@@ -66,18 +60,10 @@ static void print_report(const wt_compress_report *r)
 
 int cmd_compress(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        { "keep", required_argument, NULL, OPT_KEEP },
-        { "threshold", required_argument, NULL, OPT_THRESHOLD },
-        { "levels", required_argument, NULL, OPT_LEVELS },
-        { "wrap", required_argument, NULL, OPT_WRAP },
-        CLI_BACKEND_LONGOPTS,
-        { "help", no_argument, NULL, 'h' },
-        { NULL, 0, NULL, 0 },
-    };
-    double keep = -1.0, threshold = -1.0, psnr = 0.0;
-    int have_keep = 0, have_threshold = 0, wrap = WT_WRAP_PERIODIC;
-    long levels_opt = -1;
+    cli_opts o;
+    double keep, threshold, psnr = 0.0;
+    int have_keep, have_threshold, wrap;
+    long levels_opt;
     const char *in, *out;
     wtio_image img;
     wt_context *ctx = NULL;
@@ -90,44 +76,20 @@ int cmd_compress(int argc, char **argv)
     cli_backend be;
     char backend_text[400];
     size_t w, h, n;
-    int c, rc;
+    int rc;
     wt_status st;
 
-    cli_backend_init(&be);
-    opterr = 0;
     wtio_image_init(&img);
-    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
-        switch (c) {
-        case OPT_KEEP:
-            if (cli_parse_double("--keep", optarg, 0.0, 1.0, &keep) != 0)
-                return CLI_EXIT_USAGE;
-            have_keep = 1;
-            break;
-        case OPT_THRESHOLD:
-            if (cli_parse_double("--threshold", optarg, 0.0, HUGE_VAL, &threshold) != 0)
-                return CLI_EXIT_USAGE;
-            have_threshold = 1;
-            break;
-        case OPT_LEVELS:
-            if (cli_parse_long("--levels", optarg, 0, WT_MAX_LEVELS, &levels_opt) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_WRAP:
-            if (cli_parse_choice("--wrap", optarg, wrap_names, &wrap) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case CLI_OPT_BACKEND:
-        case CLI_OPT_FALLBACK_CPU:
-            if (cli_backend_option(&be, c, optarg) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'h':
-            cmd_compress_help(stdout);
-            return CLI_EXIT_OK;
-        default:
-            return cli_getopt_error(c, argv, longopts);
-        }
-    }
+    if ((rc = cli_options_parse(argc, argv, CLI_CMD_COMPRESS, cmd_compress_help, &o)) !=
+        CLI_OPTS_PARSED)
+        return rc;
+    have_keep = cli_opt_given(&o, CLI_O_COMPRESS_KEEP);
+    keep = cli_opt_double(&o, CLI_O_COMPRESS_KEEP, -1.0);
+    have_threshold = cli_opt_given(&o, CLI_O_COMPRESS_THRESHOLD);
+    threshold = cli_opt_double(&o, CLI_O_COMPRESS_THRESHOLD, -1.0);
+    levels_opt = cli_opt_long(&o, CLI_O_COMPRESS_LEVELS, -1);
+    wrap = cli_opt_index(&o, CLI_O_COMPRESS_WRAP, WT_WRAP_PERIODIC); /* wt_wrap's order */
+    cli_backend_from_options(&be, &o);
     if ((rc = cli_take_in_out(argc, argv, &in, &out)) != CLI_EXIT_OK)
         return rc;
     if (have_keep + have_threshold != 1)
@@ -206,8 +168,8 @@ int cmd_compress(int argc, char **argv)
 
     printf("input: %s, %zux%zu, %d channel%s\n", in, w, h, img.channels,
            img.channels == 1 ? "" : "s");
-    printf("levels: %d; wrap: %s; period: %zux%zu\n", report.levels, wrap_names[wrap],
-           info.period_w, info.period_h);
+    printf("levels: %d; wrap: %s; period: %zux%zu\n", report.levels,
+           cli_opt_choices(CLI_O_COMPRESS_WRAP)[wrap], info.period_w, info.period_h);
     if (have_keep)
         printf("budget: keep fraction %g\n", keep);
     else

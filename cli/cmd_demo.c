@@ -3,14 +3,18 @@
  * then warp a checkerboard plane towards the horizon with the wavelet method
  * and the direct ground truth, and report their agreement and cost. */
 #include "cli.h"
+#include "option_table.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 static const double budgets[] = { 0.005, 0.01, 0.02, 0.05, 0.10, 0.25, 1.0 };
 #define BUDGET_COUNT (sizeof budgets / sizeof budgets[0])
+
+static const cli_opt demo_help[] = { CLI_O_DEMO_OUT, CLI_O_DEMO_SIZE,    CLI_O_DEMO_WARP_SIZE,
+                                     CLI_O_BACKEND,  CLI_O_FALLBACK_CPU, CLI_O_HELP,
+                                     CLI_O_END };
 
 void cmd_demo_help(FILE *f)
 {
@@ -36,21 +40,14 @@ void cmd_demo_help(FILE *f)
             "The backend runs the decompositions (where the device has fp64) and the\n"
             "wavelet method's merge, as for 'wavetex warp'.\n"
             "\n"
-            "Options:\n"
-            "  --out DIR           output directory (default: demo-out)\n"
-            "  --size N            scene side, 8 to 8192 (default 512)\n"
-            "  --warp-size M       side of the warped image, 0 (no warp) to 1024\n"
-            "                      (default 64)\n");
-    cli_backend_help(f);
+            "Options:\n");
+    cli_options_help(f, demo_help);
     fprintf(f,
-            "  -h, --help          show this help and exit\n"
             "\n"
             "Exit status: 0 ok; 1 I/O failure, or the OpenCL device (none with --backend\n"
             "opencl, WAVETEX_DEVICE matching nothing, a build or run failure) without\n"
             "--fallback-cpu; 2 usage error.\n");
 }
-
-enum { OPT_OUT = 256, OPT_SIZE, OPT_WARP_SIZE };
 
 static int join_path(char *buf, size_t cap, const char *dir, const char *name)
 {
@@ -174,16 +171,9 @@ done:
 
 int cmd_demo(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        { "out", required_argument, NULL, OPT_OUT },
-        { "size", required_argument, NULL, OPT_SIZE },
-        { "warp-size", required_argument, NULL, OPT_WARP_SIZE },
-        CLI_BACKEND_LONGOPTS,
-        { "help", no_argument, NULL, 'h' },
-        { NULL, 0, NULL, 0 },
-    };
-    const char *dir = "demo-out";
-    long size = 512, warp_size = 64;
+    cli_opts o;
+    const char *dir;
+    long size, warp_size;
     float *scene = NULL, *recon = NULL;
     wt_context *ctx = NULL;
     wt_texture *tex = NULL;
@@ -194,42 +184,19 @@ int cmd_demo(int argc, char **argv)
     double psnrs[BUDGET_COUNT];
     char path[4096], name[64];
     size_t n, b;
-    int c, rc = CLI_EXIT_FAILURE;
+    int parsed, rc = CLI_EXIT_FAILURE;
     wt_status st;
     cli_backend be;
     char backend_text[400];
 
-    cli_backend_init(&be);
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
-        switch (c) {
-        case OPT_OUT:
-            if (optarg[0] == '\0')
-                return cli_usage_error("--out: empty directory name");
-            dir = optarg;
-            break;
-        case OPT_SIZE:
-            if (cli_parse_long("--size", optarg, 8, 8192, &size) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_WARP_SIZE:
-            if (cli_parse_long("--warp-size", optarg, 0, 1024, &warp_size) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case CLI_OPT_BACKEND:
-        case CLI_OPT_FALLBACK_CPU:
-            if (cli_backend_option(&be, c, optarg) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'h':
-            cmd_demo_help(stdout);
-            return CLI_EXIT_OK;
-        default:
-            return cli_getopt_error(c, argv, longopts);
-        }
-    }
-    if (optind < argc)
-        return cli_usage_error("unexpected argument '%s'", argv[optind]);
+    if ((parsed = cli_options_parse(argc, argv, CLI_CMD_DEMO, cmd_demo_help, &o)) !=
+            CLI_OPTS_PARSED ||
+        (parsed = cli_options_no_operands(argc, argv)) != CLI_EXIT_OK)
+        return parsed;
+    dir = cli_opt_string(&o, CLI_O_DEMO_OUT, "demo-out");
+    size = cli_opt_long(&o, CLI_O_DEMO_SIZE, 512);
+    warp_size = cli_opt_long(&o, CLI_O_DEMO_WARP_SIZE, 64);
+    cli_backend_from_options(&be, &o);
 
     n = (size_t)size * (size_t)size * 3;
     scene = malloc(n * sizeof *scene);

@@ -1,11 +1,15 @@
 /* wavetex dwt: forward or inverse 2-D D6 transform of every channel of an image. */
 #include "cli.h"
+#include "option_table.h"
 
 #include <float.h>
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+static const cli_opt dwt_help[] = { CLI_O_DWT_LEVELS,  CLI_O_DWT_INVERSE,  CLI_O_DWT_PRECISION,
+                                    CLI_O_BACKEND,     CLI_O_FALLBACK_CPU, CLI_O_HELP,
+                                    CLI_O_END };
 
 void cmd_dwt_help(FILE *f)
 {
@@ -18,20 +22,9 @@ void cmd_dwt_help(FILE *f)
             "OUT must be a format that stores float32 exactly: .exr, .tif, .tiff or\n"
             ".pfm (PFM holds 1 or 3 channels).\n"
             "\n"
-            "Options:\n"
-            "  --levels N          levels to take (default: as many as the size allows;\n"
-            "                      a level is taken along an axis while its size is\n"
-            "                      even and >= 6, and a 2-D transform takes the smaller\n"
-            "                      count of the two axes)\n"
-            "  --inverse           read a layout written by 'wavetex dwt' (same --levels)\n"
-            "                      and write the image it came from\n"
-            "  --precision P       float (default) or double: the plane is converted to\n"
-            "                      double, transformed and converted back to float\n"
-            "                      (on OpenCL it needs fp64: without it the default\n"
-            "                      backend is cpu)\n");
-    cli_backend_help(f);
+            "Options:\n");
+    cli_options_help(f, dwt_help);
     fprintf(f,
-            "  -h, --help          show this help and exit\n"
             "\n"
             "Layout (Mallat): the coarsest scaling block s is at the top left. At level j,\n"
             "with block size w_j x h_j (w_j = width / 2^j), the detail blocks are\n"
@@ -55,10 +48,6 @@ void cmd_dwt_help(FILE *f)
             "nothing, a build or run failure) without --fallback-cpu; 2 usage error (bad\n"
             "option or number, too many levels, OUT format).\n");
 }
-
-enum { OPT_LEVELS = 256, OPT_INVERSE, OPT_PRECISION };
-
-static const char *const precision_names[] = { "float", "double", NULL };
 
 /* Transforms channel `ch` of the interleaved image in place. */
 static wt_status transform_channel(wt_context *ctx, wt_backend backend, wt_precision prec,
@@ -94,55 +83,28 @@ static wt_status transform_channel(wt_context *ctx, wt_backend backend, wt_preci
 
 int cmd_dwt(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        { "levels", required_argument, NULL, OPT_LEVELS },
-        { "inverse", no_argument, NULL, OPT_INVERSE },
-        { "precision", required_argument, NULL, OPT_PRECISION },
-        CLI_BACKEND_LONGOPTS,
-        { "help", no_argument, NULL, 'h' },
-        { NULL, 0, NULL, 0 },
-    };
-    long levels_opt = -1;
-    int inverse = 0, precision = WT_PRECISION_FLOAT;
+    cli_opts o;
+    long levels_opt;
+    int inverse, precision;
     cli_backend be;
     char backend_text[400];
     const char *in, *out;
     wtio_image img;
     wt_context *ctx = NULL;
     void *plane = NULL;
-    int c, max_levels, levels, rc;
+    int max_levels, levels, rc;
     size_t ch, w, h;
     double in_peak = 0;
     wt_status st;
 
-    cli_backend_init(&be);
-    opterr = 0;
     wtio_image_init(&img);
-    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
-        switch (c) {
-        case OPT_LEVELS:
-            if (cli_parse_long("--levels", optarg, 0, WT_MAX_LEVELS, &levels_opt) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_INVERSE:
-            inverse = 1;
-            break;
-        case CLI_OPT_BACKEND:
-        case CLI_OPT_FALLBACK_CPU:
-            if (cli_backend_option(&be, c, optarg) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_PRECISION:
-            if (cli_parse_choice("--precision", optarg, precision_names, &precision) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'h':
-            cmd_dwt_help(stdout);
-            return CLI_EXIT_OK;
-        default:
-            return cli_getopt_error(c, argv, longopts);
-        }
-    }
+    if ((rc = cli_options_parse(argc, argv, CLI_CMD_DWT, cmd_dwt_help, &o)) != CLI_OPTS_PARSED)
+        return rc;
+    levels_opt = cli_opt_long(&o, CLI_O_DWT_LEVELS, -1);
+    inverse = cli_opt_given(&o, CLI_O_DWT_INVERSE);
+    /* --precision's choices are in wt_precision's order */
+    precision = cli_opt_index(&o, CLI_O_DWT_PRECISION, WT_PRECISION_FLOAT);
+    cli_backend_from_options(&be, &o);
     if ((rc = cli_take_in_out(argc, argv, &in, &out)) != CLI_EXIT_OK)
         return rc;
     if (wtio_output_kind(out) != WTIO_KIND_FLOAT) {
@@ -229,7 +191,7 @@ int cmd_dwt(int argc, char **argv)
     printf("%s: %zux%zu, %d channel%s, %d level%s, %s, %s, %s -> %s\n",
            inverse ? "inverse" : "forward", w, h, img.channels, img.channels == 1 ? "" : "s",
            levels, levels == 1 ? "" : "s", cli_backend_name(be.backend),
-           precision_names[precision], in, out);
+           cli_opt_choices(CLI_O_DWT_PRECISION)[precision], in, out);
     cli_backend_describe(&be, backend_text, sizeof backend_text);
     printf("backend: %s\n", backend_text);
     rc = CLI_EXIT_OK;

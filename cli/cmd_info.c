@@ -1,8 +1,11 @@
 /* wavetex info: version, OpenCL platforms and devices, the device selected. */
 #include "cli.h"
+#include "option_table.h"
 
-#include <getopt.h>
 #include <stdlib.h>
+
+static const cli_opt info_help[] = { CLI_O_BACKEND, CLI_O_FALLBACK_CPU, CLI_O_HELP,
+                                     CLI_O_END };
 
 void cmd_info_help(FILE *f)
 {
@@ -21,9 +24,8 @@ void cmd_info_help(FILE *f)
             "and it is the default backend.\n"
             "\n"
             "Options:\n");
-    cli_backend_help(f);
+    cli_options_help(f, info_help);
     fprintf(f,
-            "  -h, --help          show this help and exit\n"
             "\n"
             "Exit status: 0 ok; 1 WAVETEX_DEVICE matches no device, the device cannot\n"
             "be opened, or --backend opencl without a device (each without\n"
@@ -42,38 +44,21 @@ static void print_device(const wt_device_info *d)
 
 int cmd_info(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        CLI_BACKEND_LONGOPTS,
-        { "help", no_argument, NULL, 'h' },
-        { NULL, 0, NULL, 0 },
-    };
+    cli_opts o;
     wt_device_info first[16];
     wt_device_info *infos = first;
     wt_context *ctx = NULL;
     wt_status st, why_cpu;
     const char *env;
-    int count = 0, shown, i, c;
+    int count = 0, shown, i, parsed;
     cli_backend be;
     char backend_text[400];
 
-    cli_backend_init(&be);
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
-        switch (c) {
-        case CLI_OPT_BACKEND:
-        case CLI_OPT_FALLBACK_CPU:
-            if (cli_backend_option(&be, c, optarg) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case 'h':
-            cmd_info_help(stdout);
-            return CLI_EXIT_OK;
-        default:
-            return cli_getopt_error(c, argv, longopts);
-        }
-    }
-    if (optind < argc)
-        return cli_usage_error("unexpected argument '%s'", argv[optind]);
+    if ((parsed = cli_options_parse(argc, argv, CLI_CMD_INFO, cmd_info_help, &o)) !=
+            CLI_OPTS_PARSED ||
+        (parsed = cli_options_no_operands(argc, argv)) != CLI_EXIT_OK)
+        return parsed;
+    cli_backend_from_options(&be, &o);
 
     printf("wavetex %s (libwavetex %s)\n", WT_VERSION_STRING, wt_version_string());
 

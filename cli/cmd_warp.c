@@ -2,30 +2,39 @@
  * screen-space prefilter (the wavelet method or a direct ground truth),
  * optionally against the ground truth, with per-pixel statistics. */
 #include "cli.h"
+#include "option_table.h"
 
 #include <ctype.h>
 #include <float.h>
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-const char *const cli_method_names[] = { "wavelet",  "direct",    "direct-d6", "interp",
-                                         "bilinear", "trilinear", "ewa",       NULL };
-
+/* warp's --help, its option lines from the table (cli/option_table.c). */
+static const cli_opt warp_mapping_help[] = {
+    CLI_O_WARP_HOMOGRAPHY, CLI_O_WARP_PERSPECTIVE, CLI_O_NOTE_TRANSFORMS, CLI_O_WARP_ROTATE,
+    CLI_O_WARP_SCALE,      CLI_O_WARP_TRANSLATE,   CLI_O_WARP_AFFINE,     CLI_O_WARP_ORIGIN,
+    CLI_O_END
+};
+static const cli_opt warp_options_help[] = {
+    CLI_O_WARP_SIZE,         CLI_O_WARP_FILTER,       CLI_O_WARP_SIGMA,
+    CLI_O_WARP_RADIUS,       CLI_O_WARP_METHOD,       CLI_O_WARP_MAX_ANISO,
+    CLI_O_WARP_TOL,          CLI_O_WARP_ALPHA,        CLI_O_WARP_DETAIL_TOL,
+    CLI_O_WARP_ANISO_LEVELS, CLI_O_WARP_SHEAR,        CLI_O_WARP_MODEL,
+    CLI_O_WARP_ERROR_MAP,    CLI_O_WARP_REFINE_TOL,   CLI_O_WARP_PATCH_LEVELS,
+    CLI_O_WARP_FILTER_THRESHOLD, CLI_O_WARP_MAX_DEPTH, CLI_O_WARP_KEEP,
+    CLI_O_WARP_LEVELS,       CLI_O_WARP_WRAP,         CLI_O_WARP_BACKGROUND,
+    CLI_O_WARP_BORDER,       CLI_O_WARP_HORIZON,      CLI_O_WARP_COMPARE,
+    CLI_O_WARP_STATS,        CLI_O_COLORSPACE,        CLI_O_NO_PREMULTIPLY,
+    CLI_O_TYPE,              CLI_O_BACKEND,           CLI_O_FALLBACK_CPU,
+    CLI_O_NOTE_FALLBACK_WARP, CLI_O_THREADS,          CLI_O_TILE,
+    CLI_O_WARP_MERGE_PRECISION, CLI_O_WARP_INTERP_DEVICE, CLI_O_WARP_VERBOSE,
+    CLI_O_WARP_DRY_RUN,      CLI_O_WARP_FORCE,        CLI_O_HELP,
+    CLI_O_END
+};
 
 void cmd_warp_help(FILE *f)
 {
-    wt_warp_params d;
-    wt_prefilter g;
-    double radius[WT_FILTER_USER];
-    int k;
-    wt_warp_params_defaults(&d);
-    for (k = 0; k < WT_FILTER_USER; ++k) {
-        wt_prefilter_defaults(&g, (wt_filter_kind)k);
-        radius[k] = g.radius;
-    }
-    wt_prefilter_defaults(&g, WT_FILTER_GAUSSIAN);
     fprintf(f,
             "Usage: wavetex warp IN OUT (--homography H | --perspective POINTS |\n"
             "                            TRANSFORM... [--origin center|corner])\n"
@@ -61,155 +70,19 @@ void cmd_warp_help(FILE *f)
             "  The homography H maps texture (u, v, 1) to output (X, Y, W), the output\n"
             "  point being (X/W, Y/W); the visible plane is where W > 0.\n"
             "\n"
-            "Mapping (exactly one):\n"
-            "  --homography H      nine comma-separated numbers, row-major:\n"
-            "                      h00,h01,h02,h10,h11,h12,h20,h21,h22 (identity:\n"
-            "                      1,0,0,0,1,0,0,0,1; minify by 4: 0.25,0,0,0,0.25,0,0,0,1)\n"
-            "  --perspective P     four pairs 'u,v x,y', a texture point then the output\n"
-            "                      point it goes to, as ImageMagick's -distort\n"
-            "                      Perspective (source, then destination), e.g.\n"
-            "                      '0,0 16,8  64,0 48,8  64,64 64,64  0,64 0,64'; or\n"
-            "                      ImageMagick's form, 16 comma-separated numbers\n"
-            "                      u1,v1,x1,y1,...,u4,v4,x4,y4, e.g.\n"
-            "                      0,0,16,8,64,0,48,8,64,64,64,64,0,64,0,64\n");
+            "Mapping (exactly one):\n");
+    cli_options_help(f, warp_mapping_help);
+    fprintf(f, "\n"
+               "Options:\n");
+    cli_options_help(f, warp_options_help);
     fprintf(f,
-            "  TRANSFORM...        one or more of the next four, each as often as wanted;\n"
-            "                      they compose in the order given, the first given\n"
-            "                      acting on the texture first (M = A_n ... A_1):\n"
-            "  --rotate DEG        rotate by DEG degrees, clockwise on screen (rows count\n"
-            "                      down; as ImageMagick's -rotate): [cos -sin; sin cos]\n"
-            "  --scale S|SXxSY     scale by S, or by SX along x and SY along y; S > 1\n"
-            "                      magnifies; each in (0, 1e6]\n"
-            "  --translate X,Y     move by (X, Y) output pixels\n"
-            "  --affine a,b,c,d,e,f  X = a u + b v + c, Y = d u + e v + f (the first two\n"
-            "                      rows of a homography)\n"
-            "  --origin O          where the transforms act: center (default), about the\n"
-            "                      images' centres, H = T(ow/2, oh/2) M T(-w/2, -h/2)\n"
-            "                      (IN w x h, OUT ow x oh, T a translation); corner,\n"
-            "                      about their top-left corners, H = M\n"
-            "\n");
-    fprintf(f,
-            "Options:\n"
-            "  --size WxH          output size (default: the size of IN)\n"
-            "  --filter NAME       prefilter: gaussian (default), box, tent, raised-cosine,\n"
-            "                      mitchell, lanczos3, disc\n"
-            "  --sigma S           gaussian standard deviation, output pixels (default %g)\n"
-            "  --radius R          support radius in output pixels (defaults: gaussian %g,\n"
-            "                      box %g, tent %g, raised-cosine %g, mitchell %g,\n"
-            "                      lanczos3 %g, disc %g)\n",
-            g.sigma, radius[WT_FILTER_GAUSSIAN], radius[WT_FILTER_BOX], radius[WT_FILTER_TENT],
-            radius[WT_FILTER_RAISED_COSINE], radius[WT_FILTER_MITCHELL],
-            radius[WT_FILTER_LANCZOS3], radius[WT_FILTER_DISC]);
-    fprintf(f,
-            "  --method M          interp (default): the warped filter sampled on the\n"
-            "                      lattice of a texture pyramid level chosen per pixel,\n"
-            "                      with details of the interpolating transform where one\n"
-            "                      level is not enough; wavelet: the paper's method;\n"
-            "                      direct: ground truth, the sum over texel centres of the\n"
-            "                      texel times the warped filter; direct-d6: ground truth,\n"
-            "                      the integral of the warped filter against the D6\n"
-            "                      reconstruction; baselines (texel model): bilinear,\n"
-            "                      the bilinear interpolant at the centre's preimage (no\n"
-            "                      prefilter); trilinear, a box-filtered MIP pyramid at\n"
-            "                      the footprint's larger axis, as GPUs do; ewa, the\n"
-            "                      elliptical weighted average on the MIP pyramid with\n"
-            "                      the prefilter's profile (after pbrt-v4)\n"
-            "  --max-aniso A       ewa: the ellipse's major axis is at most A times its\n"
-            "                      minor (the minor is lengthened), 1..1024 (default %g)\n"
-            "  --tol T             quality, 0 < T < 1 (default %g); sets --alpha and\n"
-            "                      --detail-tol (interp) and the next three (wavelet),\n"
-            "                      each of which overrides it:\n"
-            "  --alpha A           interp level rule: the lattice step is at most A times\n"
-            "                      the prefilter's scale along each footprint axis,\n"
-            "                      0 < A < 64 (default: min(2.2, (tol / 1e-3)^(1/6));\n"
-            "                      at most 1.5 for lanczos3 and mitchell)\n"
-            "  --detail-tol T      interp: keep a detail where its weight exceeds T times\n"
-            "                      the pixel's weight, 0 <= T <= 1 (default: tol / 10;\n"
-            "                      at most 1e-3 for lanczos3 and mitchell)\n"
-            "  --aniso-levels N    interp: the lattice steps along u and v may differ by\n"
-            "                      up to 2^N, so that a footprint stretched along an\n"
-            "                      axis samples at its own scale along each, 0..16\n"
-            "                      (default 6; 0: one step, the short axis's)\n"
-            "  --shear N           interp: a footprint along a diagonal of the texture\n"
-            "                      may sample in the texture sheared by an integer up\n"
-            "                      to N texels per row or column (the same texels,\n"
-            "                      re-indexed; texel model, periodic and mirror wraps),\n"
-            "                      0..16 (default 16; 0: never)\n"
-            "  --model M           interp's texture model: texel (default; the texel-centre\n"
-            "                      sum, as direct) or d6 (the D6 reconstruction, as\n"
-            "                      direct-d6; periodic and mirror wraps)\n"
-            "  --error-map FILE    interp: also write the per-pixel error estimate (what\n"
-            "                      the tolerance dropped, in the texture's units) as a\n"
-            "                      1-channel image\n"
-            "  --refine-tol T      refine a quadtree cell while its largest error times\n"
-            "                      its area exceeds T times the filter's integral\n"
-            "                      (default: tol)\n"
-            "  --patch-levels N    truncation of the interpolant's representation,\n"
-            "                      1..6 (default: 2 above tol 3e-3, 3 down to 3e-4, else 4)\n"
-            "  --filter-threshold T  drop filter coefficients below T times the largest\n"
-            "                      (default: tol / 10)\n"
-            "  --max-depth N       wavelet: bound on the quadtree depth, 1..16; interp:\n"
-            "                      levels of details below the sampled one, 0..16\n"
-            "                      (0: the samples alone) (default 8)\n"
-            "  --keep F            first keep only round(F * positions) largest coefficient\n"
-            "                      positions of the texture, F in [0, 1] (default: all);\n"
-            "                      the wavelet and interp methods see the result, the\n"
-            "                      direct methods read the texels and the uncompressed\n"
-            "                      D6 model\n"
-            "  --levels N          decomposition levels (default: as many as the period\n"
-            "                      allows; a level halves each side, rounding up, while\n"
-            "                      it is >= 6)\n"
-            "  --wrap W            beyond the texture: periodic (default), mirror, clamp\n"
-            "                      (the edge texels repeat) or border (the --border\n"
-            "                      colour)\n"
-            "  --background C      colour beyond the horizon (default 0)\n"
-            "  --border C          colour outside the texture for --wrap border (default 0)\n"
-            "  --horizon-periods K an output pixel that covers more than K texture periods\n"
-            "                      gets the texture's average there (K > 0, default %g)\n",
-            d.max_aniso, d.tol, d.horizon_periods);
-    fprintf(f,
-            "  --compare M         also run the ground truth M (direct or direct-d6) on the\n"
-            "                      same scene; print the PSNR of OUT against it (peak 1.0),\n"
-            "                      the largest absolute difference and both times\n"
-            "  --stats             per output pixel, mean and max: sampled level, filter\n"
-            "                      samples, coefficients and the error estimate (interp),\n"
-            "                      quadtree patches, filter coefficients and merge pairs\n"
-            "                      (wavelet), texels summed (direct); the time in filter\n"
-            "                      build and in merge (on\n"
-            "                      OpenCL also packing and transfers); the threads used\n"
-            "                      and where the merge ran, in what precision\n");
-    cli_pixel_help(f);
-    cli_backend_help(f);
-    fprintf(f,
-            "                      (warp: without --backend, an OpenCL device that is\n"
-            "                      this machine's CPU, such as PoCL's, is left for the\n"
-            "                      C path, which is as fast on the same cores; a GPU is\n"
-            "                      used)\n");
-    fprintf(f,
-            "  --threads N         host worker threads, 0 (default: every core) to %d\n"
-            "  --tile N            output pixels per tile, 0 (default: %d) to %d\n"
-            "  --merge-precision P accumulation of the OpenCL merge: double (default,\n"
-            "                      where the device has fp64) or float (compensated)\n"
-            "  --interp-device D   interp on OpenCL: sample (default: the device samples\n"
-            "                      the filter of every pixel that needs no details, the\n"
-            "                      host does the others) or merge (the host builds every\n"
-            "                      filter, the device merges); the same image either way\n"
-            "  --verbose           print the resolved warp (below) on stderr before the\n"
-            "                      work starts\n"
-            "  --dry-run           read IN, resolve the warp and print it on stdout, then\n"
-            "                      exit 0 without writing OUT or the error map\n"
-            "  --force             run a warp estimated to take more than 10 minutes\n"
-            "                      (below: the work bound)\n"
-            "  -h, --help          show this help and exit\n"
             "\n"
             "OpenCL runs the interp method (see --interp-device), the texture's\n"
             "decomposition where a method needs it (in double, where the device has\n"
             "fp64; else the CPU does) and the wavelet method's merge (in double where\n"
             "the device has fp64, else in float with compensated summation); the\n"
             "wavelet filters are built, and the direct methods run, on the host threads.\n"
-            "\n",
-            CLI_MAX_THREADS, CLI_DEFAULT_TILE, CLI_MAX_TILE);
-    fprintf(f,
+            "\n"
             "A colour C is one number for all channels or one per channel, comma-separated.\n"
             "Input pixels must be finite. A progress bar, with the elapsed time and an\n"
             "estimate of the time left, is drawn on stderr when stderr is a terminal.\n"
@@ -249,56 +122,6 @@ void cmd_warp_help(FILE *f)
             "  wavetex warp sprite.png sprite-turned.png --rotate 20 --scale 0.375 --size 48x48\n"
             "  wavetex warp tex.exr small.exr --homography 0.25,0,0,0,0.25,0,0,0,1 --size 128x128\n");
 }
-
-enum {
-    OPT_HOMOGRAPHY = 256,
-    OPT_PERSPECTIVE,
-    OPT_SIZE,
-    OPT_FILTER,
-    OPT_SIGMA,
-    OPT_RADIUS,
-    OPT_METHOD,
-    OPT_TOL,
-    OPT_KEEP,
-    OPT_LEVELS,
-    OPT_WRAP,
-    OPT_BACKGROUND,
-    OPT_BORDER,
-    OPT_HORIZON,
-    OPT_COMPARE,
-    OPT_STATS,
-    OPT_REFINE_TOL,
-    OPT_PATCH_LEVELS,
-    OPT_FILTER_THRESHOLD,
-    OPT_MAX_DEPTH,
-    OPT_THREADS,
-    OPT_TILE,
-    OPT_MERGE_PRECISION,
-    OPT_ALPHA,
-    OPT_DETAIL_TOL,
-    OPT_MODEL,
-    OPT_ERROR_MAP,
-    OPT_INTERP_DEVICE,
-    OPT_ANISO_LEVELS,
-    OPT_SHEAR,
-    OPT_MAX_ANISO,
-    OPT_ROTATE,
-    OPT_SCALE,
-    OPT_TRANSLATE,
-    OPT_AFFINE,
-    OPT_ORIGIN,
-    OPT_VERBOSE,
-    OPT_DRY_RUN,
-    OPT_FORCE
-};
-
-static const char *const wrap_names[] = { "periodic", "mirror", "clamp", "border", NULL };
-static const char *const compare_names[] = { "direct", "direct-d6", NULL };
-static const char *const hom_names[] = { "h00", "h01", "h02", "h10", "h11",
-                                         "h12", "h20", "h21", "h22" };
-
-/* Largest --sigma and --radius, in output pixels. */
-#define MAX_FILTER_SIZE 1024.0
 
 void cli_warp_bar_begin(cli_warp_bar *bar, const char *label, size_t rows)
 {
@@ -362,28 +185,8 @@ void cli_print_warp_stats(const char *indent, wt_method method, const wt_warp_st
     }
 }
 
-/* The names of every built-in filter, for messages: "gaussian, box, ...". */
-static void filter_list(char *buf, size_t cap)
-{
-    size_t used = 0;
-    int k;
-    buf[0] = '\0';
-    for (k = WT_FILTER_GAUSSIAN; k < WT_FILTER_USER; ++k) {
-        const int n = snprintf(buf + used, cap - used, "%s%s", k ? ", " : "",
-                               wt_prefilter_name((wt_filter_kind)k));
-        if (n < 0 || (size_t)n >= cap - used)
-            break;
-        used += (size_t)n;
-    }
-}
-
-/* A colour option: 1 value or one per channel. */
-typedef struct colour_opt {
-    int given, count;
-    double v[4];
-} colour_opt;
-
-static int check_colour(const char *option, const colour_opt *c, int channels, float out[4])
+/* A colour option (--background, --border): 1 value or one per channel. */
+static int check_colour(const char *option, const cli_opt_value *c, int channels, float out[4])
 {
     int i;
     for (i = 0; i < 4; ++i)
@@ -394,7 +197,7 @@ static int check_colour(const char *option, const colour_opt *c, int channels, f
         return cli_usage_error("%s: %d values for a %d-channel image (give 1 or %d)", option,
                                c->count, channels, channels);
     for (i = 0; i < channels; ++i)
-        out[i] = (float)c->v[c->count == 1 ? 0 : i];
+        out[i] = (float)c->list[c->count == 1 ? 0 : i];
     return CLI_EXIT_OK;
 }
 
@@ -437,72 +240,25 @@ static void print_colour(const char *name, const float *c, int channels)
 
 int cmd_warp(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        { "homography", required_argument, NULL, OPT_HOMOGRAPHY },
-        { "perspective", required_argument, NULL, OPT_PERSPECTIVE },
-        { "size", required_argument, NULL, OPT_SIZE },
-        { "filter", required_argument, NULL, OPT_FILTER },
-        { "sigma", required_argument, NULL, OPT_SIGMA },
-        { "radius", required_argument, NULL, OPT_RADIUS },
-        { "method", required_argument, NULL, OPT_METHOD },
-        { "tol", required_argument, NULL, OPT_TOL },
-        { "keep", required_argument, NULL, OPT_KEEP },
-        { "levels", required_argument, NULL, OPT_LEVELS },
-        { "wrap", required_argument, NULL, OPT_WRAP },
-        { "background", required_argument, NULL, OPT_BACKGROUND },
-        { "border", required_argument, NULL, OPT_BORDER },
-        { "horizon-periods", required_argument, NULL, OPT_HORIZON },
-        { "max-aniso", required_argument, NULL, OPT_MAX_ANISO },
-        { "compare", required_argument, NULL, OPT_COMPARE },
-        { "stats", no_argument, NULL, OPT_STATS },
-        { "refine-tol", required_argument, NULL, OPT_REFINE_TOL },
-        { "patch-levels", required_argument, NULL, OPT_PATCH_LEVELS },
-        { "filter-threshold", required_argument, NULL, OPT_FILTER_THRESHOLD },
-        { "max-depth", required_argument, NULL, OPT_MAX_DEPTH },
-        { "threads", required_argument, NULL, OPT_THREADS },
-        { "tile", required_argument, NULL, OPT_TILE },
-        { "merge-precision", required_argument, NULL, OPT_MERGE_PRECISION },
-        { "interp-device", required_argument, NULL, OPT_INTERP_DEVICE },
-        { "aniso-levels", required_argument, NULL, OPT_ANISO_LEVELS },
-        { "shear", required_argument, NULL, OPT_SHEAR },
-        { "alpha", required_argument, NULL, OPT_ALPHA },
-        { "detail-tol", required_argument, NULL, OPT_DETAIL_TOL },
-        { "model", required_argument, NULL, OPT_MODEL },
-        { "error-map", required_argument, NULL, OPT_ERROR_MAP },
-        { "rotate", required_argument, NULL, OPT_ROTATE },
-        { "scale", required_argument, NULL, OPT_SCALE },
-        { "translate", required_argument, NULL, OPT_TRANSLATE },
-        { "affine", required_argument, NULL, OPT_AFFINE },
-        { "origin", required_argument, NULL, OPT_ORIGIN },
-        { "verbose", no_argument, NULL, OPT_VERBOSE },
-        { "dry-run", no_argument, NULL, OPT_DRY_RUN },
-        { "force", no_argument, NULL, OPT_FORCE },
-        CLI_BACKEND_LONGOPTS,
-        CLI_PIXEL_LONGOPTS,
-        { "help", no_argument, NULL, 'h' },
-        { NULL, 0, NULL, 0 },
-    };
-    double hom[9], src[8], dst[8];
-    int have_hom = 0, have_persp = 0, have_size = 0, have_sigma = 0, have_radius = 0;
-    int have_keep = 0, have_tol = 0, have_horizon = 0, stats_opt = 0;
-    int method = WT_METHOD_INTERP, compare = -1, wrap = WT_WRAP_PERIODIC, n;
-    int model = WT_MODEL_TEXEL;
-    double sigma = 0.0, radius = 0.0, tol = 0.0, keep = 1.0, horizon = 0.0;
+    cli_opts o;
+    double hom[9];
+    const double *src, *dst; /* --perspective's points */
+    int have_hom, have_persp, have_size, have_sigma, have_radius;
+    int have_keep, have_tol, have_horizon, stats_opt;
+    int method, compare, wrap, model;
+    double sigma, radius, tol, keep, horizon;
     /* detailed settings; negative = not given, taken from --tol */
-    double refine_tol = -1.0, filter_threshold = -1.0, alpha = -1.0, detail_tol = -1.0;
-    double max_aniso = -1.0;
-    const char *error_map = NULL;
+    double refine_tol, filter_threshold, alpha, detail_tol, max_aniso;
+    const char *error_map;
     float *error_values = NULL;
-    long patch_levels = -1, max_depth = -1, aniso_levels = -1, shear = -1;
+    long patch_levels, max_depth, aniso_levels, shear;
     int tex_levels = 0;
-    long levels_opt = -1, threads = 0, tile = 0;
-    int merge_precision = WT_PRECISION_DOUBLE;
-    int interp_device = WT_INTERP_DEVICE_SAMPLE;
+    long levels_opt, threads, tile;
+    int merge_precision, interp_device;
     size_t out_w = 0, out_h = 0, w, h, count, i;
-    const char *filter_name = "gaussian";
-    colour_opt background = { 0, 0, { 0, 0, 0, 0 } }, border = { 0, 0, { 0, 0, 0, 0 } };
+    const char *filter_name;
+    const cli_opt_value *background, *border;
     const char *in, *out;
-    char names[160];
     wtio_image img;
     cli_pixel_opts pixel_opts;
     cli_pixel_state pixel_state;
@@ -520,234 +276,90 @@ int cmd_warp(int argc, char **argv)
     double ms = 0.0, ref_ms = 0.0, psnr = 0.0, max_err = 0.0;
     cli_backend be;
     char backend_text[400];
-    int c, rc;
+    int rc;
     wt_status st;
     /* The common transforms, composed once the sizes are known. */
-    cli_transforms xforms;
-    int origin_corner = 0, have_origin = 0, verbose = 0, dry_run = 0, force = 0;
+    const cli_transforms *xforms = &o.transforms;
+    int origin_corner, have_origin, verbose, dry_run, force;
     cli_work work;
     int have_work = 0;
     wt_texture_info tinfo;   /* wavelet, direct-d6: filled before the warp */
     char mapping_text[512];
 
-    xforms.count = 0;
-    cli_backend_init(&be);
+    wtio_image_init(&img);
+    if ((rc = cli_options_parse(argc, argv, CLI_CMD_WARP, cmd_warp_help, &o)) != CLI_OPTS_PARSED)
+        return rc;
+    have_hom = cli_opt_given(&o, CLI_O_WARP_HOMOGRAPHY);
+    if (have_hom)
+        memcpy(hom, o.v[CLI_O_WARP_HOMOGRAPHY].list, sizeof hom);
+    have_persp = cli_opt_given(&o, CLI_O_WARP_PERSPECTIVE);
+    src = o.v[CLI_O_WARP_PERSPECTIVE].list;
+    dst = src + 8;
+    have_size = cli_opt_given(&o, CLI_O_WARP_SIZE);
+    if (have_size) {
+        out_w = o.v[CLI_O_WARP_SIZE].w;
+        out_h = o.v[CLI_O_WARP_SIZE].h;
+    }
+    filter_name = cli_opt_string(&o, CLI_O_WARP_FILTER, "gaussian");
+    have_sigma = cli_opt_given(&o, CLI_O_WARP_SIGMA);
+    sigma = cli_opt_double(&o, CLI_O_WARP_SIGMA, 0.0);
+    have_radius = cli_opt_given(&o, CLI_O_WARP_RADIUS);
+    radius = cli_opt_double(&o, CLI_O_WARP_RADIUS, 0.0);
+    method = cli_opt_index(&o, CLI_O_WARP_METHOD, WT_METHOD_INTERP);
+    have_tol = cli_opt_given(&o, CLI_O_WARP_TOL);
+    tol = cli_opt_double(&o, CLI_O_WARP_TOL, 0.0);
+    have_keep = cli_opt_given(&o, CLI_O_WARP_KEEP);
+    keep = cli_opt_double(&o, CLI_O_WARP_KEEP, 1.0);
+    levels_opt = cli_opt_long(&o, CLI_O_WARP_LEVELS, -1);
+    wrap = cli_opt_index(&o, CLI_O_WARP_WRAP, WT_WRAP_PERIODIC); /* wt_wrap's order */
+    background = &o.v[CLI_O_WARP_BACKGROUND];
+    border = &o.v[CLI_O_WARP_BORDER];
+    have_horizon = cli_opt_given(&o, CLI_O_WARP_HORIZON);
+    horizon = cli_opt_double(&o, CLI_O_WARP_HORIZON, 0.0);
+    max_aniso = cli_opt_double(&o, CLI_O_WARP_MAX_ANISO, -1.0);
+    /* --compare direct|direct-d6: the method, or -1 for none */
+    compare = cli_opt_index(&o, CLI_O_WARP_COMPARE, -1);
+    if (compare >= 0)
+        compare = compare == 0 ? WT_METHOD_DIRECT : WT_METHOD_DIRECT_D6;
+    stats_opt = cli_opt_given(&o, CLI_O_WARP_STATS);
+    refine_tol = cli_opt_double(&o, CLI_O_WARP_REFINE_TOL, -1.0);
+    filter_threshold = cli_opt_double(&o, CLI_O_WARP_FILTER_THRESHOLD, -1.0);
+    patch_levels = cli_opt_long(&o, CLI_O_WARP_PATCH_LEVELS, -1);
+    max_depth = cli_opt_long(&o, CLI_O_WARP_MAX_DEPTH, -1);
+    alpha = cli_opt_double(&o, CLI_O_WARP_ALPHA, -1.0);
+    detail_tol = cli_opt_double(&o, CLI_O_WARP_DETAIL_TOL, -1.0);
+    /* the choices are in wt_texel_model's, wt_precision's and
+     * wt_interp_device's orders */
+    model = cli_opt_index(&o, CLI_O_WARP_MODEL, WT_MODEL_TEXEL);
+    merge_precision = cli_opt_index(&o, CLI_O_WARP_MERGE_PRECISION, WT_PRECISION_DOUBLE);
+    interp_device = cli_opt_index(&o, CLI_O_WARP_INTERP_DEVICE, WT_INTERP_DEVICE_SAMPLE);
+    error_map = cli_opt_string(&o, CLI_O_WARP_ERROR_MAP, NULL);
+    threads = cli_opt_long(&o, CLI_O_THREADS, 0);
+    tile = cli_opt_long(&o, CLI_O_TILE, 0);
+    shear = cli_opt_long(&o, CLI_O_WARP_SHEAR, -1);
+    aniso_levels = cli_opt_long(&o, CLI_O_WARP_ANISO_LEVELS, -1);
+    have_origin = cli_opt_given(&o, CLI_O_WARP_ORIGIN);
+    origin_corner = cli_opt_index(&o, CLI_O_WARP_ORIGIN, 0);
+    verbose = cli_opt_given(&o, CLI_O_WARP_VERBOSE);
+    dry_run = cli_opt_given(&o, CLI_O_WARP_DRY_RUN);
+    force = cli_opt_given(&o, CLI_O_WARP_FORCE);
+    cli_pixel_opts_from_options(&pixel_opts, &o);
+    cli_backend_from_options(&be, &o);
     /* On a CPU device (PoCL) the interp warp measured no faster than the C
      * path on the same cores (docs/cli.md, "Defaults"), so unasked it runs
      * there. */
     be.host_over_cpu_device = 1;
-    opterr = 0;
-    wtio_image_init(&img);
-    cli_pixel_opts_init(&pixel_opts);
-    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
-        switch (c) {
-        case OPT_HOMOGRAPHY:
-            if (cli_parse_double_list("--homography", optarg, -HUGE_VAL, HUGE_VAL, hom_names,
-                                      hom, 9, &n) != 0)
-                return CLI_EXIT_USAGE;
-            if (n != 9)
-                return cli_usage_error("--homography: expected 9 comma-separated numbers "
-                                       "(row-major h00,h01,h02,h10,h11,h12,h20,h21,h22), got %d",
-                                       n);
-            have_hom = 1;
-            break;
-        case OPT_PERSPECTIVE:
-            if (cli_parse_perspective(optarg, src, dst) != 0)
-                return CLI_EXIT_USAGE;
-            have_persp = 1;
-            break;
-        case OPT_SIZE:
-            if (cli_parse_size("--size", optarg, &out_w, &out_h) != 0)
-                return CLI_EXIT_USAGE;
-            have_size = 1;
-            break;
-        case OPT_FILTER:
-            if (wt_prefilter_by_name(optarg, &filter) != WT_OK) {
-                filter_list(names, sizeof names);
-                return cli_usage_error("--filter: unknown filter '%s' (expected one of: %s)",
-                                       optarg, names);
-            }
-            filter_name = optarg;
-            break;
-        case OPT_SIGMA:
-            if (cli_parse_positive("--sigma", optarg, MAX_FILTER_SIZE, 1, &sigma) != 0)
-                return CLI_EXIT_USAGE;
-            have_sigma = 1;
-            break;
-        case OPT_RADIUS:
-            if (cli_parse_positive("--radius", optarg, MAX_FILTER_SIZE, 1, &radius) != 0)
-                return CLI_EXIT_USAGE;
-            have_radius = 1;
-            break;
-        case OPT_METHOD:
-            if (cli_parse_choice("--method", optarg, cli_method_names, &method) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_TOL:
-            if (cli_parse_positive("--tol", optarg, 1.0, 0, &tol) != 0)
-                return CLI_EXIT_USAGE;
-            have_tol = 1;
-            break;
-        case OPT_KEEP:
-            if (cli_parse_double("--keep", optarg, 0.0, 1.0, &keep) != 0)
-                return CLI_EXIT_USAGE;
-            have_keep = 1;
-            break;
-        case OPT_LEVELS:
-            if (cli_parse_long("--levels", optarg, 0, WT_MAX_LEVELS, &levels_opt) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_WRAP:
-            if (cli_parse_choice("--wrap", optarg, wrap_names, &wrap) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_BACKGROUND:
-            if (cli_parse_double_list("--background", optarg, -FLT_MAX, FLT_MAX, NULL,
-                                      background.v, 4, &background.count) != 0)
-                return CLI_EXIT_USAGE;
-            background.given = 1;
-            break;
-        case OPT_BORDER:
-            if (cli_parse_double_list("--border", optarg, -FLT_MAX, FLT_MAX, NULL, border.v, 4,
-                                      &border.count) != 0)
-                return CLI_EXIT_USAGE;
-            border.given = 1;
-            break;
-        case OPT_MAX_ANISO:
-            if (cli_parse_double("--max-aniso", optarg, 1, 1024, &max_aniso) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_HORIZON:
-            if (cli_parse_positive("--horizon-periods", optarg, HUGE_VAL, 1, &horizon) != 0)
-                return CLI_EXIT_USAGE;
-            have_horizon = 1;
-            break;
-        case OPT_COMPARE:
-            if (cli_parse_choice("--compare", optarg, compare_names, &compare) != 0)
-                return CLI_EXIT_USAGE;
-            compare = compare == 0 ? WT_METHOD_DIRECT : WT_METHOD_DIRECT_D6;
-            break;
-        case OPT_STATS:
-            stats_opt = 1;
-            break;
-        case OPT_REFINE_TOL:
-            if (cli_parse_positive("--refine-tol", optarg, 1.0, 0, &refine_tol) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_FILTER_THRESHOLD:
-            if (cli_parse_double("--filter-threshold", optarg, 0.0, 1.0, &filter_threshold) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_PATCH_LEVELS:
-            if (cli_parse_long("--patch-levels", optarg, 1, 6, &patch_levels) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_MAX_DEPTH:
-            if (cli_parse_long("--max-depth", optarg, 0, 16, &max_depth) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_ALPHA:
-            if (cli_parse_positive("--alpha", optarg, 64.0, 0, &alpha) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_DETAIL_TOL:
-            if (cli_parse_double("--detail-tol", optarg, 0.0, 1.0, &detail_tol) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_MODEL: {
-            /* in wt_texel_model's order */
-            static const char *const model_names[] = { "texel", "d6", NULL };
-            if (cli_parse_choice("--model", optarg, model_names, &model) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        }
-        case OPT_ERROR_MAP:
-            error_map = optarg;
-            break;
-        case OPT_THREADS:
-            if (cli_parse_long("--threads", optarg, 0, CLI_MAX_THREADS, &threads) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_TILE:
-            if (cli_parse_long("--tile", optarg, 0, CLI_MAX_TILE, &tile) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_MERGE_PRECISION: {
-            /* in wt_precision's order */
-            static const char *const precision_names[] = { "float", "double", NULL };
-            if (cli_parse_choice("--merge-precision", optarg, precision_names,
-                                 &merge_precision) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        }
-        case OPT_SHEAR:
-            if (cli_parse_long("--shear", optarg, 0, 16, &shear) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_ANISO_LEVELS:
-            if (cli_parse_long("--aniso-levels", optarg, 0, 16, &aniso_levels) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_INTERP_DEVICE: {
-            /* in wt_interp_device's order */
-            static const char *const device_names[] = { "sample", "merge", NULL };
-            if (cli_parse_choice("--interp-device", optarg, device_names, &interp_device) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        }
-        case CLI_OPT_BACKEND:
-        case CLI_OPT_FALLBACK_CPU:
-            if (cli_backend_option(&be, c, optarg) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case CLI_OPT_NO_PREMULTIPLY:
-        case CLI_OPT_COLORSPACE:
-        case CLI_OPT_TYPE:
-            if (cli_pixel_option(&pixel_opts, c, optarg) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_ROTATE:
-        case OPT_SCALE:
-        case OPT_TRANSLATE:
-        case OPT_AFFINE:
-            /* in cli_transform_kind's order */
-            if (cli_transform_add(&xforms, (cli_transform_kind)(c - OPT_ROTATE), optarg) != 0)
-                return CLI_EXIT_USAGE;
-            break;
-        case OPT_ORIGIN: {
-            static const char *const origin_names[] = { "center", "corner", NULL };
-            if (cli_parse_choice("--origin", optarg, origin_names, &origin_corner) != 0)
-                return CLI_EXIT_USAGE;
-            have_origin = 1;
-            break;
-        }
-        case OPT_VERBOSE:
-            verbose = 1;
-            break;
-        case OPT_FORCE:
-            force = 1;
-            break;
-        case OPT_DRY_RUN:
-            dry_run = 1;
-            break;
-        case 'h':
-            cmd_warp_help(stdout);
-            return CLI_EXIT_OK;
-        default:
-            return cli_getopt_error(c, argv, longopts);
-        }
-    }
     if ((rc = cli_take_in_out(argc, argv, &in, &out)) != CLI_EXIT_OK)
         return rc;
-    if (xforms.count > 0 && (have_hom || have_persp))
+    if (xforms->count > 0 && (have_hom || have_persp))
         return cli_usage_error("%s cannot be combined with %s (the transforms compose with "
                                "each other, not with a homography)",
-                               cli_transform_option(xforms.op[0].kind),
+                               cli_transform_option(xforms->op[0].kind),
                                have_hom ? "--homography" : "--perspective");
-    if (have_hom + have_persp + (xforms.count > 0) != 1)
+    if (have_hom + have_persp + (xforms->count > 0) != 1)
         return cli_usage_error("give exactly one of --homography H, --perspective POINTS and "
                                "transforms (--rotate, --scale, --translate, --affine)");
-    if (have_origin && xforms.count == 0)
+    if (have_origin && xforms->count == 0)
         return cli_usage_error("--origin applies only to the transforms (--rotate, --scale, "
                                "--translate, --affine)");
     if (wt_prefilter_by_name(filter_name, &filter) != WT_OK)
@@ -759,7 +371,7 @@ int cmd_warp(int argc, char **argv)
         filter.sigma = sigma;
     if (have_radius)
         filter.radius = radius;
-    if (border.given && wrap != WT_WRAP_BORDER)
+    if (border->given && wrap != WT_WRAP_BORDER)
         return cli_usage_error("--border applies only to --wrap border");
     if (error_map && ((rc = cli_check_output_format(error_map)) != CLI_EXIT_OK ||
                       (rc = cli_check_out_path(in, error_map)) != CLI_EXIT_OK))
@@ -779,7 +391,7 @@ int cmd_warp(int argc, char **argv)
     if ((st = wt_context_create(&ctx)) != WT_OK)
         return cli_status_error(NULL, st, "creating a context");
     /* The transforms need the input's size: their mapping comes after the read. */
-    st = xforms.count > 0 ? WT_OK
+    st = xforms->count > 0 ? WT_OK
          : have_hom       ? wt_mapping_homography(ctx, hom, &map)
                           : wt_mapping_perspective(ctx, src, dst, &map);
     if (st != WT_OK) {
@@ -799,9 +411,9 @@ int cmd_warp(int argc, char **argv)
         out_w = w;
         out_h = h;
     }
-    if (xforms.count > 0) {
-        cli_transform_homography(&xforms, origin_corner, w, h, out_w, out_h, hom);
-        cli_transform_describe(&xforms, mapping_text, sizeof mapping_text);
+    if (xforms->count > 0) {
+        cli_transform_homography(xforms, origin_corner, w, h, out_w, out_h, hom);
+        cli_transform_describe(xforms, mapping_text, sizeof mapping_text);
         if ((st = wt_mapping_homography(ctx, hom, &map)) != WT_OK) {
             rc = mapping_error(ctx, st, mapping_text);
             goto done;
@@ -837,9 +449,9 @@ int cmd_warp(int argc, char **argv)
     params.tile_pixels = (size_t)tile;
     params.merge_precision = (wt_precision)merge_precision;
     params.interp_device = (wt_interp_device)interp_device;
-    if ((rc = check_colour("--background", &background, img.channels, params.background)) !=
+    if ((rc = check_colour("--background", background, img.channels, params.background)) !=
             CLI_EXIT_OK ||
-        (rc = check_colour("--border", &border, img.channels, params.border)) != CLI_EXIT_OK)
+        (rc = check_colour("--border", border, img.channels, params.border)) != CLI_EXIT_OK)
         goto done;
     if ((rc = cli_check_finite(in, &img)) != CLI_EXIT_OK)
         goto done;
@@ -916,15 +528,10 @@ int cmd_warp(int argc, char **argv)
         methods[nmethods++] = method;
         if (compare >= 0)
             methods[nmethods++] = compare;
-        double limit_ms = CLI_WORK_LIMIT_MS;
-        const char *env = getenv("WAVETEX_WORK_LIMIT");
-        if (env && *env) {
-            double v;
-            if (cli_parse_positive("WAVETEX_WORK_LIMIT", env, HUGE_VAL, 0, &v) != 0) {
-                rc = CLI_EXIT_USAGE;
-                goto done;
-            }
-            limit_ms = v * 1e3;
+        double limit_ms;
+        if (cli_work_limit(&limit_ms) != 0) {
+            rc = CLI_EXIT_USAGE;
+            goto done;
         }
         have_work = cli_work_bound(ctx, tex, &map, &filter, out_w, out_h, &wp, methods,
                                    nmethods, cli_thread_count((int)threads), limit_ms, &work);
@@ -942,11 +549,11 @@ int cmd_warp(int argc, char **argv)
         plan.out_h = out_h;
         plan.channels = img.channels;
         plan.levels = tex_levels;
-        plan.wrap = wrap_names[wrap];
-        plan.mapping = xforms.count > 0 ? mapping_text
+        plan.wrap = cli_opt_choices(CLI_O_WARP_WRAP)[wrap];
+        plan.mapping = xforms->count > 0 ? mapping_text
                        : have_hom       ? "--homography"
                                         : "--perspective";
-        plan.origin = xforms.count == 0 ? NULL : origin_corner ? "corner" : "center";
+        plan.origin = xforms->count == 0 ? NULL : origin_corner ? "corner" : "center";
         plan.map = &map;
         plan.filter = &filter;
         plan.params = &pp;
@@ -1040,7 +647,7 @@ int cmd_warp(int argc, char **argv)
         goto done;
 
     printf("input: %s, %zux%zu, %d channel%s; levels %d, wrap %s", in, w, h, img.channels,
-           img.channels == 1 ? "" : "s", tex_levels, wrap_names[wrap]);
+           img.channels == 1 ? "" : "s", tex_levels, cli_opt_choices(CLI_O_WARP_WRAP)[wrap]);
     if (wrap == WT_WRAP_BORDER) {
         printf(", ");
         print_colour("border", params.border, img.channels);

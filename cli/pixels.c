@@ -9,6 +9,7 @@
  * into the convention of the output format, as OpenImageIO's own
  * conversions (oiio:ColorSpace, oiio:UnassociatedAlpha) describe them. */
 #include "cli.h"
+#include "option_table.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -16,37 +17,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const colorspace_names[] = { "auto", "linear", "srgb", NULL };
-/* In wtio_type's order from WTIO_TYPE_UINT8. */
-static const char *const type_names[] = { "uint8", "uint16", "half", "float", NULL };
-
-void cli_pixel_opts_init(cli_pixel_opts *o)
+void cli_pixel_opts_from_options(cli_pixel_opts *p, const cli_opts *o)
 {
-    o->premultiply = 1;
-    o->colorspace = CLI_CS_AUTO;
-    o->type = WTIO_TYPE_AUTO;
-}
-
-int cli_pixel_option(cli_pixel_opts *o, int opt, const char *arg)
-{
-    int k;
-    switch (opt) {
-    case CLI_OPT_NO_PREMULTIPLY:
-        o->premultiply = 0;
-        return 0;
-    case CLI_OPT_COLORSPACE:
-        if (cli_parse_choice("--colorspace", arg, colorspace_names, &k) != 0)
-            return -1;
-        o->colorspace = (cli_colorspace)k;
-        return 0;
-    case CLI_OPT_TYPE:
-        if (cli_parse_choice("--type", arg, type_names, &k) != 0)
-            return -1;
-        o->type = (wtio_type)(WTIO_TYPE_UINT8 + k);
-        return 0;
-    default:
-        return -1;
-    }
+    p->premultiply = !cli_opt_given(o, CLI_O_NO_PREMULTIPLY);
+    /* --colorspace's choices are in cli_colorspace's order, --type's in
+     * wtio_type's from WTIO_TYPE_UINT8 */
+    p->colorspace = (cli_colorspace)cli_opt_index(o, CLI_O_COLORSPACE, CLI_CS_AUTO);
+    p->type = cli_opt_given(o, CLI_O_TYPE)
+                  ? (wtio_type)(WTIO_TYPE_UINT8 + cli_opt_index(o, CLI_O_TYPE, 0))
+                  : WTIO_TYPE_AUTO;
 }
 
 /* "uint8, uint16" for a mask of wtio_output_types. */
@@ -345,23 +324,4 @@ void cli_pixels_describe(const char *out, const cli_pixel_opts *o, const cli_pix
     if (n < 0 || (size_t)n >= cap)
         return;
     snprintf(buf + n, cap - (size_t)n, "; output %s", wtio_type_name(type));
-}
-
-void cli_pixel_help(FILE *f)
-{
-    fprintf(f,
-            "  --colorspace C      how IN's values encode light: auto (default: sRGB for\n"
-            "                      8- and 16-bit files tagged sRGB or untagged, linear for\n"
-            "                      half and float files and files tagged linear; a file\n"
-            "                      tagged GammaX.Y or Rec709 by its own curve), srgb\n"
-            "                      (decoded to linear light before filtering, encoded back\n"
-            "                      for 8- and 16-bit outputs) or linear (filtered as\n"
-            "                      they are)\n"
-            "  --no-premultiply    filter an alpha channel like any other; by default an\n"
-            "                      image with alpha is filtered premultiplied (colour times\n"
-            "                      alpha) and written in OUT's convention (PNG, TGA, GIF,\n"
-            "                      WebP: unassociated; EXR, TIFF: associated)\n"
-            "  --type T            OUT's data type: uint8, uint16, half or float (default:\n"
-            "                      IN's, where OUT's format holds it, else the nearest it\n"
-            "                      holds); integer types are clamped to [0, 1] and rounded\n");
 }

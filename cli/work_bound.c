@@ -21,6 +21,7 @@
 #include <math.h>
 #include <poll.h>
 #include <signal.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -226,6 +227,19 @@ int cli_work_bound(wt_context *ctx, const wt_texture *tex, const wt_mapping *map
                          w->pixel_ms * (double)total / (double)threads;
         return 1;
     }
+    return 0;
+}
+
+int cli_work_limit(double *limit_ms)
+{
+    const char *env = getenv("WAVETEX_WORK_LIMIT");
+    double v;
+    *limit_ms = CLI_WORK_LIMIT_MS;
+    if (env == NULL || *env == '\0')
+        return 0;
+    if (cli_parse_positive("WAVETEX_WORK_LIMIT", env, HUGE_VAL, 0, &v) != 0)
+        return -1;
+    *limit_ms = v * 1e3;
     return 0;
 }
 

@@ -330,6 +330,11 @@ t_end
 expect_ok "bench-trade-help" "$BIN" bench trade --help
 golden "bench-trade-help" "bench-trade-help"
 t_end
+# docs/cli.md's option reference is what --help prints (scripts/cli_options_doc.sh).
+t_begin cli-options-doc
+sh "$HERE/../../scripts/cli_options_doc.sh" "$BIN" --check >"$RES/options-doc.err" 2>&1 ||
+    t_why "docs/cli.md's option reference is stale: $(head -n 1 "$RES/options-doc.err")"
+t_end
 
 # ---------------------------------------------------------------- usage errors (exit 2)
 expect_failure no-command 2 - - "" "$BIN"
