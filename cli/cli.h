@@ -16,6 +16,10 @@
 #define CLI_EXIT_FAILURE 1 /* runtime: I/O, OpenCL device, bad image data */
 #define CLI_EXIT_USAGE 2   /* unknown option, bad number, missing argument */
 
+/* A macro's value as a string literal, for help texts. */
+#define CLI_STR_(x) #x
+#define CLI_XSTR(x) CLI_STR_(x)
+
 #if defined(__GNUC__)
 #define CLI_PRINTF(a, b) __attribute__((format(printf, a, b)))
 #else
@@ -348,8 +352,11 @@ int cli_work_bound(wt_context *ctx, const wt_texture *tex, const wt_mapping *map
 int cli_work_over(const cli_work *w);
 /* "about 13 h 2 min for 262144 pixels on 2 threads (...)" */
 void cli_work_describe(const cli_work *w, char *buf, size_t len);
-/* The warp's time limit without --force. */
-#define CLI_WORK_LIMIT_MS (10 * 60e3)
+/* The warp's time limit without --force, in minutes (--help says it from
+ * CLI_WORK_LIMIT_TEXT) and in milliseconds. */
+#define CLI_WORK_LIMIT_MIN 10
+#define CLI_WORK_LIMIT_TEXT CLI_XSTR(CLI_WORK_LIMIT_MIN) " minutes"
+#define CLI_WORK_LIMIT_MS (CLI_WORK_LIMIT_MIN * 60e3)
 /* The limit in force: CLI_WORK_LIMIT_MS, or WAVETEX_WORK_LIMIT seconds;
  * -1 after a usage message naming a bad WAVETEX_WORK_LIMIT. */
 int cli_work_limit(double *limit_ms);

@@ -103,7 +103,8 @@ void cmd_warp_help(FILE *f)
             "crops of at most 4x4 output pixels, each after a 1x1 warp (the call's own\n"
             "cost), for each method, --compare's too, on the C path with one thread;\n"
             "the warp's estimate is their mean time per pixel times its pixels over its\n"
-            "threads. Past 10 minutes the warp is refused (exit 2, the estimate named)\n"
+            "threads. Past " CLI_WORK_LIMIT_TEXT
+            " the warp is refused (exit 2, the estimate named)\n"
             "unless --force is given; the pilot stops once the crops it has timed pass\n"
             "that (or, within its first crop, after 5 s), so a warp of hours is refused\n"
             "in seconds. WAVETEX_WORK_LIMIT=S sets the limit to S seconds.\n"
@@ -113,7 +114,7 @@ void cmd_warp_help(FILE *f)
             "nothing, a build or run failure) without --fallback-cpu;\n"
             "2 usage error (bad option or number, singular homography, degenerate\n"
             "perspective points, colour count not matching the channels, a warp\n"
-            "estimated past 10 minutes without --force).\n"
+            "estimated past " CLI_WORK_LIMIT_TEXT " without --force).\n"
             "\n"
             "Examples (docs/cli.md has more, with pictures):\n"
             "  wavetex warp photo.png plane.png --size 512x384 --perspective '0,0 192,240  512,0 320,240  512,512 512,384  0,512 0,384'\n"

@@ -24,8 +24,7 @@
 #include <math.h>
 #include <string.h>
 
-#define CLI_STR_(x) #x
-#define CLI_STR(x) CLI_STR_(x)
+#define CLI_STR(x) CLI_XSTR(x)
 
 const char *const cli_method_names[] = { "wavelet",  "direct",    "direct-d6", "interp",
                                          "bilinear", "trilinear", "ewa",       NULL };
@@ -474,7 +473,7 @@ const cli_opt_row cli_option_rows[CLI_O_COUNT] = {
                 "exit 0 without writing OUT or the error map" },
     [CLI_O_WARP_FORCE] = {
         .name = "force", .kind = CLI_KIND_FLAG, .commands = W,
-        .help = "run a warp estimated to take more than 10 minutes\n"
+        .help = "run a warp estimated to take more than " CLI_WORK_LIMIT_TEXT "\n"
                 "(below: the work bound)" },
 
     /* ---- warp and bench warp */

@@ -148,9 +148,9 @@ static wt_status d6_integral(const wt_scene *sc, const wt_footprint *fp, double 
                 continue;
             wsum += f;
             for (c = 0; c < nc; c++)
-                acc[c] += f * (row_in && col_in[i]
-                                   ? wt_d6_value(tv->v0 + (size_t)c * plane, tv->pw, &cols[i], &rowt)
-                                   : (double)sc->params.border[c]);
+                acc[c] += f * (row_in && col_in[i] ? wt_d6_value(tv->v0 + (size_t)c * plane,
+                                                                 tv->pw, &cols[i], &rowt)
+                                                   : (double)sc->params.border[c]);
         }
     }
     free(cols);

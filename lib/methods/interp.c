@@ -46,7 +46,8 @@ static wt_scene *shear_scene(const wt_scene *sc, int k)
 
 /* The levels each pixel's build can ask, from its coarsest pair and the
  * steps of its refinement towards (0, 0). */
-static void wanted_levels(const wt_scene *sc, const unsigned char (*seen)[WT_PYRAMID_MAX_LEVELS + 1],
+static void wanted_levels(const wt_scene *sc,
+                          const unsigned char (*seen)[WT_PYRAMID_MAX_LEVELS + 1],
                           unsigned char (*want)[WT_PYRAMID_MAX_LEVELS + 1])
 {
     int jx, jy, t;

@@ -46,7 +46,8 @@ wt_filter_build *wt_filter_build_create(void);
 void wt_filter_build_free(wt_filter_build *b);
 /* Builds the filter representation of the pixel centred at (x0, y0) into
  * rep; near_integral is the integral of F_near (refinement stops when a
- * cell's error times its area is below refine_tol times it). rep (its CRS arrays are reused between calls; free with wt_crs_free). */
+ * cell's error times its area is below refine_tol times it). rep's CRS
+ * arrays are reused between calls (free them with wt_crs_free). */
 wt_status wt_filter_build_run(wt_filter_build *b, const wt_scene *sc, wt_rho_tables *tables,
                               const wt_footprint *fp, double x0, double y0,
                               double near_integral, wt_filter_rep *rep, int *depth_reached);
