@@ -1,7 +1,8 @@
 /* wavetex demo: the main job on a built-in scene: decompose a texture once,
  * compress it at several budgets, report size and PSNR, write the images;
- * then warp a checkerboard plane towards the horizon with the wavelet method
- * and the direct ground truth, and report their agreement and cost. */
+ * then warp a checkerboard plane towards the horizon with the interp and
+ * wavelet methods and the direct ground truth, and report their agreement
+ * and cost. */
 #include "cli.h"
 #include "option_table.h"
 

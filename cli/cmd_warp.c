@@ -1,6 +1,7 @@
 /* wavetex warp: resample a texture through a perspective mapping with a
- * screen-space prefilter (the wavelet method or a direct ground truth),
- * optionally against the ground truth, with per-pixel statistics. */
+ * screen-space prefilter, by any method of the library (interp by
+ * default), optionally against a ground truth (--compare), with per-pixel
+ * statistics, bounded work and a dry run. */
 #include "cli.h"
 #include "option_table.h"
 
