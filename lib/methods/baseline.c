@@ -236,11 +236,9 @@ static wt_status baseline_pixel(const wt_scene *sc, void *work, int merge_here,
     wt_status st;
     (void)work;
     (void)merge_here;
-    if (!wt_interp_footprint(sc, at->x0, at->y0, fp) &&
-        (st = wt_footprint_of(sc, at->x0, at->y0, fp)) != WT_OK)
+    st = wt_interp_pixel_footprint(sc, 0, at->x0, at->y0, fp);
+    if (st != WT_OK || !fp->has_near)
         return st;
-    if (!fp->has_near)
-        return WT_OK;
     return wt_pixel_baseline(sc, fp, at->x0, at->y0, sum, weight, ps);
 }
 

@@ -300,7 +300,6 @@ static wt_status interp_near(const wt_scene *sc, const wt_scene *base, wt_interp
     return WT_OK;
 }
 
-
 static wt_status interp_pixel(const wt_scene *sc, void *work, int merge_here,
                               const wt_pixel_at *at, wt_footprint *fp, double sum[4],
                               double *weight, wt_pixel_stats *ps)
@@ -318,16 +317,11 @@ static wt_status interp_pixel(const wt_scene *sc, void *work, int merge_here,
         merge_here = 1;
         ps->sheared = 1;
     }
-    /* A homography's footprint from its near polygon. */
-    if (!wt_interp_footprint(sc, x0, y0, fp)) {
-        st = wt_footprint_of(sc, x0, y0, fp);
-        if (st != WT_OK)
-            return st;
-    } else if (plan && sc == base) {
-        wt_interp_plan_apply(plan, fp);
-    }
-    if (!fp->has_near)
-        return WT_OK;
+    /* A homography's footprint from its near polygon; the plan's levels are
+     * the texture's, not a shear's. */
+    st = wt_interp_pixel_footprint(sc, sc == base ? plan : 0, x0, y0, fp);
+    if (st != WT_OK || !fp->has_near)
+        return st;
     st = interp_near(sc, base, work, merge_here, fp, x0, y0, sum, weight, ps, &redo);
     if (st == WT_OK && redo) {
         /* The sheared texture lacks a fine level this pixel's details
@@ -335,12 +329,8 @@ static wt_status interp_pixel(const wt_scene *sc, void *work, int merge_here,
         sc = base;
         ps->sheared = 0;
         memset(fp, 0, sizeof *fp);
-        if (!wt_interp_footprint(sc, x0, y0, fp)) {
-            if ((st = wt_footprint_of(sc, x0, y0, fp)) != WT_OK)
-                return st;
-        } else if (plan) {
-            wt_interp_plan_apply(plan, fp);
-        }
+        if ((st = wt_interp_pixel_footprint(sc, plan, x0, y0, fp)) != WT_OK)
+            return st;
         memset(sum, 0, 4 * sizeof *sum);
         *weight = 0;
         st = fp->has_near ? interp_near(sc, base, work, merge_here, fp, x0, y0, sum, weight, ps,

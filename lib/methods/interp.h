@@ -117,6 +117,12 @@ static inline void wt_interp_plan_apply(uint32_t plan, wt_footprint *fp)
  * the line cuts the square. Returns 0 (fp untouched) for user callbacks. */
 int wt_interp_footprint(const wt_scene *sc, double x0, double y0, wt_footprint *fp);
 
+/* The pixel's footprint as interp and the baselines take it: from the near
+ * polygon (wt_interp_footprint, then the pre-pass's levels when `plan` is
+ * not 0), else by wt_footprint_of's search. */
+wt_status wt_interp_pixel_footprint(const wt_scene *sc, uint32_t plan, double x0, double y0,
+                                    wt_footprint *fp);
+
 /* Whether the level rule asks, at the pixel's probe or the four points of
  * wt_interp_levels_of_pixel, for a lattice finer
  * than the texels (magnification): the D6 model then integrates the pixel

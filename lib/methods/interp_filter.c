@@ -555,6 +555,16 @@ int wt_interp_footprint(const wt_scene *sc, double x0, double y0, wt_footprint *
     return 1;
 }
 
+wt_status wt_interp_pixel_footprint(const wt_scene *sc, uint32_t plan, double x0, double y0,
+                                    wt_footprint *fp)
+{
+    if (!wt_interp_footprint(sc, x0, y0, fp))
+        return wt_footprint_of(sc, x0, y0, fp);
+    if (plan)
+        wt_interp_plan_apply(plan, fp);
+    return WT_OK;
+}
+
 /* ---- Samples of F. */
 
 static double f_at(const wt_scene *sc, double x0, double y0, int64_t px, int64_t py)
