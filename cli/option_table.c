@@ -24,7 +24,6 @@
 #include <math.h>
 #include <string.h>
 
-#define CLI_STR(x) CLI_XSTR(x)
 
 const char *const cli_method_names[] = { "wavelet",  "direct",    "direct-d6", "interp",
                                          "bilinear", "trilinear", "ewa",       NULL };
@@ -480,12 +479,12 @@ const cli_opt_row cli_option_rows[CLI_O_COUNT] = {
     [CLI_O_THREADS] = {
         .name = "threads", .metavar = "N", .kind = CLI_KIND_LONG, .min = 0,
         .max = CLI_MAX_THREADS, .commands = W | BW,
-        .help = "host worker threads, 0 (default: every core) to " CLI_STR(CLI_MAX_THREADS) },
+        .help = "host worker threads, 0 (default: every core) to " CLI_XSTR(CLI_MAX_THREADS) },
     [CLI_O_TILE] = {
         .name = "tile", .metavar = "N", .kind = CLI_KIND_LONG, .min = 0, .max = CLI_MAX_TILE,
         .commands = W | BW,
-        .help = "output pixels per tile, 0 (default: " CLI_STR(CLI_DEFAULT_TILE) ") to "
-                CLI_STR(CLI_MAX_TILE) },
+        .help = "output pixels per tile, 0 (default: " CLI_XSTR(CLI_DEFAULT_TILE) ") to "
+                CLI_XSTR(CLI_MAX_TILE) },
 
     /* ---- bench warp */
     [CLI_O_BWARP_METHOD] = {

@@ -67,6 +67,13 @@ START_TEST(public_structs_keep_their_sizes)
 }
 END_TEST
 
+static void assert_zero(const uint64_t *slots, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        ck_assert_uint_eq(slots[i], 0);
+}
+
 /* The reserved space an old caller passes holds the defaults a newer
  * library writes there, and zero today: every initialiser clears it. */
 START_TEST(defaults_clear_the_reserved_space)
@@ -75,7 +82,6 @@ START_TEST(defaults_clear_the_reserved_space)
     wt_texture_params tp;
     wt_compress_params cp;
     wt_prefilter f;
-    size_t i;
     memset(&wp, 0xab, sizeof wp);
     memset(&tp, 0xab, sizeof tp);
     memset(&cp, 0xab, sizeof cp);
@@ -84,14 +90,10 @@ START_TEST(defaults_clear_the_reserved_space)
     wt_texture_params_defaults(&tp);
     wt_compress_params_defaults(&cp);
     wt_prefilter_defaults(&f, WT_FILTER_GAUSSIAN);
-    for (i = 0; i < sizeof wp.reserved / sizeof wp.reserved[0]; i++)
-        ck_assert_uint_eq(wp.reserved[i], 0);
-    for (i = 0; i < sizeof tp.reserved / sizeof tp.reserved[0]; i++)
-        ck_assert_uint_eq(tp.reserved[i], 0);
-    for (i = 0; i < sizeof cp.reserved / sizeof cp.reserved[0]; i++)
-        ck_assert_uint_eq(cp.reserved[i], 0);
-    for (i = 0; i < sizeof f.reserved / sizeof f.reserved[0]; i++)
-        ck_assert_uint_eq(f.reserved[i], 0);
+    assert_zero(wp.reserved, sizeof wp.reserved / sizeof wp.reserved[0]);
+    assert_zero(tp.reserved, sizeof tp.reserved / sizeof tp.reserved[0]);
+    assert_zero(cp.reserved, sizeof cp.reserved / sizeof cp.reserved[0]);
+    assert_zero(f.reserved, sizeof f.reserved / sizeof f.reserved[0]);
 }
 END_TEST
 
