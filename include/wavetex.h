@@ -272,9 +272,10 @@ typedef struct wt_crs {
 } wt_crs;
 
 /* Index of the first entry of `row` with col_ind >= col, found by binary
- * search (O(log n)); equals the row's end index when there is none. */
+ * search (O(log n)); equals the row's end index when there is none. A NULL
+ * matrix is empty: 0. */
 WT_API int32_t wt_crs_row_lower_bound(const wt_crs *m, int32_t row, int32_t col);
-/* Bytes a CRS matrix occupies (arrays plus header). */
+/* Bytes a CRS matrix occupies (arrays plus header); 0 for NULL. */
 WT_API size_t wt_crs_bytes(const wt_crs *m);
 
 /* ---- Texture: float pixels, 1-4 channels, any size >= 1 x 1. */
@@ -291,7 +292,7 @@ typedef struct wt_texture_params {
     uint64_t reserved[6];   /* zero; room to grow (docs/abi.md, "Growing a struct") */
 } wt_texture_params;
 
-WT_API void wt_texture_params_defaults(wt_texture_params *params);
+WT_API void wt_texture_params_defaults(wt_texture_params *params); /* NULL: no-op */
 
 /* pixels: width*height*channels floats, interleaved, row-major. Non-finite
  * pixels are rejected (WT_ERR_NON_FINITE, message names the first one).
@@ -309,7 +310,8 @@ WT_API void wt_texture_free(wt_texture *tex); /* accepts NULL */
  * applied to the represented period (the texture itself, or its 2w x 2h
  * symmetric extension for mirror), which is stored in *period_w, *period_h
  * when they are not NULL. Any size has them: a level of an odd side keeps
- * its length (docs/math.md, section 6). -1 for an unknown wrap. */
+ * its length (docs/math.md, section 6). -1 for an unknown wrap, or where
+ * the period would exceed SIZE_MAX (then *period_w, *period_h are left). */
 WT_API int wt_texture_levels_max(size_t width, size_t height, wt_wrap wrap, size_t *period_w,
                                  size_t *period_h);
 
@@ -357,7 +359,7 @@ typedef struct wt_compress_params {
     uint64_t reserved[4];   /* zero; room to grow (docs/abi.md, "Growing a struct") */
 } wt_compress_params;
 
-WT_API void wt_compress_params_defaults(wt_compress_params *params);
+WT_API void wt_compress_params_defaults(wt_compress_params *params); /* NULL: no-op */
 
 typedef struct wt_compress_report {
     size_t coefficients;   /* positions in the full decomposition */
@@ -451,17 +453,23 @@ typedef struct wt_prefilter {
     double radius;    /* support radius (defaults: gaussian 2, box 0.5, tent 1,
                          raised cosine 1, mitchell 2, lanczos3 3, disc 0.5) */
     double (*eval)(void *user, double r);   /* WT_FILTER_USER; wt_warp may call
-                                               it on several threads at once */
+                                               it on several threads at once;
+                                               wt_warp refuses a function whose
+                                               integral over the support (the
+                                               48 x 48 quadrature) is not finite
+                                               (WT_ERR_NON_FINITE) or not > 0
+                                               (WT_ERR_INVALID_ARGUMENT) */
     void *user;
     uint64_t reserved[3];   /* zero; room to grow (docs/abi.md, "Growing a struct") */
 } wt_prefilter;
 
-/* Defaults for a kind. */
+/* Defaults for a kind; NULL: no-op. */
 WT_API void wt_prefilter_defaults(wt_prefilter *filter, wt_filter_kind kind);
 /* "gaussian", "box", "tent", "raised-cosine", "mitchell", "lanczos3", "disc". */
 WT_API wt_status wt_prefilter_by_name(const char *name, wt_prefilter *filter);
 WT_API const char *wt_prefilter_name(wt_filter_kind kind);
-/* h at offset (dx, dy) from the pixel centre, unnormalised. */
+/* h at offset (dx, dy) from the pixel centre, unnormalised; 0 for a NULL
+ * filter (and for a user filter without eval). */
 WT_API double wt_prefilter_eval(const wt_prefilter *filter, double dx, double dy);
 
 /* ---- Methods and parameters. */
@@ -576,7 +584,7 @@ typedef struct wt_warp_params {
     uint64_t reserved[10];   /* zero; room to grow (docs/abi.md, "Growing a struct") */
 } wt_warp_params;
 
-/* Defaults for tol = 1e-3. */
+/* Defaults for tol = 1e-3; NULL: no-op (so for wt_warp_params_set_tol). */
 WT_API void wt_warp_params_defaults(wt_warp_params *params);
 /* Sets tol and the settings it controls (refine_tol, filter_threshold,
  * patch_levels, interp_alpha, detail_tol); set any of them afterwards to

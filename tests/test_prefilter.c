@@ -125,6 +125,62 @@ START_TEST(unknown_names_refused)
 }
 END_TEST
 
+static double user_nan(void *user, double r)
+{
+    (void)user;
+    return r < 0.5 ? 1.0 : NAN;   /* NaN on the outer half only */
+}
+
+static double user_zero(void *user, double r)
+{
+    (void)user;
+    (void)r;
+    return 0.0;
+}
+
+/* A user function that is NaN, or has no weight, would leave every pixel to
+ * the nearest-texel fallback with WT_OK: refused with a status and a
+ * message by every method, while a function with weight warps. */
+START_TEST(user_filter_without_weight_refused)
+{
+    static const double ident[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+    static const wt_method methods[] = { WT_METHOD_INTERP, WT_METHOD_WAVELET,
+                                         WT_METHOD_DIRECT, WT_METHOD_EWA };
+    float pixels[16 * 16], out[8 * 8];
+    double scale = 1.0;
+    wt_context *ctx;
+    wt_texture *tex;
+    wt_mapping map;
+    wt_prefilter f;
+    wt_warp_params p;
+    size_t i, m;
+    for (i = 0; i < 16 * 16; i++)
+        pixels[i] = (float)((i * 7) % 13) / 13.0f;
+    ck_assert_int_eq(wt_context_create(&ctx), WT_OK);
+    ck_assert_int_eq(wt_texture_create(ctx, pixels, 16, 16, 1, NULL, &tex), WT_OK);
+    ck_assert_int_eq(wt_mapping_homography(ctx, ident, &map), WT_OK);
+    wt_prefilter_defaults(&f, WT_FILTER_USER);
+    for (m = 0; m < sizeof methods / sizeof methods[0]; m++) {
+        wt_warp_params_defaults(&p);
+        p.method = methods[m];
+        p.threads = 1;
+        f.eval = user_nan;
+        ck_assert_int_eq(wt_warp(ctx, tex, &map, &f, 8, 8, &p, out, NULL), WT_ERR_NON_FINITE);
+        ck_assert_ptr_nonnull(strstr(wt_context_errmsg(ctx), "not finite"));
+        f.eval = user_zero;
+        ck_assert_int_eq(wt_warp(ctx, tex, &map, &f, 8, 8, &p, out, NULL),
+                         WT_ERR_INVALID_ARGUMENT);
+        ck_assert_ptr_nonnull(strstr(wt_context_errmsg(ctx), "no weight"));
+        f.eval = user_h;
+        f.user = &scale;
+        ck_assert_int_eq(wt_warp(ctx, tex, &map, &f, 8, 8, &p, out, NULL), WT_OK);
+        f.user = NULL;
+    }
+    wt_texture_free(tex);
+    wt_context_free(ctx);
+}
+END_TEST
+
 Suite *suite_prefilter(void)
 {
     Suite *s = suite_create("prefilter");
@@ -134,6 +190,7 @@ Suite *suite_prefilter(void)
     tcase_add_test(tc, shapes);
     tcase_add_test(tc, names_round_trip);
     tcase_add_test(tc, unknown_names_refused);
+    tcase_add_test(tc, user_filter_without_weight_refused);
     suite_add_tcase(s, tc);
     return s;
 }

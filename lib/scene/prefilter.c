@@ -76,8 +76,11 @@ static double mitchell(double t)
 
 double wt_prefilter_eval(const wt_prefilter *f, double dx, double dy)
 {
-    double R = f->radius, r2 = dx * dx + dy * dy, r;
+    double R, r2 = dx * dx + dy * dy, r;
     double ax = fabs(dx), ay = fabs(dy);
+    if (!f)
+        return 0.0;   /* no filter, no weight (wavetex.h) */
+    R = f->radius;
     switch (f->kind) {
     case WT_FILTER_GAUSSIAN:
         return r2 < R * R ? exp(-r2 / (2 * f->sigma * f->sigma)) : 0.0;

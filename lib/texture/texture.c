@@ -483,18 +483,29 @@ wt_status wt_texture_require(wt_context *ctx, const wt_texture *tex)
     return decompose_shared(ctx, tex);
 }
 
+/* The side of the wrap's period for a side of n, or 0 where it would not
+ * fit in a size_t (2n for mirror, n plus the margin rounded for clamp). */
+static size_t wrap_period(wt_wrap wrap, size_t n)
+{
+    if (wrap == WT_WRAP_MIRROR)
+        return n <= SIZE_MAX / 2 ? 2 * n : 0;
+    if (wrap == WT_WRAP_CLAMP)
+        return n <= SIZE_MAX / 4 ? clamp_period(n) : 0;   /* < 2 (n + margin) */
+    return n;
+}
+
 int wt_texture_levels_max(size_t width, size_t height, wt_wrap wrap, size_t *period_w,
                           size_t *period_h)
 {
     /* Mirror decomposes the half-sample symmetric extension periodically,
      * clamp the texture with a margin holding its clamp extension. */
-    size_t pw = wrap == WT_WRAP_MIRROR ? 2 * width : wrap == WT_WRAP_CLAMP ? clamp_period(width)
-                                                                          : width;
-    size_t ph = wrap == WT_WRAP_MIRROR   ? 2 * height
-                : wrap == WT_WRAP_CLAMP ? clamp_period(height)
-                                        : height;
+    size_t pw, ph;
     if ((int)wrap < 0 || wrap > WT_WRAP_BORDER)
         return -1;
+    pw = wrap_period(wrap, width);
+    ph = wrap_period(wrap, height);
+    if ((pw == 0 && width != 0) || (ph == 0 && height != 0))
+        return -1;   /* a period beyond size_t: no texture has it */
     if (period_w)
         *period_w = pw;
     if (period_h)

@@ -28,6 +28,28 @@ static wt_status check_filter(wt_context *ctx, const wt_prefilter *f)
     return WT_OK;
 }
 
+/* The normalisation's integral of h (wt_prefilter_screen_integral): a
+ * user's function can be NaN, or vanish on the whole quadrature, where the
+ * division by it would leave every pixel to the nearest-texel fallback
+ * with WT_OK. Refused instead; the built-in kinds have weight by
+ * construction (a narrow gaussian's point sampling is its limit). */
+static wt_status check_filter_weight(wt_context *ctx, const wt_scene *sc)
+{
+    if (sc->filter.kind != WT_FILTER_USER)
+        return WT_OK;
+    if (!isfinite(sc->h_integral))
+        return wt_fail(ctx, WT_ERR_NON_FINITE,
+                       "warp: user prefilter is not finite over its support (its integral "
+                       "on a %d x %d grid over radius %g is %g)",
+                       WT_FP_QUAD, WT_FP_QUAD, sc->filter.radius, sc->h_integral);
+    if (!(sc->h_integral > 0))
+        return wt_fail(ctx, WT_ERR_INVALID_ARGUMENT,
+                       "warp: user prefilter has no weight (its integral on a %d x %d grid "
+                       "over radius %g is %g, not > 0)",
+                       WT_FP_QUAD, WT_FP_QUAD, sc->filter.radius, sc->h_integral);
+    return WT_OK;
+}
+
 static wt_status check_params(wt_context *ctx, const wt_warp_params *p)
 {
     int c;
@@ -170,6 +192,8 @@ wt_status wt_scene_init(wt_context *ctx, const wt_texture *tex, const wt_mapping
     sc->filter = *filter;
     sc->filter_half_side = wt_prefilter_half_side(filter);
     sc->h_integral = wt_prefilter_screen_integral(sc);
+    if ((st = check_filter_weight(ctx, sc)) != WT_OK)
+        return st;
     /* The midpoint rule's error on T_rec falls like the step squared: 1/8 of
      * a texel is good to ~1e-4 on sharp edges; the D6 model's magnified
      * pixels take 1/16 below tol 1e-4 and 1/32 below 1e-5 (16x the work). */
