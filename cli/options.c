@@ -125,6 +125,18 @@ int cli_status_error(const wt_context *ctx, wt_status st, const char *fmt, ...)
     return CLI_EXIT_FAILURE;
 }
 
+/* strtol and strtod take what the docs call no number: a '+' sign, and
+ * strtod hexadecimal ("0x1", "0x1p-3"). Numbers are decimal, signed by
+ * '-' only (docs/cli.md). */
+static int non_decimal(const char *text)
+{
+    if (text[0] == '+')
+        return 1;
+    if (text[0] == '-')
+        ++text;
+    return text[0] == '0' && (text[1] == 'x' || text[1] == 'X');
+}
+
 int cli_parse_long(const char *option, const char *text, long min, long max, long *out)
 {
     char *end = NULL;
@@ -135,6 +147,11 @@ int cli_parse_long(const char *option, const char *text, long min, long max, lon
     }
     if (isspace((unsigned char)text[0])) {
         cli_usage_error("%s: invalid integer '%s'", option, text);
+        return -1;
+    }
+    if (non_decimal(text)) {
+        cli_usage_error("%s: invalid integer '%s' (decimal digits, signed by '-' only)",
+                        option, text);
         return -1;
     }
     errno = 0;
@@ -162,6 +179,11 @@ int cli_parse_double(const char *option, const char *text, double min, double ma
     }
     if (isspace((unsigned char)text[0])) {
         cli_usage_error("%s: invalid number '%s'", option, text);
+        return -1;
+    }
+    if (non_decimal(text)) {
+        cli_usage_error("%s: invalid number '%s' (decimal, signed by '-' only: no '+', "
+                        "no hexadecimal)", option, text);
         return -1;
     }
     errno = 0;
