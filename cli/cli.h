@@ -181,6 +181,10 @@ int cli_pixels_check_output(const char *out, const cli_pixel_opts *o);
  * with a message naming a colour space wavetex does not convert). */
 int cli_pixels_decode(const char *path, wtio_image *img, const cli_pixel_opts *o,
                       cli_pixel_state *s);
+/* A note before OUT is written where its format drops what the image has
+ * (a GIF of 4 channels: OpenImageIO writes it opaque, its colours a
+ * palette of at most 256). */
+void cli_pixels_note_format(const char *out, int channels);
 /* Encodes `pixels` (changed in place) into OUT's convention and writes it
  * with the input's metadata and `description`; an exit status. */
 int cli_pixels_write(const char *out, float *pixels, int width, int height, int channels,

@@ -213,6 +213,11 @@ int cmd_demo(int argc, char **argv)
     }
     if (cli_backend_resolve(&be, ctx, 0) != CLI_EXIT_OK)
         goto done;
+    /* The images are PNGs: without the image module, say so before any
+     * directory is made or work done. */
+    if (join_path(path, sizeof path, dir, "original.png") != 0 ||
+        cli_check_output_format(path) != CLI_EXIT_OK)
+        goto done;
     if (cli_make_dirs(dir) != CLI_EXIT_OK)
         goto done;
     cli_progress_begin("demo", (int)BUDGET_COUNT + 1);

@@ -113,6 +113,10 @@ int cmd_dwt(int argc, char **argv)
             return cli_usage_error("OUT '%s' has no extension; use .exr, .tif, .tiff or .pfm "
                                    "(formats that hold float32)",
                                    out);
+        /* Without the image module only PFM is known: an installation
+         * problem (exit 1), not a format that cannot hold float32. */
+        if (wtio_unavailable())
+            return cli_check_output_format(out);
         return cli_usage_error("OUT '%s': format '%s' cannot hold float32 coefficients; use "
                                ".exr, .tif, .tiff or .pfm",
                                out, ext);

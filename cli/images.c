@@ -100,6 +100,7 @@ int cli_write_image(const char *path, const float *pixels, int width, int height
                     int channels)
 {
     char err[1024];
+    cli_pixels_note_format(path, channels);
     if (wtio_write(path, pixels, width, height, channels, err, sizeof err) != 0) {
         cli_error("%s", err);
         return CLI_EXIT_FAILURE;

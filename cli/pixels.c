@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 void cli_pixel_opts_from_options(cli_pixel_opts *p, const cli_opts *o)
 {
@@ -237,6 +238,16 @@ static void note_range(const char *out, float *px, size_t count, wtio_type type)
     }
 }
 
+void cli_pixels_note_format(const char *out, int channels)
+{
+    /* Measured: OpenImageIO's GIF writer stores alpha 0 and 0.5 as 255
+     * (and takes 3 or 4 channels only). */
+    if (channels == 4 && strcasecmp(wtio_extension(out), ".gif") == 0)
+        cli_error("note: GIF keeps no alpha: OUT '%s' is written opaque (its fourth channel "
+                  "dropped), its colours a palette of at most 256; use .png or .tif to keep "
+                  "alpha", out);
+}
+
 int cli_pixels_write(const char *out, float *pixels, int width, int height, int channels,
                      const wtio_image *in, const cli_pixel_opts *o, const cli_pixel_state *s,
                      const char *description)
@@ -285,6 +296,7 @@ int cli_pixels_write(const char *out, float *pixels, int width, int height, int 
         }
     }
     note_range(out, pixels, n * c, type);
+    cli_pixels_note_format(out, channels);
     memset(&wo, 0, sizeof wo);
     wo.type = type;
     wo.alpha_channel = a;

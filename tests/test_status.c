@@ -174,7 +174,9 @@ START_TEST(null_pointers_give_a_status)
     wt_texture_params_defaults(NULL);
     wt_compress_params_defaults(NULL);
     {
-        wt_texture *t2 = (wt_texture *)&count;   /* must stay untouched */
+        wt_texture *t2 = NULL;
+        ck_assert_int_eq(wt_texture_create(NULL, pixels, 8, 8, 1, NULL, &t2), WT_OK);
+        wt_texture_free(t2);   /* ctx and params may be NULL */
         ck_assert_int_eq(wt_texture_create(ctx, NULL, 8, 8, 1, NULL, &t2), WT_ERR_NULL);
         ck_assert_int_eq(wt_texture_create(ctx, pixels, 8, 8, 1, NULL, NULL), WT_ERR_NULL);
     }
@@ -203,6 +205,7 @@ START_TEST(null_pointers_give_a_status)
     ck_assert_int_eq(wt_psnr(pixels, pixels, 4, 1, NULL), WT_ERR_NULL);
 
     /* Mappings. */
+    ck_assert_int_eq(wt_mapping_homography(NULL, ident, &map), WT_OK);   /* ctx optional */
     ck_assert_int_eq(wt_mapping_homography(ctx, NULL, &map), WT_ERR_NULL);
     ck_assert_int_eq(wt_mapping_homography(ctx, ident, NULL), WT_ERR_NULL);
     ck_assert_int_eq(wt_mapping_perspective(ctx, square, square, &map), WT_OK);

@@ -735,6 +735,30 @@ fi
 expect_ok warp-no-oiio-module-pfm "$TMP/nomod/wavetex" warp gray.pfm nomod.pfm --homography $ID \
     --backend cpu
 t_end
+# A GIF keeps no alpha (OpenImageIO writes it opaque, its colours a palette):
+# a 4-channel OUT .gif is written with a note; 3 channels without one.
+if [ -f "$WORK/rgba.exr" ]; then
+    t_begin warp-gif-alpha-note
+    run warp-gif-alpha-note "$BIN" warp rgba.exr rgba.gif --homography $ID --backend cpu
+    [ "$RC" = 0 ] || t_why "exit $RC, expected 0"
+    [ -s "$WORK/rgba.gif" ] || t_why "OUT was not written"
+    golden_stream warp-gif-alpha-note warp-gif-alpha-note err
+    t_end
+fi
+if [ -f "$WORK/image.png" ]; then
+    expect_ok warp-gif-rgb-no-note "$BIN" warp image.png image.gif --homography $ID --backend cpu
+    t_end
+fi
+# Every command that needs a format beyond PFM says the module is missing
+# (exit 1), before any work: dwt's OUT (it said ".exr cannot hold float32;
+# use .exr", exit 2), and the demo's PNGs (no directory is made).
+expect_failure dwt-no-oiio-module 1 gray.pfm out.exr "" "$TMP/nomod/wavetex" dwt gray.pfm out.exr
+expect_failure demo-no-oiio-module 1 - nomod-demo/original.png \
+    "^wavetex: demo: OUT '.*nomod-demo/original.png': '.png' files need OpenImageIO, which could not be loaded: wavetex-oiio.so was not found" \
+    "$TMP/nomod/wavetex" demo --out "$WORK/nomod-demo" --size 16 --warp-size 0 --backend cpu
+t_begin demo-no-oiio-module-no-directory
+[ -e "$WORK/nomod-demo" ] && t_why "the demo made its directory"
+t_end
 expect_failure warp-nan-pixel 1 nan.pfm out.pfm "" "$BIN" warp nan.pfm out.pfm --homography $ID --method direct
 expect_failure warp-output-dir-missing 1 image.png no/such/dir/out.png "" \
     "$BIN" warp image.png no/such/dir/out.png --homography $ID --method direct --backend cpu

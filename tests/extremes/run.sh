@@ -50,6 +50,10 @@ for f in png tif zip.tif jpg exr hdr; do
     [ "$f" = zip.tif ] && src=whole-zip.tif dst=half-zip.tif
     head -c $(($(wc -c <"$src") / 2)) "$src" >"$dst"
 done
+# A copy of the binary and its library without the image module
+# (wavetex-oiio.so): the "module" cases run it as nomod/wavetex.
+mkdir nomod && cp "$BIN" nomod/wavetex && cp "$(dirname "$BIN")"/libwavetex.so.[0-9]* nomod/ ||
+    { echo "extremes: the module-less copy could not be made" >&2; exit 1; }
 # The fixtures as they are (mode, and contents of the regular files), less
 # the files the cases write.
 snapshot() {
