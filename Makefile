@@ -176,10 +176,17 @@ check-cli: $(CLI) $(OIIO_MOD)
 cli-doc: $(CLI)
 	sh scripts/cli_options_doc.sh $(CLI)
 
+# The OpenCL runtime aborting as out of memory, at a call it names
+# (tests/faults/cl_abort.c), preloaded by the catalogue's opencl-abort cases.
+CL_ABORT_SHIM := $(BUILD)/cl_abort.so
+$(CL_ABORT_SHIM): tests/faults/cl_abort.c
+	@mkdir -p $(@D)
+	$(CC) -std=c99 -O1 -Wall -Wextra -shared -fPIC $(CL_CFLAGS) $< -o $@ -ldl
+
 # The catalogue of extreme and bad input (docs/reliability.md), on the C
 # path and on OpenCL where a device exists.
 .PHONY: check-extremes
-check-extremes: $(CLI) $(OIIO_MOD)
+check-extremes: $(CLI) $(OIIO_MOD) $(CL_ABORT_SHIM)
 	sh tests/extremes/run.sh $(CLI)
 
 check-pywt: $(SHLIB) $(CLI) $(OIIO_MOD)

@@ -21,6 +21,7 @@ void cli_backend_init(cli_backend *b)
     memset(b, 0, sizeof *b);
     b->requested = -1;
     b->backend = WT_BACKEND_CPU;
+    b->probe_merge_precision = WT_PRECISION_DOUBLE;
 }
 
 void cli_backend_from_options(cli_backend *b, const cli_opts *o)
@@ -92,6 +93,15 @@ wt_status cli_backend_choose(cli_backend *b, wt_context *ctx, int needs_fp64,
     b->backend = WT_BACKEND_CPU;
     if (b->requested == WT_BACKEND_CPU)
         return WT_OK;
+    /* An abort inside the OpenCL runtime ends a child, not the command. */
+    if (b->probe != 0 && cli_device_probe(b) != 0) {
+        b->device_failed = 1;
+        if (b->fallback_cpu) {
+            *why_cpu = WT_ERR_CL;
+            return WT_OK;
+        }
+        return WT_ERR_CL;
+    }
     st = wt_context_opencl(ctx);
     if (st == WT_OK)
         st = wt_context_device(ctx, &b->device);
@@ -125,6 +135,11 @@ int cli_backend_resolve(cli_backend *b, wt_context *ctx, int needs_fp64)
 {
     wt_status why_cpu;
     const wt_status st = cli_backend_choose(b, ctx, needs_fp64, &why_cpu);
+    if (st != WT_OK && b->probe_failure[0] != '\0') {
+        cli_error("OpenCL backend unavailable: %s", b->probe_failure);
+        cli_backend_hint();
+        return CLI_EXIT_FAILURE;
+    }
     if (st != WT_OK) {
         cli_status_error(ctx, st, "OpenCL backend unavailable");
         cli_backend_hint();
@@ -145,7 +160,10 @@ int cli_backend_resolve(cli_backend *b, wt_context *ctx, int needs_fp64)
                 detail[0] != '\0' ? detail : wt_status_string(why_cpu));
     } else {
         fprintf(stderr, "OpenCL backend unavailable, using the C path (--fallback-cpu): ");
-        cli_print_status(ctx, why_cpu);
+        if (b->probe_failure[0] != '\0')
+            fputs(b->probe_failure, stderr);
+        else
+            cli_print_status(ctx, why_cpu);
         fputc('\n', stderr);
     }
     return CLI_EXIT_OK;

@@ -80,7 +80,30 @@ typedef struct cli_backend {
                                  on the same cores, docs/cli.md) */
     int chose_host;         /* the rule above sent the work to the C path */
     wt_device_info device;
+    /* The set-up tried first in a child process (cli/device_probe.c): what
+     * the command will build (CLI_PROBE_* bits, 0: no child), for images of
+     * probe_channels channels and the warp's merge precision and interp
+     * device; probe_failure says why the child died ("" when it did not). */
+    unsigned probe;
+    int probe_channels;
+    wt_precision probe_merge_precision;
+    wt_interp_device probe_interp_device;
+    char probe_failure[768];
 } cli_backend;
+
+/* What the child of cli_device_probe sets up: the device always, then
+ * the programs of the transforms (float, double), of the interp method's
+ * device part and of the wavelet method's merge. */
+#define CLI_PROBE_OPEN 1u
+#define CLI_PROBE_DWT_FLOAT 2u
+#define CLI_PROBE_DWT_DOUBLE 4u
+#define CLI_PROBE_INTERP 8u
+#define CLI_PROBE_MERGE 16u
+/* Opens the device and builds b->probe's programs in a child process; 0
+ * when the child ended normally (its statuses are the command's to meet
+ * again), -1 when it was killed by a signal or could not be started, with
+ * b->probe_failure saying so. */
+int cli_device_probe(cli_backend *b);
 
 void cli_backend_init(cli_backend *b);
 /* cli_backend_init, then --backend and --fallback-cpu as parsed

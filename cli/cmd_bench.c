@@ -152,6 +152,8 @@ static int bench_dwt(int argc, char **argv)
 
     if ((st = wt_context_create(&ctx)) != WT_OK)
         return cli_status_error(NULL, st, "creating a context");
+    be.probe = CLI_PROBE_OPEN |
+               (precision == WT_PRECISION_DOUBLE ? CLI_PROBE_DWT_DOUBLE : CLI_PROBE_DWT_FLOAT);
     if ((rc = cli_backend_resolve(&be, ctx, precision == WT_PRECISION_DOUBLE)) != CLI_EXIT_OK)
         goto done;
     rc = CLI_EXIT_FAILURE;
@@ -285,6 +287,7 @@ static int bench_warp(int argc, char **argv)
         rc = cli_status_error(NULL, st, "creating a context");
         goto done;
     }
+    be.probe = CLI_PROBE_OPEN;   /* the device; its programs are built in the run */
     if ((rc = cli_backend_resolve(&be, ctx, 0)) != CLI_EXIT_OK)
         goto done;
     rc = CLI_EXIT_FAILURE;

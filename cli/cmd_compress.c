@@ -116,6 +116,7 @@ int cmd_compress(int argc, char **argv)
         rc = cli_status_error(NULL, st, "creating a context");
         goto done;
     }
+    be.probe = CLI_PROBE_OPEN | CLI_PROBE_DWT_DOUBLE;
     if ((rc = cli_backend_resolve(&be, ctx, 1)) != CLI_EXIT_OK)
         goto done;
     wt_texture_params_defaults(&tp);

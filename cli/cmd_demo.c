@@ -211,6 +211,8 @@ int cmd_demo(int argc, char **argv)
         cli_status_error(NULL, st, "creating a context");
         goto done;
     }
+    be.probe = CLI_PROBE_OPEN | CLI_PROBE_DWT_DOUBLE | CLI_PROBE_INTERP | CLI_PROBE_MERGE;
+    be.probe_channels = 3;
     if (cli_backend_resolve(&be, ctx, 0) != CLI_EXIT_OK)
         goto done;
     /* The images are PNGs: without the image module, say so before any

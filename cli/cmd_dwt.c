@@ -148,6 +148,8 @@ int cmd_dwt(int argc, char **argv)
         rc = cli_status_error(NULL, st, "creating a context");
         goto done;
     }
+    be.probe = CLI_PROBE_OPEN |
+               (precision == WT_PRECISION_DOUBLE ? CLI_PROBE_DWT_DOUBLE : CLI_PROBE_DWT_FLOAT);
     if ((rc = cli_backend_resolve(&be, ctx, precision == WT_PRECISION_DOUBLE)) != CLI_EXIT_OK)
         goto done;
     plane = malloc(w * h * (precision == WT_PRECISION_DOUBLE ? sizeof(double) : sizeof(float)));

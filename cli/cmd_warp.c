@@ -462,6 +462,16 @@ int cmd_warp(int argc, char **argv)
 
     /* The merge runs in float where the device has no fp64, so an OpenCL
      * device is used without it; only the decomposition then stays on the CPU. */
+    /* The device programs this warp builds, first tried in a child. */
+    be.probe = CLI_PROBE_OPEN | (method == WT_METHOD_INTERP ? CLI_PROBE_INTERP : 0u) |
+               (method == WT_METHOD_WAVELET ? CLI_PROBE_MERGE : 0u) |
+               (method == WT_METHOD_WAVELET || method == WT_METHOD_DIRECT_D6 ||
+                        compare == WT_METHOD_DIRECT_D6 || have_keep
+                    ? CLI_PROBE_DWT_DOUBLE
+                    : 0u);
+    be.probe_channels = img.channels;
+    be.probe_merge_precision = (wt_precision)merge_precision;
+    be.probe_interp_device = (wt_interp_device)interp_device;
     if ((rc = cli_backend_resolve(&be, ctx, 0)) != CLI_EXIT_OK)
         goto done;
     wt_texture_params_defaults(&tp);

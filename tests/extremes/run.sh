@@ -160,6 +160,29 @@ for m in wavelet direct-d6; do
         "warp halves.pfm out.pfm --scale 0.5 --size 32x32 --wrap clamp --method $m --backend cpu --compare direct"
 done
 
+# The OpenCL set-up is tried first in a child process (cli/device_probe.c):
+# the runtime aborting there, as PoCL and LLVM do out of memory ("LLVM
+# ERROR: out of memory", std::bad_alloc; tests/faults/cl_abort.c stands in,
+# preloaded, at clBuildProgram or clCreateContext), is a device failure
+# named as such: --fallback-cpu runs the C path, else exit 1.
+SHIM=$(dirname "$BIN")/cl_abort.so   # make check-extremes builds it beside the binary
+if [ "$backends" = "cpu opencl" ] && [ -f "$SHIM" ]; then
+    ABORTED="the OpenCL set-up .*was ended by signal 6 .*LLVM ERROR: out of memory"
+    run_case opencl-abort build-wavelet-fallback 0 \
+        "note: OpenCL backend unavailable, using the C path \(--fallback-cpu\): $ABORTED" finite \
+        "--version >/dev/null && LD_PRELOAD=\"\$SHIM\" \"\$BIN\" warp tex.pfm out.pfm --scale 0.5 --method wavelet --backend opencl --fallback-cpu"
+    run_case opencl-abort build-interp-fallback 0 "\(--fallback-cpu\): $ABORTED" finite \
+        "--version >/dev/null && LD_PRELOAD=\"\$SHIM\" \"\$BIN\" warp tex.pfm out.pfm --scale 0.5 --backend opencl --fallback-cpu"
+    run_case opencl-abort build-opencl 1 "warp: OpenCL backend unavailable: $ABORTED" - \
+        "--version >/dev/null && LD_PRELOAD=\"\$SHIM\" \"\$BIN\" warp tex.pfm out.pfm --scale 0.5 --backend opencl"
+    run_case opencl-abort context-default 1 "warp: OpenCL backend unavailable: $ABORTED" - \
+        "--version >/dev/null && CL_ABORT_AT=context LD_PRELOAD=\"\$SHIM\" \"\$BIN\" warp tex.pfm out.pfm --scale 0.5 --method wavelet"
+    run_case opencl-abort context-dwt-fallback 0 "dwt: note: .*$ABORTED" finite \
+        "--version >/dev/null && CL_ABORT_AT=context LD_PRELOAD=\"\$SHIM\" \"\$BIN\" dwt gray.pfm out.pfm --fallback-cpu"
+    run_case opencl-abort build-compress-fallback 0 "compress: note: .*$ABORTED" finite \
+        "--version >/dev/null && LD_PRELOAD=\"\$SHIM\" \"\$BIN\" compress gray.pfm out.pfm --keep 0.5 --backend opencl --fallback-cpu"
+fi
+
 if [ "$(snapshot)" != "$BEFORE" ]; then
     fail=$((fail + 1))
     echo "FAIL fixtures: a case changed, added or removed a file:"
