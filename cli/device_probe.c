@@ -29,7 +29,7 @@
 
 static void probe_warp(wt_context *ctx, const cli_backend *b, wt_method method)
 {
-    static const double ident[9] = { 0.25, 0, 0, 0, 0.25, 0, 0, 0, 1 };
+    static const double quarter[9] = { 0.25, 0, 0, 0, 0.25, 0, 0, 0, 1 };   /* 16 -> 4 */
     const int c = b->probe_channels >= 1 && b->probe_channels <= 4 ? b->probe_channels : 3;
     float texels[PROBE_TEX * PROBE_TEX * 4], out[PROBE_OUT * PROBE_OUT * 4];
     wt_texture *tex = NULL;
@@ -40,7 +40,7 @@ static void probe_warp(wt_context *ctx, const cli_backend *b, wt_method method)
     for (i = 0; i < sizeof texels / sizeof texels[0]; ++i)
         texels[i] = (float)(i % 5) * 0.25f;
     if (wt_texture_create(ctx, texels, PROBE_TEX, PROBE_TEX, c, NULL, &tex) != WT_OK ||
-        wt_mapping_homography(ctx, ident, &map) != WT_OK) {
+        wt_mapping_homography(ctx, quarter, &map) != WT_OK) {
         wt_texture_free(tex);
         return;
     }
