@@ -1079,6 +1079,159 @@ START_TEST(every_filter_kind_against_direct)
 }
 END_TEST
 
+/* ==== 3b. Every prefilter setting ======================================= */
+
+/* The scenes of the prefilter sweeps, 8 x 8 pixels of the 32 x 32 texture:
+ * a rotated 2x and 8x minification, a 3x magnification and a plane
+ * (64 x 64 texels onto a trapezoid 2.7x narrower at the top: ~3 to ~16
+ * texels per pixel, so the level varies over a footprint). */
+enum { SW_MIN2, SW_MIN8, SW_MAG3, SW_PLANE, SW_COUNT };
+static const char *const SWEEP_NAMES[SW_COUNT] = { "x2 minified", "x8 minified",
+                                                   "x3 magnified", "plane" };
+
+static void sweep_map(int kind, wt_mapping *m)
+{
+    static const double src[8] = { 0, 0, 64, 0, 64, 64, 0, 64 };
+    static const double dst[8] = { 3, 0.5, 5, 0.5, 8, 7.5, 0, 7.5 };
+    if (kind == SW_MIN2)
+        map_affine(m, 0.5, 0.5, 0.3, 0, 16, 16, 4, 4);
+    else if (kind == SW_MIN8)
+        map_affine(m, 1.0 / 8, 1.0 / 8, 0.2, 0, 16, 16, 4, 4);
+    else if (kind == SW_MAG3)
+        map_affine(m, 3, 3, 0.3, 0, 16, 16, 4, 4);
+    else
+        ck_assert_int_eq(wt_mapping_perspective(NULL, src, dst, m), WT_OK);
+}
+
+/* interp against direct on every sweep scene for one prefilter at tol; a
+ * failure below goal is logged. */
+static void sweep_filter(fail_log *fl, const wt_texture *t, const wt_prefilter *f, double tol,
+                         double goal)
+{
+    int kind;
+    for (kind = 0; kind < SW_COUNT; kind++) {
+        wt_mapping m;
+        wt_warp_params p;
+        wt_warp_stats st;
+        float *ref, *out;
+        double db;
+        sweep_map(kind, &m);
+        params_method(&p, WT_METHOD_DIRECT, tol);
+        ref = warp_run(t, &m, f, 8, 8, &p, NULL);
+        params_method(&p, WT_METHOD_INTERP, tol);
+        out = warp_run(t, &m, f, 8, 8, &p, &st);
+        db = psnr_of(ref, out, 64, 1.0);
+        note("%s, %s sigma %g radius %g, tol %g: %.1f dB vs direct, level max %.0f, %.0f "
+             "samples/pixel", SWEEP_NAMES[kind], wt_prefilter_name(f->kind), f->sigma, f->radius,
+             tol, db, st.level_max, st.samples_mean);
+        if (!(db >= goal))
+            fail_add(fl, "%s, %s sigma %g radius %g: %.2f dB from direct (goal %g)",
+                     SWEEP_NAMES[kind], wt_prefilter_name(f->kind), f->sigma, f->radius, db,
+                     goal);
+        free(ref);
+        free(out);
+    }
+}
+
+static const double SWEEP_RADII[5] = { 0.5, 1, 2, 4, 8 };
+
+/* The sweeps' texture, the issue's c32: a 32 x 32 checkerboard of 4-texel
+ * squares (periodic), edges at every scale the levels use. */
+static wt_texture *sweep_texture(void)
+{
+    float px[32 * 32];
+    img_checker(px, 32, 32, 1, 4, 0.1f, 0.9f);
+    return tex_new(px, 32, 32, 1, WT_WRAP_PERIODIC);
+}
+
+START_TEST(gaussian_sigma_against_radius)
+{
+    /* The gaussian cut at R for sigma from R / 32 to 32 R: once sigma
+     * passes R / 2 it is nearly a disc of radius R, whose scale is R, not
+     * sigma, and whose edge at the cut needs details. With sigma as its
+     * scale (the level rule before) sigma 4, radius 2 sampled every 8
+     * texels at 2x minification, one lattice step across the support, and
+     * gave 17 dB here (the row of the issue: 14.7 dB); sigma 8 and 16 below
+     * 20 dB everywhere (sweep_texture). The goal is 60 dB at tol 1e-4. At the default tol the filters whose
+     * scale is their radius (box, disc, and this gaussian) give 50 to 60
+     * dB on this texture (measured: disc 50.3 dB on the plane at radius 2;
+     * the default gaussian 56.5 dB at 4x): the tolerance's accuracy on
+     * 4-texel squares, not a setting's. The issue's row itself (16 x 16,
+     * 2x, sigma 4, radius 2, the default tol) must reach 60 dB. */
+    static const double sigmas[7] = { 0.25, 0.5, 1, 2, 4, 8, 16 };
+    fail_log fl = { { 0 }, 0, 0 };
+    wt_texture *t = sweep_texture();
+    int a, b;
+    for (a = 0; a < 7; a++)
+        for (b = 0; b < 5; b++) {
+            wt_prefilter f;
+            wt_prefilter_defaults(&f, WT_FILTER_GAUSSIAN);
+            f.sigma = sigmas[a];
+            f.radius = SWEEP_RADII[b];
+            sweep_filter(&fl, t, &f, 1e-4, 60);
+        }
+    {
+        wt_mapping m;
+        wt_prefilter f;
+        wt_warp_params p;
+        float *ref, *out;
+        double db;
+        map_affine(&m, 0.5, 0.5, 0, 0, 16, 16, 8, 8);
+        wt_prefilter_defaults(&f, WT_FILTER_GAUSSIAN);
+        f.sigma = 4;
+        params_method(&p, WT_METHOD_DIRECT, 1e-3);
+        ref = warp_run(t, &m, &f, 16, 16, &p, NULL);
+        params_method(&p, WT_METHOD_INTERP, 1e-3);
+        out = warp_run(t, &m, &f, 16, 16, &p, NULL);
+        db = psnr_of(ref, out, 256, 1.0);
+        note("the issue's row: %.1f dB vs direct", db);
+        if (!(db >= 60))
+            fail_add(&fl, "sigma 4 radius 2 at 2x, default tol: %.2f dB from direct", db);
+        free(ref);
+        free(out);
+    }
+    wt_texture_free(t);
+    fail_check(&fl);
+}
+END_TEST
+
+/* A user function with a jump at its radius (to half its peak), set per
+ * test: every_kind_at_every_radius's. */
+static double sweep_user_radius;
+static double sweep_user_fn(void *user, double r)
+{
+    (void)user;
+    return 1 - 0.5 * r * r / (sweep_user_radius * sweep_user_radius);
+}
+
+START_TEST(every_kind_at_every_radius)
+{
+    /* Every other kind at radii 0.5 to 8 on the sweep's scenes (the scale
+     * of each is its radius: lib/methods/interp_filter.c,
+     * wt_interp_filter_scale), against direct at tol 1e-4: 60 dB. The
+     * checkerboard is the gaussian sweep's; the default tol's accuracy on
+     * it is below 60 dB for box and disc (see there) and for mitchell
+     * (51.4 dB at 2x with radius 4: its second derivative jumps at R / 2
+     * and R, where no edge test sees it). */
+    fail_log fl = { { 0 }, 0, 0 };
+    wt_texture *t = sweep_texture();
+    int k, b;
+    for (k = WT_FILTER_BOX; k <= WT_FILTER_USER; k++)
+        for (b = 0; b < 5; b++) {
+            wt_prefilter f;
+            wt_prefilter_defaults(&f, (wt_filter_kind)k);
+            f.radius = SWEEP_RADII[b];
+            if (k == WT_FILTER_USER) {
+                sweep_user_radius = f.radius;
+                f.eval = sweep_user_fn;
+            }
+            sweep_filter(&fl, t, &f, 1e-4, 60);
+        }
+    wt_texture_free(t);
+    fail_check(&fl);
+}
+END_TEST
+
 START_TEST(level_rule)
 {
     /* A uniform affine minification by s (rotated) with the gaussian of
@@ -2451,6 +2604,13 @@ Suite *suite_interp(void)
     /* The numerics above carry the tag "numerics", which `make tsan` leaves
      * out (under ThreadSanitizer they take over ten minutes and have no
      * threads of their own beyond the warp's, which these two exercise). */
+    tcase_set_tags(tc, "numerics");
+    suite_add_tcase(s, tc);
+    /* The prefilter sweeps (CK_RUN_CASE=interp-settings runs them alone). */
+    tc = tcase_create("interp-settings");
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, gaussian_sigma_against_radius);
+    tcase_add_test(tc, every_kind_at_every_radius);
     tcase_set_tags(tc, "numerics");
     suite_add_tcase(s, tc);
     tc = tcase_create("interp-threads");

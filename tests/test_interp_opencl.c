@@ -296,6 +296,67 @@ START_TEST(sample_matches_cpu_depth0)
 }
 END_TEST
 
+/* A gaussian wider than half its radius is a disc to the level rule
+ * (lib/methods/interp_filter.c, wt_interp_filter_scale and _smooth, which
+ * the kernel reads as P_ALPHA and P_SMOOTH): with max_depth 0 the device's
+ * levels and image are the C path's (the tolerances of
+ * sample_matches_cpu_depth0), and with the details at tol 1e-4 the image is
+ * within 60 dB of direct (tests/test_interp.c, gaussian_sigma_against_radius:
+ * 17 dB before, at sigma 4 and radius 2). */
+START_TEST(wide_gaussian_matches_cpu)
+{
+    static const double sr[3][2] = { { 4, 2 }, { 16, 1 }, { 1.5, 2 } };
+    int n = device_count(), d, k, mapping;
+    if (n == 0)
+        return;
+    for (k = 0; k < 3; k++)
+        for (mapping = 0; mapping <= 2; mapping += 2) {
+            scene s;
+            size_t count;
+            float *cpu, *dev, *ref;
+            wt_warp_params p;
+            wt_warp_stats cs, ds;
+            scene_make(&s, WT_WRAP_PERIODIC, mapping, WT_FILTER_GAUSSIAN);
+            s.filter.sigma = sr[k][0];
+            s.filter.radius = sr[k][1];
+            count = s.out * s.out * 3;
+            cpu = malloc(count * sizeof *cpu);
+            dev = malloc(count * sizeof *dev);
+            ref = malloc(count * sizeof *ref);
+            ck_assert(cpu && dev && ref);
+            wt_warp_params_defaults(&p);
+            p.max_depth = 0;
+            warp_on(-1, &s, &p, cpu, &cs);
+            wt_warp_params_defaults(&p);
+            p.method = WT_METHOD_DIRECT;
+            warp_on(-1, &s, &p, ref, NULL);
+            for (d = 0; d < n; d++) {
+                const double tol = has_fp64(d) ? TOL_SAMPLE_DOUBLE : TOL_SAMPLE_FLOAT;
+                double e, db;
+                wt_warp_params_defaults(&p);
+                p.max_depth = 0;
+                warp_on(d, &s, &p, dev, &ds);
+                e = max_abs_diff(cpu, dev, count);
+                ck_assert_msg(e <= tol && ds.level_mean == cs.level_mean &&
+                                  ds.level_max == cs.level_max,
+                              "device %d sigma %g radius %g mapping %d: max_depth 0 differs by "
+                              "%g, levels %g/%g, C %g/%g", d, sr[k][0], sr[k][1], mapping, e,
+                              ds.level_mean, ds.level_max, cs.level_mean, cs.level_max);
+                wt_warp_params_defaults(&p);
+                wt_warp_params_set_tol(&p, 1e-4);
+                warp_on(d, &s, &p, dev, NULL);
+                ck_assert_int_eq(wt_psnr(ref, dev, count, 1.0, &db), WT_OK);
+                ck_assert_msg(db >= 60, "device %d sigma %g radius %g mapping %d: %.2f dB "
+                              "from direct", d, sr[k][0], sr[k][1], mapping, db);
+            }
+            free(cpu);
+            free(dev);
+            free(ref);
+            wt_texture_free(s.tex);
+        }
+}
+END_TEST
+
 /* Footprints along a diagonal (4 x 120 texels at 45 degrees) sample in a
  * sheared texture on the host (lib/methods/interp_shear.c): the SAMPLE kernel
  * leaves them to it (FLAG_SHEAR) and MERGE merges them on the host, so
@@ -464,6 +525,7 @@ Suite *suite_interp_opencl(void)
     tcase_add_checked_fixture(tc, env_save, env_restore);
     tcase_add_test(tc, merge_matches_cpu);
     tcase_add_test(tc, sample_matches_cpu_depth0);
+    tcase_add_test(tc, wide_gaussian_matches_cpu);
     tcase_add_test(tc, sample_against_default_and_tiles);
     tcase_add_test(tc, sheared_pixels_match_cpu);
     tcase_add_test(tc, user_mapping_and_bad_mode);

@@ -179,7 +179,8 @@ __kernel void wt_interp_merge(__global const int *pix,        /* 2 per pixel: se
 #define P_DTOL 32    /* detail_tol, 0 when max_depth is 0 (no details) */
 #define P_EDGE 33    /* the prefilter's jump at its radius over its peak */
 #define P_SHEAR 34   /* the largest shear the C path may use, 0 for none */
-#define P_COUNT 35
+#define P_SMOOTH 35  /* 1 where the level rule may spend its budget (wt_interp_filter_smooth) */
+#define P_COUNT 36
 /* A scene number in the kernel's precision. */
 #ifdef WT_ACC_DOUBLE
 #define P_AT(i) P[(i)]
@@ -687,7 +688,7 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
     const int gid = (int)get_global_id(0);
     const long p = first + gid;
     real_t h[9], hinv[9], q[8], sum[4] = { 0, 0, 0, 0 }, weight = 0, x0, y0, s, R, sigma;
-    real_t adet, far_det, alpha_scale, step, vstep, scale4, bd[WT_CHANNELS], qvmin, qvmax, M = 0;
+    real_t adet, far_det, alpha_scale, smooth, step, vstep, scale4, bd[WT_CHANNELS], qvmin, qvmax, M = 0;
     real_t fpeak = 0;   /* the largest |F| sampled */
     real_t nden;        /* -1 / (2 sigma^2), the gaussian's exponent factor */
 #ifndef WT_ACC_DOUBLE
@@ -718,6 +719,7 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
     R = P[P_R];
     sigma = P[P_SIGMA];
     alpha_scale = P[P_ALPHA];
+    smooth = P[P_SMOOTH];
 #else
     adet = P[2 * P_ADET];
     far_det = P[2 * P_FAR];
@@ -726,6 +728,7 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
     R = P[2 * P_R];
     sigma = P[2 * P_SIGMA];
     alpha_scale = P[2 * P_ALPHA];
+    smooth = P[2 * P_SMOOTH];
 #endif
     nden = -1 / (2 * sigma * sigma);
     for (c = 0; c < WT_CHANNELS; c++)
@@ -867,7 +870,7 @@ __kernel void wt_interp_sample(__global const real_t *P,       /* the scene, P_C
          * of these points, alpha sigma_eff < sigma_max) is direct-d6's. */
         if (!texel0 && smax > 0 && alpha_scale < smax * (1 + EPS_LEVEL))
             flags |= FLAG_MODEL;
-        levels_of(smax, nu, nv, alpha_scale, max_level, aniso, kind != K_BOX && kind != K_DISC,
+        levels_of(smax, nu, nv, alpha_scale, max_level, aniso, smooth != 0,
                   EPS_LEVEL, &jx, &jy, &ambiguous);
         Cx = i < 0 || jx > Cx ? jx : Cx;
         Cy = i < 0 || jy > Cy ? jy : Cy;

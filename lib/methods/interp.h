@@ -57,8 +57,9 @@ const wt_interp_rep *wt_interp_work_rep(const wt_interp_work *w);
  * (the level rule's unit; lib/methods/interp_filter.c says why each). */
 double wt_interp_filter_scale(const wt_prefilter *f);
 /* Whether the level rule is the interpolation error of a smooth filter
- * (all built-in kinds but box and disc, whose sigma_eff is a convention and
- * whose edges are the details' work; user functions are unknown): only
+ * (all built-in kinds but box, disc and a gaussian with sigma >= R/2, whose
+ * sigma_eff is their radius's and whose edges are the details' work; user
+ * functions are unknown): only
  * those spend the rule's error budget on one axis (wt_interp_levels_at). */
 int wt_interp_filter_smooth(const wt_prefilter *f);
 /* Whether the prefilter may be negative (lanczos3, mitchell, and user

@@ -145,11 +145,14 @@ const wt_interp_rep *wt_interp_work_rep(const wt_interp_work *w)
  * Mitchell's cubic pieces span R/2, the raised cosine falls over R, the
  * tent's kinks (at its centre lines, which no edge test sees) need R/4. The
  * discontinuous filters (box, disc, user) get R/2 and rely on the details
- * at their edges. */
+ * at their edges. The gaussian varies over sigma while sigma < R/2; wider,
+ * it is nearly a disc of radius R (its jump at the cut, exp(-R^2 / 2
+ * sigma^2), is above exp(-2) = 0.14 of its peak) and gets the disc's R/2:
+ * with sigma as its scale a lattice step could span the whole support. */
 double wt_interp_filter_scale(const wt_prefilter *f)
 {
     switch (f->kind) {
-    case WT_FILTER_GAUSSIAN: return f->sigma;
+    case WT_FILTER_GAUSSIAN: return f->sigma < f->radius / 2 ? f->sigma : f->radius / 2;
     case WT_FILTER_LANCZOS3: return f->radius / 9;
     case WT_FILTER_MITCHELL: return f->radius / 4;
     case WT_FILTER_RAISED_COSINE: return f->radius / 3;
@@ -158,8 +161,12 @@ double wt_interp_filter_scale(const wt_prefilter *f)
     }
 }
 
+/* The gaussian wider than R/2 is a disc to the level rule (its scale is
+ * the radius): its edge, not its interpolation error, sets what it needs. */
 int wt_interp_filter_smooth(const wt_prefilter *f)
 {
+    if (f->kind == WT_FILTER_GAUSSIAN)
+        return f->sigma < f->radius / 2;
     return f->kind != WT_FILTER_BOX && f->kind != WT_FILTER_DISC && f->kind != WT_FILTER_USER;
 }
 

@@ -210,7 +210,7 @@ double wt_cl_interp_alpha_scale(const wt_scene *sc)
 /* Indices of the scene parameters, as kernels/methods/interp.cl's P_*. */
 enum { P_H = 0, P_HINV = 9, P_ADET = 18, P_FAR = 19, P_S = 20, P_R = 21, P_SIGMA = 22,
        P_ALPHA = 23, P_BG = 24, P_FARV = 28, P_DTOL = 32, P_EDGE = 33, P_SHEAR = 34,
-       P_COUNT = 35 };
+       P_SMOOTH = 35, P_COUNT = 36 };
 
 static void scene_params(const wt_scene *sc, double p[P_COUNT])
 {
@@ -235,6 +235,8 @@ static void scene_params(const wt_scene *sc, double p[P_COUNT])
     p[P_EDGE] = wt_interp_edge_ratio(&sc->filter);
     /* whether the C path may shear a pixel (wt_interp_shear_choose) */
     p[P_SHEAR] = wt_interp_shears_apply(sc) ? sc->params.interp_shear : 0;
+    /* whether the level rule spends its budget (a wide gaussian does not) */
+    p[P_SMOOTH] = wt_interp_filter_smooth(&sc->filter);
 }
 
 /* ---- Device state. */
