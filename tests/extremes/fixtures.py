@@ -45,6 +45,8 @@ pfm("zero.pfm", 32, 32, 1, lambda x, y, c: 0.0)
 pfm("nan.pfm", 16, 16, 1, lambda x, y, c: float("nan") if (x, y) == (3, 4) else 0.5)
 pfm("inf.pfm", 16, 16, 1, lambda x, y, c: -math.inf if (x, y) == (0, 9) else 0.5)
 pfm("four.pfm", 8, 8, 1, lambda x, y, c: 0.25)
+# The c32: a 32 x 32 checkerboard of 4-texel squares, 3 channels.
+pfm("c32.pfm", 32, 32, 3, lambda x, y, c: 0.9 - 0.1 * c if (x // 4 + y // 4) % 2 else 0.1)
 # Left half black, right half white: clamp's two edges differ.
 pfm("halves.pfm", 32, 32, 1, lambda x, y, c: 0.0 if x < 16 else 1.0)
 # Damaged or not images.
