@@ -1150,14 +1150,15 @@ START_TEST(gaussian_sigma_against_radius)
      * passes R / 2 it is nearly a disc of radius R, whose scale is R, not
      * sigma, and whose edge at the cut needs details. With sigma as its
      * scale (the level rule before) sigma 4, radius 2 sampled every 8
-     * texels at 2x minification, one lattice step across the support, and
-     * gave 17 dB here (the row of the issue: 14.7 dB); sigma 8 and 16 below
-     * 20 dB everywhere (sweep_texture). The goal is 60 dB at tol 1e-4. At the default tol the filters whose
-     * scale is their radius (box, disc, and this gaussian) give 50 to 60
-     * dB on this texture (measured: disc 50.3 dB on the plane at radius 2;
-     * the default gaussian 56.5 dB at 4x): the tolerance's accuracy on
-     * 4-texel squares, not a setting's. The issue's row itself (16 x 16,
-     * 2x, sigma 4, radius 2, the default tol) must reach 60 dB. */
+     * texels at 2x minification, one lattice step across the support: 52
+     * of these 140 warps were below 60 dB (1.8 dB the least of those the
+     * message listed), the issue's row 14.7 dB. The texture is sweep_texture's. The goal is 60 dB at
+     * tol 1e-4: at the default tol the 4-texel squares are hard whatever
+     * the filter (docs/reliability.md, "Prefilter settings": the default
+     * gaussian at 4x, 52.0 dB; this gaussian at sigma 4, radius 1 is the
+     * disc's 85.8 dB there), the tolerance's accuracy, not a setting's.
+     * The issue's row itself (16 x 16, 2x, sigma 4, radius 2, the default
+     * tol) must reach 60 dB (87.0 dB measured). */
     static const double sigmas[7] = { 0.25, 0.5, 1, 2, 4, 8, 16 };
     fail_log fl = { { 0 }, 0, 0 };
     wt_texture *t = sweep_texture();
@@ -1209,10 +1210,10 @@ START_TEST(every_kind_at_every_radius)
     /* Every other kind at radii 0.5 to 8 on the sweep's scenes (the scale
      * of each is its radius: lib/methods/interp_filter.c,
      * wt_interp_filter_scale), against direct at tol 1e-4: 60 dB. The
-     * checkerboard is the gaussian sweep's; the default tol's accuracy on
-     * it is below 60 dB for box and disc (see there) and for mitchell
-     * (51.4 dB at 2x with radius 4: its second derivative jumps at R / 2
-     * and R, where no edge test sees it). */
+     * checkerboard is the gaussian sweep's, and so is the reason for tol
+     * 1e-4 (Mitchell at the default tol and 4x: 52.2 dB, the default
+     * gaussian's 52.0). Before and after the gaussian's change alike (a
+     * guard): least 62.5 dB, measured. */
     fail_log fl = { { 0 }, 0, 0 };
     wt_texture *t = sweep_texture();
     int k, b;

@@ -301,8 +301,9 @@ END_TEST
  * the kernel reads as P_ALPHA and P_SMOOTH): with max_depth 0 the device's
  * levels and image are the C path's (the tolerances of
  * sample_matches_cpu_depth0), and with the details at tol 1e-4 the image is
- * within 60 dB of direct (tests/test_interp.c, gaussian_sigma_against_radius:
- * 17 dB before, at sigma 4 and radius 2). */
+ * at 60 dB or more from direct (tests/test_interp.c,
+ * gaussian_sigma_against_radius, says why that tol; with sigma as the
+ * gaussian's scale the rotated view at sigma 4, radius 2 gave 41.6 dB). */
 START_TEST(wide_gaussian_matches_cpu)
 {
     static const double sr[3][2] = { { 4, 2 }, { 16, 1 }, { 1.5, 2 } };
