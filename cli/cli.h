@@ -118,7 +118,12 @@ void cli_backend_describe(const cli_backend *b, char *buf, size_t cap);
 
 /* ---- Images (cli/images.c). Each prints its own error and returns an exit
  * status (0 when fine). */
-int cli_read_image(const char *path, wtio_image *img);
+/* The largest input a command reads (cli/image_size.c): --max-pixels, else
+ * WAVETEX_MAX_PIXELS, else WTIO_DEFAULT_MAX_PIXELS. CLI_EXIT_USAGE after a
+ * message naming the variable when it is not an integer in range. */
+int cli_input_limit(const struct cli_opts *o, wtio_limit *limit);
+/* wtio_read under `limit`. */
+int cli_read_image(const char *path, const wtio_limit *limit, wtio_image *img);
 /* Rejects channel counts outside 1..4 (the library's range). */
 int cli_check_channels(const char *path, const wtio_image *img);
 /* Rejects NaN/infinity, naming the first bad pixel (x, y, channel). */

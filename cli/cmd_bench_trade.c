@@ -41,7 +41,7 @@ static const cli_opt trade_help[] = {
     CLI_O_TRADE_SIZE,    CLI_O_TRADE_FILTER,  CLI_O_TRADE_RUNS,        CLI_O_TRADE_THREADS,
     CLI_O_TRADE_CSV,     CLI_O_TRADE_PLOT,    CLI_O_TRADE_CROPS,       CLI_O_TRADE_METHODS,
     CLI_O_TRADE_TOLS,    CLI_O_TRADE_NO_PEERS, CLI_O_TRADE_CACHE,      CLI_O_TRADE_NO_CACHE,
-    CLI_O_TRADE_QUICK,   CLI_O_HELP,          CLI_O_END
+    CLI_O_TRADE_QUICK,   CLI_O_MAX_PIXELS,    CLI_O_HELP,          CLI_O_END
 };
 
 void cmd_bench_trade_help(FILE *f)
@@ -175,7 +175,7 @@ static int ground_truth(wt_context *ctx, const wt_texture *tex, const wt_mapping
         wtio_image img;
         char err[256];
         memset(&img, 0, sizeof img);
-        if (access(cache_file, R_OK) == 0 && wtio_read(cache_file, &img, err, sizeof err) == 0 &&
+        if (access(cache_file, R_OK) == 0 && wtio_read(cache_file, NULL, &img, err, sizeof err) == 0 &&
             img.width == (int)n && img.height == (int)n && img.channels == channels) {
             memcpy(out, img.pixels, n * n * (size_t)channels * sizeof *out);
             wtio_image_free(&img);
@@ -300,7 +300,7 @@ static int peer_imagemagick(const char *dir, const float *texels, size_t w, size
         for (r = 0; r < runs && !*why; r++)
             if (run_quiet(argv, &times[r]) != 0)
                 *why = "convert failed";
-        if (!*why && (wtio_read(out, &img, err, sizeof err) != 0 || img.width != (int)n ||
+        if (!*why && (wtio_read(out, NULL, &img, err, sizeof err) != 0 || img.width != (int)n ||
                       img.height != (int)n || img.channels != channels))
             *why = "its output could not be read back";
     }
@@ -769,6 +769,7 @@ int cli_bench_trade(int argc, char **argv)
     wt_mapping map;
     wt_prefilter filter;
     wtio_image img;
+    wtio_limit limit;
     trade_point pt[40];
     csv_out csvf = { NULL, NULL };
     wt_status st;
@@ -777,7 +778,8 @@ int cli_bench_trade(int argc, char **argv)
     wt_prefilter_defaults(&filter, WT_FILTER_GAUSSIAN);
     if ((rc = cli_options_parse(argc, argv, CLI_CMD_BENCH_TRADE, cmd_bench_trade_help, &o)) !=
             CLI_OPTS_PARSED ||
-        (rc = cli_options_no_operands(argc, argv)) != CLI_EXIT_OK)
+        (rc = cli_options_no_operands(argc, argv)) != CLI_EXIT_OK ||
+        (rc = cli_input_limit(&o, &limit)) != CLI_EXIT_OK)
         return rc;
     rc = CLI_EXIT_FAILURE;
     if (cli_opt_given(&o, CLI_O_TRADE_TEXTURE)) {
@@ -847,7 +849,7 @@ int cli_bench_trade(int argc, char **argv)
 
     /* The texture. */
     if (texture == 2) {
-        if ((rc = cli_read_image(texture_file, &img)) != CLI_EXIT_OK ||
+        if ((rc = cli_read_image(texture_file, &limit, &img)) != CLI_EXIT_OK ||
             (rc = cli_check_channels(texture_file, &img)) != CLI_EXIT_OK ||
             (rc = cli_check_finite(texture_file, &img)) != CLI_EXIT_OK)
             goto done;

@@ -9,7 +9,8 @@
 static const cli_opt compress_help[] = { CLI_O_COMPRESS_KEEP,   CLI_O_COMPRESS_THRESHOLD,
                                          CLI_O_COMPRESS_LEVELS, CLI_O_COMPRESS_WRAP,
                                          CLI_O_BACKEND,         CLI_O_FALLBACK_CPU,
-                                         CLI_O_HELP,            CLI_O_END };
+                                         CLI_O_MAX_PIXELS,      CLI_O_HELP,
+                                         CLI_O_END };
 
 void cmd_compress_help(FILE *f)
 {
@@ -66,6 +67,7 @@ int cmd_compress(int argc, char **argv)
     long levels_opt;
     const char *in, *out;
     wtio_image img;
+    wtio_limit limit;
     wt_context *ctx = NULL;
     wt_texture *tex = NULL;
     wt_texture_params tp;
@@ -81,7 +83,8 @@ int cmd_compress(int argc, char **argv)
 
     wtio_image_init(&img);
     if ((rc = cli_options_parse(argc, argv, CLI_CMD_COMPRESS, cmd_compress_help, &o)) !=
-        CLI_OPTS_PARSED)
+            CLI_OPTS_PARSED ||
+        (rc = cli_input_limit(&o, &limit)) != CLI_EXIT_OK)
         return rc;
     have_keep = cli_opt_given(&o, CLI_O_COMPRESS_KEEP);
     keep = cli_opt_double(&o, CLI_O_COMPRESS_KEEP, -1.0);
@@ -99,7 +102,7 @@ int cmd_compress(int argc, char **argv)
     if ((rc = cli_check_out_path(in, out)) != CLI_EXIT_OK)
         return rc;
 
-    if ((rc = cli_read_image(in, &img)) != CLI_EXIT_OK)
+    if ((rc = cli_read_image(in, &limit, &img)) != CLI_EXIT_OK)
         return rc;
     if ((rc = cli_check_channels(in, &img)) != CLI_EXIT_OK ||
         (rc = cli_check_output_channels(out, img.channels)) != CLI_EXIT_OK)

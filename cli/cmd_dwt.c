@@ -8,8 +8,8 @@
 #include <string.h>
 
 static const cli_opt dwt_help[] = { CLI_O_DWT_LEVELS,  CLI_O_DWT_INVERSE,  CLI_O_DWT_PRECISION,
-                                    CLI_O_BACKEND,     CLI_O_FALLBACK_CPU, CLI_O_HELP,
-                                    CLI_O_END };
+                                    CLI_O_BACKEND,     CLI_O_FALLBACK_CPU, CLI_O_MAX_PIXELS,
+                                    CLI_O_HELP,        CLI_O_END };
 
 void cmd_dwt_help(FILE *f)
 {
@@ -90,6 +90,7 @@ int cmd_dwt(int argc, char **argv)
     char backend_text[400];
     const char *in, *out;
     wtio_image img;
+    wtio_limit limit;
     wt_context *ctx = NULL;
     void *plane = NULL;
     int max_levels, levels, rc;
@@ -98,7 +99,8 @@ int cmd_dwt(int argc, char **argv)
     wt_status st;
 
     wtio_image_init(&img);
-    if ((rc = cli_options_parse(argc, argv, CLI_CMD_DWT, cmd_dwt_help, &o)) != CLI_OPTS_PARSED)
+    if ((rc = cli_options_parse(argc, argv, CLI_CMD_DWT, cmd_dwt_help, &o)) != CLI_OPTS_PARSED ||
+        (rc = cli_input_limit(&o, &limit)) != CLI_EXIT_OK)
         return rc;
     levels_opt = cli_opt_long(&o, CLI_O_DWT_LEVELS, -1);
     inverse = cli_opt_given(&o, CLI_O_DWT_INVERSE);
@@ -120,7 +122,7 @@ int cmd_dwt(int argc, char **argv)
     if ((rc = cli_check_out_path(in, out)) != CLI_EXIT_OK)
         return rc;
 
-    if ((rc = cli_read_image(in, &img)) != CLI_EXIT_OK)
+    if ((rc = cli_read_image(in, &limit, &img)) != CLI_EXIT_OK)
         return rc;
     if ((rc = cli_check_channels(in, &img)) != CLI_EXIT_OK ||
         (rc = cli_check_output_channels(out, img.channels)) != CLI_EXIT_OK)

@@ -30,8 +30,8 @@ static const cli_opt warp_options_help[] = {
     CLI_O_TYPE,              CLI_O_BACKEND,           CLI_O_FALLBACK_CPU,
     CLI_O_NOTE_FALLBACK_WARP, CLI_O_THREADS,          CLI_O_TILE,
     CLI_O_WARP_MERGE_PRECISION, CLI_O_WARP_INTERP_DEVICE, CLI_O_WARP_VERBOSE,
-    CLI_O_WARP_DRY_RUN,      CLI_O_WARP_FORCE,        CLI_O_HELP,
-    CLI_O_END
+    CLI_O_WARP_DRY_RUN,      CLI_O_WARP_FORCE,        CLI_O_MAX_PIXELS,
+    CLI_O_HELP,              CLI_O_END
 };
 
 void cmd_warp_help(FILE *f)
@@ -262,6 +262,7 @@ int cmd_warp(int argc, char **argv)
     const cli_opt_value *background, *border;
     const char *in, *out;
     wtio_image img;
+    wtio_limit limit;   /* IN's size, checked from its header (cli/image_size.c) */
     cli_pixel_opts pixel_opts;
     cli_pixel_state pixel_state;
     char history[1024];
@@ -290,6 +291,8 @@ int cmd_warp(int argc, char **argv)
 
     wtio_image_init(&img);
     if ((rc = cli_options_parse(argc, argv, CLI_CMD_WARP, cmd_warp_help, &o)) != CLI_OPTS_PARSED)
+        return rc;
+    if ((rc = cli_input_limit(&o, &limit)) != CLI_EXIT_OK)
         return rc;
     have_hom = cli_opt_given(&o, CLI_O_WARP_HOMOGRAPHY);
     if (have_hom)
@@ -402,7 +405,7 @@ int cmd_warp(int argc, char **argv)
         return rc;
     }
 
-    if ((rc = cli_read_image(in, &img)) != CLI_EXIT_OK)
+    if ((rc = cli_read_image(in, &limit, &img)) != CLI_EXIT_OK)
         goto done;
     if ((rc = cli_check_channels(in, &img)) != CLI_EXIT_OK ||
         (rc = cli_check_output_channels(out, img.channels)) != CLI_EXIT_OK)

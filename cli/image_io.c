@@ -38,7 +38,8 @@ static void set_err(char *err, size_t errlen, const char *fmt, ...)
 
 static struct {
     int tried, ok;
-    int (*read)(const char *, wtio_image *, char *, size_t);
+    int (*read)(const char *, const wtio_limit *, wtio_header_check, wtio_image *, char *,
+                size_t);
     int (*output_kind)(const char *);
     int (*write)(const char *, const float *, int, int, int, const wtio_write_opts *, char *,
                  size_t);
@@ -148,13 +149,15 @@ static int token(FILE *f, char *tok, size_t cap)
     return n > 0;   /* the whitespace after the token is consumed */
 }
 
-static int read_pfm(FILE *f, const char *path, wtio_image *out, char *err, size_t errlen)
+static int read_pfm(FILE *f, const char *path, const wtio_limit *limit, wtio_image *out,
+                    char *err, size_t errlen)
 {
     char magic[8], ws[32], hs[32], ss[64], *end;
     long w, h;
     double scale;
     size_t row, total, y, i;
     float *px;
+    wtio_header hdr;
     if (!token(f, magic, sizeof magic) || !token(f, ws, sizeof ws) || !token(f, hs, sizeof hs) ||
         !token(f, ss, sizeof ss)) {
         set_err(err, errlen, "cannot read '%s': truncated PFM header", path);
@@ -162,12 +165,12 @@ static int read_pfm(FILE *f, const char *path, wtio_image *out, char *err, size_
     }
     errno = 0;
     w = strtol(ws, &end, 10);
-    if (*end || errno || w <= 0 || w > INT_MAX) {
+    if (*end || errno || w <= 0) {
         set_err(err, errlen, "cannot read '%s': PFM width '%s' is not a positive integer", path, ws);
         return -1;
     }
     h = strtol(hs, &end, 10);
-    if (*end || errno || h <= 0 || h > INT_MAX) {
+    if (*end || errno || h <= 0) {
         set_err(err, errlen, "cannot read '%s': PFM height '%s' is not a positive integer", path,
                 hs);
         return -1;
@@ -178,16 +181,20 @@ static int read_pfm(FILE *f, const char *path, wtio_image *out, char *err, size_
         return -1;
     }
     out->channels = magic[1] == 'F' ? 3 : 1;
-    row = (size_t)w * (size_t)out->channels;
-    if ((size_t)h > SIZE_MAX / sizeof(float) / row) {
-        set_err(err, errlen, "cannot read '%s': image too large", path);
+    /* Sized before anything is allocated; the pixels are read straight
+     * into the float image, so the decoder holds nothing more. */
+    memset(&hdr, 0, sizeof hdr);
+    hdr.width = (unsigned long long)w;
+    hdr.height = (unsigned long long)h;
+    hdr.channels = (unsigned long long)out->channels;
+    hdr.type = "float";
+    if (wtio_check_header(limit, path, &hdr, err, errlen) != 0)
         return -1;
-    }
+    row = (size_t)w * (size_t)out->channels;
     total = row * (size_t)h;
     {
         /* The data the header promises must be in the file before it is
-         * allocated: a header claiming 10^10 pixels is a short file, not
-         * an out-of-memory. */
+         * allocated: a short file is said to be one, not an out-of-memory. */
         long here = ftell(f);
         struct stat st;
         if (here >= 0 && fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) &&
@@ -201,7 +208,8 @@ static int read_pfm(FILE *f, const char *path, wtio_image *out, char *err, size_
     }
     px = malloc(total * sizeof *px);
     if (!px) {
-        set_err(err, errlen, "cannot read '%s': out of memory", path);
+        set_err(err, errlen, "cannot read '%s': out of memory for its %ld x %ld x %d float32 "
+                "pixels (%zu bytes)", path, w, h, out->channels, total * sizeof *px);
         return -1;
     }
     /* Bottom row first in the file, top row first in memory. */
@@ -239,7 +247,8 @@ static const char *file_kind(mode_t m)
          : S_ISSOCK(m) ? "a socket" : S_ISDIR(m) ? "a directory" : "not a regular file";
 }
 
-int wtio_read(const char *path, wtio_image *out, char *err, size_t errlen)
+int wtio_read(const char *path, const wtio_limit *limit, wtio_image *out, char *err,
+              size_t errlen)
 {
     struct stat st;
     FILE *f;
@@ -273,7 +282,7 @@ int wtio_read(const char *path, wtio_image *out, char *err, size_t errlen)
         return -1;
     }
     if (f && is_pfm(f)) {
-        rc = read_pfm(f, path, out, err, errlen);
+        rc = read_pfm(f, path, limit, out, err, errlen);
         fclose(f);
         return rc;
     }
@@ -284,7 +293,7 @@ int wtio_read(const char *path, wtio_image *out, char *err, size_t errlen)
                 oiio.why);
         return -1;
     }
-    return oiio.read(path, out, err, errlen);
+    return oiio.read(path, limit, wtio_check_header, out, err, errlen);
 }
 
 void wtio_image_init(wtio_image *img)

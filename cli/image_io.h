@@ -42,13 +42,44 @@ typedef struct wtio_image {
     void *meta;               /* the module's copy of the file's metadata; NULL (PFM) */
 } wtio_image;
 
+/* What a file's header says of the pixels a read would decode (subimage 0,
+ * MIP level 0), before any is decoded: sides and channels as the header
+ * states them (a 32-bit side past 2^31 as its unsigned value, not the
+ * negative int OpenImageIO holds), and what the decoder itself holds
+ * besides the float image (cli/image_size.c states the rule). */
+typedef struct wtio_header {
+    unsigned long long width, height, channels;
+    unsigned long long file_pixel_bytes;  /* a pixel as the decoder holds it; 0: no buffer */
+    unsigned long long tile_width, tile_height; /* 0: not tiled */
+    int turned;                           /* an Exif orientation copies the image once more */
+    const char *type;                     /* the stored type, for messages ("uint8", ...) */
+    unsigned long long need;              /* set by wtio_check_header: the bytes decoding takes */
+} wtio_header;
+
+/* How large an input a read decodes: at most max_pixels pixels (1 to
+ * WT_MAX_PIXELS; 0: WTIO_DEFAULT_MAX_PIXELS), and never more memory than
+ * this process can have (cli/image_size.c). */
+typedef struct wtio_limit {
+    unsigned long long max_pixels;
+} wtio_limit;
+#define WTIO_DEFAULT_MAX_PIXELS 67108864 /* 2^26: 8192 x 8192 */
+
+/* 0 when a read of the image `h` describes fits `limit` (NULL: the
+ * default), else -1 with a message naming path, the claimed size and the
+ * limit it passes. */
+int wtio_check_header(const wtio_limit *limit, const char *path, wtio_header *h, char *err,
+                      size_t errlen);
+
 /* Reads subimage 0, MIP level 0, all channels, converted to float (8/16-bit
  * integer files map to [0, 1]; alpha and colour are returned as stored, never
  * premultiplied or linearised; cli/pixels.c does that). A file whose Exif
  * orientation is not 1 is returned as displayed (rotated or flipped), with
  * `orientation` saying which it was. A decoder that reports a short or
- * damaged file is an error. The file is only read. */
-int wtio_read(const char *path, wtio_image *out, char *err, size_t errlen);
+ * damaged file is an error. The header's size is checked against `limit`
+ * (wtio_check_header; NULL: the default) before any pixel is allocated or
+ * decoded. The file is only read. */
+int wtio_read(const char *path, const wtio_limit *limit, wtio_image *out, char *err,
+              size_t errlen);
 
 void wtio_image_free(wtio_image *img); /* accepts NULL; clears the struct, frees meta */
 void wtio_image_init(wtio_image *img);  /* an empty image: no pixels, no alpha */

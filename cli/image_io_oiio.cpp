@@ -17,9 +17,9 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -194,12 +194,126 @@ template <class P> bool reorient(P &pixels, size_t w, size_t h, size_t c, int o)
     return true;
 }
 
+// What the header of the open file says of subimage 0, MIP level 0 (what
+// read_image decodes). OpenImageIO holds sides in ints: a TIFF's 32-bit
+// side past 2^31 arrives negative, and is the header's value as unsigned.
+wtio_header header_of(OIIO::ImageInput &in, const OIIO::ImageSpec &spec, int orientation)
+{
+    wtio_header h;
+    std::memset(&h, 0, sizeof h);
+    h.width = (uint32_t)spec.width;
+    h.height = (uint32_t)spec.height;
+    h.channels = (uint32_t)spec.nchannels;
+    h.tile_width = (uint32_t)spec.tile_width;
+    h.tile_height = (uint32_t)spec.tile_height;
+    // The decoder's buffer holds a pixel in the file's type; libjpeg keeps
+    // a progressive JPEG's DCT coefficients whole, 2 bytes a sample.
+    unsigned long long bytes = 0;
+    for (int c = 0; c < spec.nchannels; ++c)
+        bytes += spec.channelformat(c).size();
+    if (std::strcmp(in.format_name(), "jpeg") == 0)
+        bytes = std::max(bytes, 2 * h.channels);
+    h.file_pixel_bytes = bytes;
+    h.turned = orientation != 1;
+    // OpenImageIO calls a 32-bit integer "uint" and "int".
+    h.type = spec.format.basetype == OIIO::TypeDesc::UINT32  ? "uint32"
+             : spec.format.basetype == OIIO::TypeDesc::INT32 ? "int32"
+                                                             : spec.format.c_str();
+    return h;
+}
+
+std::string out_of_memory(const char *path, const wtio_header &h)
+{
+    return std::string("cannot read '") + path + "': out of memory decoding its " +
+           std::to_string(h.width) + " x " + std::to_string(h.height) + " x " +
+           std::to_string(h.channels) + " pixels of " + (h.type ? h.type : "its type") +
+           " (the decode needs " + std::to_string(h.need) + " bytes)";
+}
+
+// Readers that decode in ImageInput::open, before the spec can be checked:
+// GIF (the whole first frame on a canvas of the screen's size), WebP (the
+// whole image) and progressive JPEG (libjpeg keeps every DCT coefficient,
+// 2 bytes a sample, and reads every scan in jpeg_start_decompress). Their
+// headers are read here first; true when `path` is one of them and *h is
+// what its header claims.
+unsigned le16(const unsigned char *p) { return p[0] | (unsigned)p[1] << 8; }
+unsigned be16(const unsigned char *p) { return (unsigned)p[0] << 8 | p[1]; }
+
+bool sniff_jpeg(std::FILE *f, wtio_header *h)
+{
+    unsigned char m[10];
+    // Markers after SOI: each FF xx with a 16-bit length, up to a frame header.
+    while (std::fread(m, 1, 4, f) == 4 && m[0] == 0xFF) {
+        const unsigned marker = m[1], len = be16(m + 2);
+        const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 &&
+                         marker != 0xC8 && marker != 0xCC;
+        if (sof) {
+            if (len < 8 || std::fread(m, 1, 6, f) != 6)
+                return false;
+            h->height = be16(m + 1);
+            h->width = be16(m + 3);
+            h->channels = m[5];
+            h->file_pixel_bytes = 2 * h->channels;
+            h->type = "uint8";
+            return true;
+        }
+        if (len < 2 || std::fseek(f, (long)len - 2, SEEK_CUR) != 0)
+            return false;
+    }
+    return false;
+}
+
+bool sniff_header(const char *path, wtio_header *h)
+{
+    unsigned char b[32];
+    std::unique_ptr<std::FILE, int (*)(std::FILE *)> f(std::fopen(path, "rb"), std::fclose);
+    if (!f || std::fread(b, 1, sizeof b, f.get()) != sizeof b)
+        return false;
+    std::memset(h, 0, sizeof *h);
+    h->channels = 4; // GIF and WebP come as RGBA
+    h->file_pixel_bytes = 4;
+    h->type = "uint8";
+    if (std::memcmp(b, "GIF87a", 6) == 0 || std::memcmp(b, "GIF89a", 6) == 0) {
+        h->width = le16(b + 6);
+        h->height = le16(b + 8);
+        return true;
+    }
+    if (std::memcmp(b, "RIFF", 4) == 0 && std::memcmp(b + 8, "WEBP", 4) == 0) {
+        const unsigned char *d = b + 20; // the first chunk's data
+        if (std::memcmp(b + 12, "VP8X", 4) == 0) {
+            h->width = 1 + (d[4] | (unsigned long long)d[5] << 8 | (unsigned long long)d[6] << 16);
+            h->height = 1 + (d[7] | (unsigned long long)d[8] << 8 | (unsigned long long)d[9] << 16);
+        } else if (std::memcmp(b + 12, "VP8L", 4) == 0 && d[0] == 0x2F) {
+            const unsigned long long bits = d[1] | (unsigned)d[2] << 8 | (unsigned)d[3] << 16 |
+                                            (unsigned long long)d[4] << 24;
+            h->width = 1 + (bits & 0x3FFF);
+            h->height = 1 + ((bits >> 14) & 0x3FFF);
+        } else if (std::memcmp(b + 12, "VP8 ", 4) == 0 && d[3] == 0x9D && d[4] == 0x01 &&
+                   d[5] == 0x2A) {
+            h->width = le16(d + 6) & 0x3FFF;
+            h->height = le16(d + 8) & 0x3FFF;
+        } else {
+            return false;
+        }
+        return true;
+    }
+    if (b[0] == 0xFF && b[1] == 0xD8) {
+        std::fseek(f.get(), 2, SEEK_SET);
+        return sniff_jpeg(f.get(), h);
+    }
+    return false;
+}
+
 // The file exists, is no directory and is readable: cli/image_io.c checked.
-int read_impl(const char *path, wtio_image *out, char *err, size_t errlen)
+// *hdr is filled once the header is read (for the caller's messages).
+int read_impl(const char *path, const wtio_limit *limit, wtio_header_check check,
+              wtio_header *hdr, wtio_image *out, char *err, size_t errlen)
 {
     // Alpha as stored: OpenImageIO would otherwise premultiply PNG's alpha.
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
+    if (sniff_header(path, hdr) && check(limit, path, hdr, err, errlen) != 0)
+        return -1;
     StderrCapture capture;
     auto in = OIIO::ImageInput::open(path, &config);
     if (!in) {
@@ -214,24 +328,25 @@ int read_impl(const char *path, wtio_image *out, char *err, size_t errlen)
         set_err(err, errlen, std::string("cannot read '") + path + "': deep images are not supported");
         return -1;
     }
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1) {
-        set_err(err, errlen, std::string("cannot read '") + path + "': unsupported image size " +
-                std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
-                std::to_string(spec.depth) + " with " + std::to_string(spec.nchannels) +
-                " channels");
+    if (spec.depth > 1) {
+        set_err(err, errlen, std::string("cannot read '") + path + "': a volume (" +
+                std::to_string((uint32_t)spec.width) + " x " + std::to_string((uint32_t)spec.height) +
+                " x " + std::to_string((uint32_t)spec.depth) + " voxels); wavetex reads 2-D images");
         return -1;
     }
+    int orientation = spec.get_int_attribute("Orientation", 1);
+    if (orientation < 1 || orientation > 8)
+        orientation = 1; // not a valid Exif value: taken as stored
+    // Sized before anything is allocated or decoded.
+    *hdr = header_of(*in, spec, orientation);
+    if (check(limit, path, hdr, err, errlen) != 0)
+        return -1;
     const size_t w = (size_t)spec.width, h = (size_t)spec.height, c = (size_t)spec.nchannels;
-    const size_t limit = std::numeric_limits<size_t>::max() / sizeof(float);
-    if (w > limit / h || w * h > limit / c) {
-        set_err(err, errlen, std::string("cannot read '") + path + "': image too large");
-        return -1;
-    }
     // Owned here until handed over, so an exception cannot leak it.
     std::unique_ptr<float, void (*)(void *)> pixels(
         (float *)std::malloc(w * h * c * sizeof(float)), std::free);
     if (!pixels) {
-        set_err(err, errlen, std::string("cannot read '") + path + "': out of memory");
+        set_err(err, errlen, out_of_memory(path, *hdr));
         return -1;
     }
     if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.get())) {
@@ -258,13 +373,10 @@ int read_impl(const char *path, wtio_image *out, char *err, size_t errlen)
     }
     in.reset();
     replay(capture.release());
-    int orientation = spec.get_int_attribute("Orientation", 1);
-    if (orientation < 1 || orientation > 8)
-        orientation = 1; // not a valid Exif value: taken as stored
     std::unique_ptr<OIIO::ImageSpec> meta(new OIIO::ImageSpec(spec));
     if (orientation != 1) {
         if (!reorient(pixels, w, h, c, orientation)) {
-            set_err(err, errlen, std::string("cannot read '") + path + "': out of memory");
+            set_err(err, errlen, out_of_memory(path, *hdr));
             return -1;
         }
     }
@@ -535,16 +647,24 @@ int wtio_oiio_abi(void)
     return WTIO_OIIO_ABI;
 }
 
-int wtio_oiio_read(const char *path, wtio_image *out, char *err, size_t errlen)
+int wtio_oiio_read(const char *path, const wtio_limit *limit, wtio_header_check check,
+                   wtio_image *out, char *err, size_t errlen)
 {
-    if (out == nullptr || path == nullptr) {
+    wtio_header hdr;
+    if (out == nullptr || path == nullptr || check == nullptr) {
         set_err(err, errlen, "internal error: NULL argument");
         return -1;
     }
+    std::memset(&hdr, 0, sizeof hdr);
     out->width = out->height = out->channels = 0;
     out->pixels = nullptr;
     try {
-        return read_impl(path, out, err, errlen);
+        return read_impl(path, limit, check, &hdr, out, err, errlen);
+    } catch (const std::bad_alloc &) {
+        // Within the limit, and still more than the allocator gave.
+        set_err(err, errlen, hdr.width > 0 ? out_of_memory(path, hdr)
+                                           : std::string("cannot read '") + path +
+                                                 "': out of memory reading its header");
     } catch (const std::exception &e) {
         set_err(err, errlen, std::string("cannot read '") + path + "': " + e.what());
     } catch (...) {

@@ -17,10 +17,17 @@ extern "C" {
 
 /* Raised with any change to the functions below; the loader refuses a
  * module that reports another value. */
-#define WTIO_OIIO_ABI 3
+#define WTIO_OIIO_ABI 4
 int wtio_oiio_abi(void);
 
-int wtio_oiio_read(const char *path, wtio_image *out, char *err, size_t errlen);
+/* wtio_check_header, which cli/image_io.c hands the module so that the
+ * rule stays in one place (cli/image_size.c). */
+typedef int (*wtio_header_check)(const wtio_limit *limit, const char *path,
+                                 wtio_header *h, char *err, size_t errlen);
+/* wtio_read: the header's size goes to check(limit, ...) before any pixel
+ * is allocated. */
+int wtio_oiio_read(const char *path, const wtio_limit *limit, wtio_header_check check,
+                   wtio_image *out, char *err, size_t errlen);
 int wtio_oiio_output_kind(const char *path);   /* a wtio_kind */
 /* wtio_write_ex, opts never NULL and opts->type resolved (not AUTO). */
 int wtio_oiio_write(const char *path, const float *pixels, int width, int height,

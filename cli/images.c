@@ -1,5 +1,6 @@
 /* Image helpers shared by the commands: read, check, write, with messages. */
 #include "cli.h"
+#include "option_table.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -10,10 +11,26 @@
 #include <sys/types.h>
 #include <unistd.h>
 
-int cli_read_image(const char *path, wtio_image *img)
+/* --max-pixels' help and range quote these. */
+typedef char cli_max_pixels_is_2_to_the_28[WT_MAX_PIXELS == 268435456 ? 1 : -1];
+
+int cli_input_limit(const cli_opts *o, wtio_limit *limit)
+{
+    const char *env = getenv("WAVETEX_MAX_PIXELS");
+    long v = WTIO_DEFAULT_MAX_PIXELS;
+    if (cli_opt_given(o, CLI_O_MAX_PIXELS))
+        v = cli_opt_long(o, CLI_O_MAX_PIXELS, v);
+    else if (env != NULL && *env != '\0' && /* empty: unset, as WAVETEX_WORK_LIMIT */
+             cli_parse_long("WAVETEX_MAX_PIXELS", env, 1, (long)WT_MAX_PIXELS, &v) != 0)
+        return CLI_EXIT_USAGE;
+    limit->max_pixels = (unsigned long long)v;
+    return CLI_EXIT_OK;
+}
+
+int cli_read_image(const char *path, const wtio_limit *limit, wtio_image *img)
 {
     char err[1024];
-    if (wtio_read(path, img, err, sizeof err) != 0) {
+    if (wtio_read(path, limit, img, err, sizeof err) != 0) {
         cli_error("%s", err);
         return CLI_EXIT_FAILURE;
     }

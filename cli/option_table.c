@@ -722,6 +722,16 @@ const cli_opt_row cli_option_rows[CLI_O_COUNT] = {
                 "IN's, where OUT's format holds it, else the nearest it\n"
                 "holds); integer types are clamped to [0, 1] and rounded" },
 
+    /* ---- every command that reads an image (cli/image_size.c) */
+    [CLI_O_MAX_PIXELS] = {
+        .name = "max-pixels", .metavar = "N", .kind = CLI_KIND_LONG, .min = 1,
+        .max = (double)WT_MAX_PIXELS,
+        .commands = W | CLI_CMD_DWT | CLI_CMD_COMPRESS | CLI_CMD_BENCH_TRADE,
+        .help = "read an image only when its header claims at most N\n"
+                "pixels (1 to 268435456; default: WAVETEX_MAX_PIXELS,\n"
+                "else " CLI_XSTR(WTIO_DEFAULT_MAX_PIXELS) ", 8192 x 8192) and its decode fits in the\n"
+                "memory this process can have (docs/reliability.md)" },
+
     /* ---- every command */
     [CLI_O_HELP] = {
         .name = "help", .label = "-h, --help", .kind = CLI_KIND_HELP,

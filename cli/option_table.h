@@ -128,6 +128,8 @@ typedef enum cli_opt {
     CLI_O_NO_PREMULTIPLY,
     CLI_O_COLORSPACE,
     CLI_O_TYPE,
+    /* every command that reads an image (cli/image_size.c) */
+    CLI_O_MAX_PIXELS,
     /* every command */
     CLI_O_HELP,
     /* lines of --help that are no option */

@@ -10,7 +10,9 @@
 #   check    for exit 0, what the output must be: 'finite' (out.pfm exists,
 #            every value finite), 'psnr>=N' (stdout's PSNR line at least N dB,
 #            'inf' counting as above any N; implies finite), '-' nothing
-#   args     the command line after `wavetex`, evaluated by the shell
+#   args     the command line after `wavetex`, evaluated by the shell; it
+#            may begin with 'ulimit ...;' or 'export NAME=VALUE;', run first
+#            in the case's subshell
 #
 # A failing case must leave out.pfm uncreated; no case may change a fixture.
 # Usage: sh tests/extremes/run.sh build/wavetex
@@ -73,7 +75,12 @@ run_case() {
     _class=$1 _name=$2 _code=$3 _pat=$4 _check=$5 _args=$6
     _why=""
     rm -f out.pfm out.png out.hdr out.exr out.jpg
-    eval "\"\$BIN\" $_args" >out.txt 2>err.txt </dev/null
+    # ARGS may begin with 'ulimit ...;' or 'export NAME=VALUE;': run first,
+    # in the case's own subshell (a memory cap makes a bomb that is decoded
+    # before it is sized fail by running out, rather than pass slowly).
+    _pre=:
+    case $_args in ulimit\ *\;* | export\ *\;*) _pre=${_args%%;*} _args=${_args#*;} ;; esac
+    (eval "$_pre" && eval "\"\$BIN\" $_args") >out.txt 2>err.txt </dev/null
     _rc=$?
     [ "$_rc" = "$_code" ] || _why="exit $_rc, expected $_code"
     if [ -z "$_why" ] && [ "$_code" != 0 ]; then
