@@ -31,7 +31,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fwrite(data + 1, 1, size - 1, f);
     fclose(f);
     err[0] = '\0';
-    if (wtio_read(path, &img, err, sizeof err) == 0) {
+    if (wtio_read(path, NULL, &img, err, sizeof err) == 0) {
         if (img.width <= 0 || img.height <= 0 || img.channels <= 0 || !img.pixels)
             abort();
         /* every pixel readable (ASan checks the extent) */
