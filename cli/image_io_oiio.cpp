@@ -263,11 +263,12 @@ bool sniff_jpeg(std::FILE *f, wtio_header *h)
     return false;
 }
 
-bool sniff_header(const char *path, wtio_header *h)
+bool sniff_format(const char *path, wtio_header *h)
 {
-    unsigned char b[32];
+    unsigned char b[32] = { 0 };
     std::unique_ptr<std::FILE, int (*)(std::FILE *)> f(std::fopen(path, "rb"), std::fclose);
-    if (!f || std::fread(b, 1, sizeof b, f.get()) != sizeof b)
+    // A header shorter than b leaves zeros, which claim nothing.
+    if (!f || std::fread(b, 1, sizeof b, f.get()) < 10)
         return false;
     std::memset(h, 0, sizeof *h);
     h->channels = 4; // GIF and WebP come as RGBA
@@ -302,6 +303,13 @@ bool sniff_header(const char *path, wtio_header *h)
         return sniff_jpeg(f.get(), h);
     }
     return false;
+}
+
+// A side of 0 (a GIF screen of 0 x 0, a JPEG whose height comes later, in a
+// DNL marker) claims nothing here: the reader's spec is checked after open.
+bool sniff_header(const char *path, wtio_header *h)
+{
+    return sniff_format(path, h) && h->width > 0 && h->height > 0 && h->channels > 0;
 }
 
 // The file exists, is no directory and is readable: cli/image_io.c checked.
