@@ -196,7 +196,8 @@ template <class P> bool reorient(P &pixels, size_t w, size_t h, size_t c, int o)
 
 // What the header of the open file says of subimage 0, MIP level 0 (what
 // read_image decodes). OpenImageIO holds sides in ints: a TIFF's 32-bit
-// side past 2^31 arrives negative, and is the header's value as unsigned.
+// side past 2^31 arrives negative, and is the header's value as unsigned
+// (the caller refuses a negative side of any other format as it reads).
 wtio_header header_of(OIIO::ImageInput &in, const OIIO::ImageSpec &spec, int orientation)
 {
     wtio_header h;
@@ -232,10 +233,11 @@ std::string out_of_memory(const char *path, const wtio_header &h)
 
 // Readers that decode in ImageInput::open, before the spec can be checked:
 // GIF (the whole first frame on a canvas of the screen's size), WebP (the
-// whole image) and progressive JPEG (libjpeg keeps every DCT coefficient,
-// 2 bytes a sample, and reads every scan in jpeg_start_decompress). Their
-// headers are read here first; true when `path` is one of them and *h is
-// what its header claims.
+// whole image), progressive JPEG (libjpeg keeps every DCT coefficient,
+// 2 bytes a sample, and reads every scan in jpeg_start_decompress) and
+// JPEG 2000 (OpenJPEG decodes the image, 4 bytes a sample). Their headers
+// are read here first; true when `path` is one of them and *h is what its
+// header claims.
 unsigned le16(const unsigned char *p) { return p[0] | (unsigned)p[1] << 8; }
 unsigned be16(const unsigned char *p) { return (unsigned)p[0] << 8 | p[1]; }
 
@@ -263,12 +265,52 @@ bool sniff_jpeg(std::FILE *f, wtio_header *h)
     return false;
 }
 
+unsigned long long be32(const unsigned char *p)
+{
+    return (unsigned long long)p[0] << 24 | (unsigned long long)p[1] << 16 | be16(p + 2);
+}
+
+// A JPEG 2000 codestream's SIZ segment at p (after its marker and length):
+// the image area less its offset, Csiz components.
+void j2k_size(const unsigned char *p, wtio_header *h)
+{
+    const unsigned long long x = be32(p + 2), y = be32(p + 6), x0 = be32(p + 10),
+                             y0 = be32(p + 14);
+    h->width = x > x0 ? x - x0 : 0;
+    h->height = y > y0 ? y - y0 : 0;
+    h->channels = be16(p + 34);
+    h->file_pixel_bytes = 4 * h->channels;
+}
+
+// A JP2 file's boxes, from `at` in b (got bytes): the image header box
+// ('ihdr': height, width, components) inside the 'jp2h' box.
+bool jp2_size(const unsigned char *b, size_t got, size_t at, wtio_header *h)
+{
+    while (at + 8 <= got) {
+        const unsigned long long len = be32(b + at);
+        if (std::memcmp(b + at + 4, "jp2h", 4) == 0)
+            return jp2_size(b, std::min(got, (size_t)(at + len)), at + 8, h);
+        if (std::memcmp(b + at + 4, "ihdr", 4) == 0 && at + 18 <= got) {
+            h->height = be32(b + at + 8);
+            h->width = be32(b + at + 12);
+            h->channels = be16(b + at + 16);
+            h->file_pixel_bytes = 4 * h->channels;
+            return true;
+        }
+        if (len < 8)
+            return false;
+        at += (size_t)len;
+    }
+    return false;
+}
+
 bool sniff_format(const char *path, wtio_header *h)
 {
-    unsigned char b[32] = { 0 };
+    unsigned char b[4096] = { 0 };
     std::unique_ptr<std::FILE, int (*)(std::FILE *)> f(std::fopen(path, "rb"), std::fclose);
     // A header shorter than b leaves zeros, which claim nothing.
-    if (!f || std::fread(b, 1, sizeof b, f.get()) < 10)
+    const size_t got = f ? std::fread(b, 1, sizeof b, f.get()) : 0;
+    if (got < 10)
         return false;
     std::memset(h, 0, sizeof *h);
     h->channels = 4; // GIF and WebP come as RGBA
@@ -302,6 +344,13 @@ bool sniff_format(const char *path, wtio_header *h)
         std::fseek(f.get(), 2, SEEK_SET);
         return sniff_jpeg(f.get(), h);
     }
+    h->type = "uint8";
+    if (b[0] == 0xFF && b[1] == 0x4F && b[2] == 0xFF && b[3] == 0x51) {
+        j2k_size(b + 6, h);
+        return true;
+    }
+    if (std::memcmp(b, "\0\0\0\x0cjP  \r\n\x87\n", 12) == 0)
+        return jp2_size(b, got, 12, h);
     return false;
 }
 
@@ -346,6 +395,13 @@ int read_impl(const char *path, const wtio_limit *limit, wtio_header_check check
     if (orientation < 1 || orientation > 8)
         orientation = 1; // not a valid Exif value: taken as stored
     // Sized before anything is allocated or decoded.
+    if ((spec.width < 0 || spec.height < 0 || spec.nchannels < 0) &&
+        std::strcmp(in->format_name(), "tiff") != 0) {
+        set_err(err, errlen, std::string("cannot read '") + path + "': its header reads as " +
+                std::to_string(spec.width) + " x " + std::to_string(spec.height) + " x " +
+                std::to_string(spec.nchannels) + ", not a size");
+        return -1;
+    }
     *hdr = header_of(*in, spec, orientation);
     if (check(limit, path, hdr, err, errlen) != 0)
         return -1;

@@ -147,3 +147,26 @@ raw("bomb.webp", b"RIFF" + struct.pack("<I", 12 + len(vp8l)) + b"WEBP" + b"VP8L"
 with open(os.path.join(d, "above-default.pfm"), "wb") as f:
     f.write(b"Pf\n8193 8192\n-1.0\n")
     f.truncate(f.tell() + 8193 * 8192 * 4)
+# JPEG 2000, decoded in OpenImageIO's open: a codestream (SIZ claiming
+# 60000 x 60000 grey, one tile, COD, QCD, an empty tile) and the same in a
+# JP2 file's boxes.
+def j2k_segment(marker, body):
+    return struct.pack(">HH", marker, len(body) + 2) + body
+
+
+j2k = (b"\xff\x4f" +
+       j2k_segment(0xFF51, struct.pack(">HIIIIIIIIH", 0, 60000, 60000, 0, 0, 60000, 60000, 0, 0, 1) +
+                   b"\x07\x01\x01") +
+       j2k_segment(0xFF52, b"\x00\x00" + struct.pack(">H", 1) + b"\x00\x05\x04\x04\x00\x00") +
+       j2k_segment(0xFF5C, b"\x00" * 17) +
+       j2k_segment(0xFF90, struct.pack(">HIBB", 0, 30, 0, 1)) + b"\xff\x93" + b"\0" * 16 + b"\xff\xd9")
+raw("bomb.j2k", j2k)
+
+
+def jp2_box(kind, body):
+    return struct.pack(">I", len(body) + 8) + kind + body
+
+
+raw("bomb.jp2", b"\0\0\0\x0cjP  \r\n\x87\n" + jp2_box(b"ftyp", b"jp2 \0\0\0\0jp2 ") +
+    jp2_box(b"jp2h", jp2_box(b"ihdr", struct.pack(">IIHBBBB", 60000, 60000, 1, 7, 7, 0, 0)) +
+            jp2_box(b"colr", b"\x01\x00\x00" + struct.pack(">I", 17))) + jp2_box(b"jp2c", j2k))
