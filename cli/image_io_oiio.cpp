@@ -231,20 +231,18 @@ std::string out_of_memory(const char *path, const wtio_header &h)
            " (the decode needs " + std::to_string(h.need) + " bytes)";
 }
 
-// Readers that decode in ImageInput::open, before the spec can be checked:
-// GIF (the whole first frame on a canvas of the screen's size), WebP (the
-// whole image), progressive JPEG (libjpeg keeps every DCT coefficient,
-// 2 bytes a sample, and reads every scan in jpeg_start_decompress) and
-// JPEG 2000 (OpenJPEG decodes the image, 4 bytes a sample). Their headers
-// are read here first; true when `path` is one of them and *h is what its
-// header claims.
 unsigned le16(const unsigned char *p) { return p[0] | (unsigned)p[1] << 8; }
 unsigned be16(const unsigned char *p) { return (unsigned)p[0] << 8 | p[1]; }
+unsigned long long be32(const unsigned char *p)
+{
+    return (unsigned long long)p[0] << 24 | (unsigned long long)p[1] << 16 | be16(p + 2);
+}
 
+// A JPEG's frame header, from the markers after SOI: each FF xx with a
+// 16-bit length, up to the first SOFn.
 bool sniff_jpeg(std::FILE *f, wtio_header *h)
 {
     unsigned char m[10];
-    // Markers after SOI: each FF xx with a 16-bit length, up to a frame header.
     while (std::fread(m, 1, 4, f) == 4 && m[0] == 0xFF) {
         const unsigned marker = m[1], len = be16(m + 2);
         const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 &&
@@ -263,11 +261,6 @@ bool sniff_jpeg(std::FILE *f, wtio_header *h)
             return false;
     }
     return false;
-}
-
-unsigned long long be32(const unsigned char *p)
-{
-    return (unsigned long long)p[0] << 24 | (unsigned long long)p[1] << 16 | be16(p + 2);
 }
 
 // A JPEG 2000 codestream's SIZ segment at p (after its marker and length):
@@ -304,6 +297,13 @@ bool jp2_size(const unsigned char *b, size_t got, size_t at, wtio_header *h)
     return false;
 }
 
+// Readers that decode in ImageInput::open, before the spec can be checked:
+// GIF (the whole first frame on a canvas of the screen's size), WebP (the
+// whole image), progressive JPEG (libjpeg keeps every DCT coefficient,
+// 2 bytes a sample, and reads every scan in jpeg_start_decompress) and
+// JPEG 2000 (OpenJPEG decodes the image, 4 bytes a sample). Their headers
+// are read here first; true when `path` is one of them and *h is what its
+// header claims.
 bool sniff_format(const char *path, wtio_header *h)
 {
     unsigned char b[4096] = { 0 };
@@ -344,7 +344,6 @@ bool sniff_format(const char *path, wtio_header *h)
         std::fseek(f.get(), 2, SEEK_SET);
         return sniff_jpeg(f.get(), h);
     }
-    h->type = "uint8";
     if (b[0] == 0xFF && b[1] == 0x4F && b[2] == 0xFF && b[3] == 0x51) {
         j2k_size(b + 6, h);
         return true;
