@@ -53,7 +53,10 @@ typedef struct wtio_header {
     unsigned long long tile_width, tile_height; /* 0: not tiled */
     int turned;                           /* an Exif orientation copies the image once more */
     const char *type;                     /* the stored type, for messages ("uint8", ...) */
-    unsigned long long need;              /* set by wtio_check_header: the bytes decoding takes */
+    /* Set by wtio_check_header: the bytes decoding takes, those the process
+     * could still have and what bounds them, for a later out-of-memory. */
+    unsigned long long need, left;
+    const char *bound;
 } wtio_header;
 
 /* How large an input a read decodes: at most max_pixels pixels (1 to

@@ -228,7 +228,8 @@ std::string out_of_memory(const char *path, const wtio_header &h)
     return std::string("cannot read '") + path + "': out of memory decoding its " +
            std::to_string(h.width) + " x " + std::to_string(h.height) + " x " +
            std::to_string(h.channels) + " pixels of " + (h.type ? h.type : "its type") +
-           " (the decode needs " + std::to_string(h.need) + " bytes)";
+           " (the decode needs " + std::to_string(h.need) + " bytes, within " +
+           std::to_string(h.left) + ": " + (h.bound ? h.bound : "the memory left") + ")";
 }
 
 unsigned le16(const unsigned char *p) { return p[0] | (unsigned)p[1] << 8; }

@@ -174,8 +174,10 @@ int wtio_check_header(const wtio_limit *limit, const char *path, wtio_header *h,
     image = sat_mul(sat_mul(pixels, h->channels), sizeof(float));
     decoder = sat_mul(sat_mul(decoded, h->file_pixel_bytes), 2);
     need = sat_add(sat_add(image, decoder), h->turned ? image : 0);
-    h->need = need;
     left = memory_left(&bound);
+    h->need = need;
+    h->left = left;
+    h->bound = bound;
     if (need <= left)
         return 0;
     return refuse(err, errlen, path, h, " of %s%s; decoding it needs %llu bytes (%s: %s of "
