@@ -205,7 +205,7 @@ FUZZERS      := texture mapping warp options read
 FUZZ_SECONDS ?= 60
 FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 FUZZ_BINS    := $(patsubst %,$(FUZZ_BUILD)/fuzz_%,$(FUZZERS))
-FUZZ_CLI_OBJ := $(patsubst %,$(FUZZ_BUILD)/obj/cli/%.o,options progress transform image_io)
+FUZZ_CLI_OBJ := $(patsubst %,$(FUZZ_BUILD)/obj/cli/%.o,options progress transform image_io out_file)
 .PHONY: fuzz fuzz-build fuzz-regress
 fuzz-build:
 	$(MAKE) BUILD=$(FUZZ_BUILD) CC=clang CXX=clang++ OPT="-O1 -g" \

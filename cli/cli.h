@@ -126,6 +126,14 @@ int cli_check_finite(const char *path, const wtio_image *img);
 /* Usage error when `out` names the same file as `in` (it would be replaced;
  * in may be NULL), then cli_check_target. */
 int cli_check_out_path(const char *in, const char *out);
+/* Whether a and b name one file through any alias (links, "./", "..",
+ * hard links): the same device and inode where both exist, else the same
+ * name once links and directories are resolved. */
+int cli_same_file(const char *a, const char *b);
+/* Before any work: no two of the n files a command reads or writes
+ * (names[i], NULL when not given, called labels[i] in the message) are one
+ * file; a usage error naming both otherwise. */
+int cli_check_distinct_files(const char *const names[], const char *const labels[], int n);
 /* OUT writable, before any work (wtio_check_target): exit 1 with its
  * message otherwise. */
 int cli_check_target(const char *out);

@@ -819,6 +819,13 @@ int cli_bench_trade(int argc, char **argv)
     if (no_cache && cache_dir)
         return cli_usage_error("--cache and --no-cache are exclusive");
     n = (size_t)(size > 0 ? size : quick ? 64 : 256);
+    {
+        /* before any work: no output replaces another or the texture read */
+        const char *const files[] = { texture_file, csv, plot, crops };
+        static const char *const labels[] = { "--texture", "--csv", "--plot", "--crops" };
+        if ((rc = cli_check_distinct_files(files, labels, 4)) != CLI_EXIT_OK)
+            return rc;
+    }
     if (plot || crops) {
         /* before any work: a picture that cannot be drawn is an error now */
         static char *version[] = { "gnuplot", "--version", NULL };

@@ -375,6 +375,13 @@ int cmd_warp(int argc, char **argv)
         filter.radius = radius;
     if (border->given && wrap != WT_WRAP_BORDER)
         return cli_usage_error("--border applies only to --wrap border");
+    {
+        /* the error map would replace OUT, or OUT the error map */
+        const char *const files[] = { out, error_map };
+        static const char *const labels[] = { "OUT", "--error-map" };
+        if ((rc = cli_check_distinct_files(files, labels, 2)) != CLI_EXIT_OK)
+            return rc;
+    }
     if (error_map && ((rc = cli_check_output_format(error_map)) != CLI_EXIT_OK ||
                       (rc = cli_check_out_path(in, error_map)) != CLI_EXIT_OK))
         return rc;

@@ -7,6 +7,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "image_io.h"
 #include "image_io_oiio.h"
+#include "out_file.h"
 
 #include <ctype.h>
 #include <dlfcn.h>
@@ -17,7 +18,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #define MODULE_NAME "wavetex-oiio.so"
@@ -40,8 +43,8 @@ static struct {
     int tried, ok;
     int (*read)(const char *, wtio_image *, char *, size_t);
     int (*output_kind)(const char *);
-    int (*write)(const char *, const float *, int, int, int, const wtio_write_opts *, char *,
-                 size_t);
+    int (*write)(const char *, const char *, const float *, int, int, int,
+                 const wtio_write_opts *, wtio_sink, void *, char *, size_t);
     void (*meta_free)(void *);
     int (*warp)(const float *, int, int, int, const double *, int, double, double, int, int, int,
                 float *, double *, char *, size_t);
@@ -334,18 +337,6 @@ wtio_kind wtio_output_kind(const char *path)
     return (wtio_kind)oiio.output_kind(path);
 }
 
-/* dir + ".wavetex-PID" + the extension: the same directory (so the rename
- * is atomic) and the extension (so the writer knows the format), short
- * enough that any legal OUT name leaves room for it. The OpenImageIO
- * module (cli/image_io_oiio.cpp, temp_path_for) builds the same name. */
-static int temp_path_for(const char *path, char *tmp, size_t cap)
-{
-    const char *slash = strrchr(path, '/');
-    const int dirlen = slash ? (int)(slash - path + 1) : 0;
-    return snprintf(tmp, cap, "%.*s.wavetex-%ld%s", dirlen, path, (long)getpid(),
-                    wtio_extension(path)) < (int)cap;
-}
-
 int wtio_resolve_target(const char *path, char *real, size_t cap, char *err, size_t errlen)
 {
     char cur[PATH_MAX], link[PATH_MAX];
@@ -438,7 +429,7 @@ static int check_target(const char *shown, const char *path, char *err, size_t e
                 "allows %ld", shown, strlen(slash ? slash + 1 : path), name_max);
         return -1;
     }
-    if (!temp_path_for(path, tmp, sizeof tmp) ||
+    if (!wtof_temp_name(path, tmp, sizeof tmp) ||
         (name_max > 0 && strlen(strrchr(tmp, '/') ? strrchr(tmp, '/') + 1 : tmp) > (size_t)name_max)) {
         set_err(err, errlen, "cannot write '%s': the name is too long for wavetex's temporary "
                 "file beside it (.wavetex-PID and the extension)", shown);
@@ -455,20 +446,16 @@ int wtio_check_target(const char *path, char *err, size_t errlen)
     return check_target(path, real, err, errlen);
 }
 
-static int write_pfm(const char *path, const float *pixels, int width, int height, int channels,
-                     char *err, size_t errlen)
+/* PFM into tmp (cli/out_file.h names and removes it); 0 or -1 with a message. */
+static int write_pfm(const char *path, const char *tmp, const float *pixels, int width,
+                     int height, int channels, char *err, size_t errlen)
 {
-    char tmp[PATH_MAX + 64];
     const size_t row = (size_t)width * (size_t)channels;
     FILE *f;
     int ok, y, e;
     if (channels != 1 && channels != 3) {
         set_err(err, errlen, "cannot write '%s': PFM holds 1 or 3 channels, not %d; use .exr or .tif",
                 path, channels);
-        return -1;
-    }
-    if (!temp_path_for(path, tmp, sizeof tmp)) {
-        set_err(err, errlen, "cannot write '%s': the name is too long", path);
         return -1;
     }
     f = fopen(tmp, "wb");
@@ -482,18 +469,12 @@ static int write_pfm(const char *path, const float *pixels, int width, int heigh
     for (y = height - 1; ok && y >= 0; --y)
         ok = fwrite(pixels + (size_t)y * row, sizeof(float), row, f) == row;
     e = errno;
+    /* fclose flushes what stdio still holds: its failure is the write's */
     if (fclose(f) != 0 && ok) {
         ok = 0;
         e = errno;
     }
     if (!ok) {
-        remove(tmp);
-        set_err(err, errlen, "cannot write '%s': write failed: %s", path, strerror(e));
-        return -1;
-    }
-    if (rename(tmp, path) != 0) {
-        e = errno;
-        remove(tmp);
         set_err(err, errlen, "cannot write '%s': %s", path, strerror(e));
         return -1;
     }
@@ -588,13 +569,41 @@ int wtio_write(const char *path, const float *pixels, int width, int height, int
     return wtio_write_ex(path, pixels, width, height, channels, NULL, err, errlen);
 }
 
-/* The writers proper, on the resolved target. */
-static int write_resolved(const char *path, const float *pixels, int width, int height,
-                          int channels, const wtio_write_opts *opts, char *err, size_t errlen)
+/* The module's encoded bytes into the temporary (cli/out_file.h). */
+static int sink_to_temp(void *tmp, const void *bytes, size_t n)
+{
+    return wtof_write((const char *)tmp, bytes, n);
+}
+
+/* Why a write may have failed where the writer did not say: the file
+ * system full, or the file at the size limit (`ulimit -f`). 0: neither. */
+static int write_cause(const char *tmp)
+{
+    struct statvfs fs;
+    struct stat st;
+    struct rlimit rl;
+    char dir[PATH_MAX];
+    const char *slash = strrchr(tmp, '/');
+    if (stat(tmp, &st) == 0 && getrlimit(RLIMIT_FSIZE, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY &&
+        (rlim_t)st.st_size >= rl.rlim_cur)
+        return EFBIG;
+    if (!slash)
+        snprintf(dir, sizeof dir, ".");
+    else
+        snprintf(dir, sizeof dir, "%.*s", slash == tmp ? 1 : (int)(slash - tmp), tmp);
+    if (statvfs(dir, &fs) == 0 && fs.f_bavail == 0)
+        return ENOSPC;
+    return 0;
+}
+
+/* The writers proper, on the resolved target, into tmp. */
+static int write_resolved(const char *path, const char *tmp, const float *pixels, int width,
+                          int height, int channels, const wtio_write_opts *opts, char *err,
+                          size_t errlen)
 {
     wtio_write_opts o;
     if (is_pfm_name(path))
-        return write_pfm(path, pixels, width, height, channels, err, errlen);
+        return write_pfm(path, tmp, pixels, width, height, channels, err, errlen);
     if (!module_load()) {
         set_err(err, errlen, "cannot write '%s': OpenImageIO could not be loaded: %s", path,
                 oiio.why);
@@ -613,15 +622,56 @@ static int write_resolved(const char *path, const float *pixels, int width, int 
         o.type = opts ? wtio_output_type_for(path, WTIO_TYPE_AUTO)
                       : (wtio_output_kind(path) == WTIO_KIND_INTEGER ? WTIO_TYPE_UINT8
                                                                     : WTIO_TYPE_FLOAT);
-    return oiio.write(path, pixels, width, height, channels, &o, err, errlen);
+    return oiio.write(path, tmp, pixels, width, height, channels, &o, sink_to_temp,
+                      (void *)(uintptr_t)tmp,
+                      err, errlen);
+}
+
+/* Written, flushed to the disk, given the old file's permissions, renamed:
+ * every step checked, and on any failure the temporary removed and the
+ * file system's reason named. */
+static int write_complete(const char *path, const char *real, const float *pixels, int width,
+                          int height, int channels, const wtio_write_opts *opts, char *err,
+                          size_t errlen)
+{
+    char tmp[PATH_MAX + 64];
+    struct stat old;
+    const int existed = stat(real, &old) == 0;
+    int e;
+    if (wtof_begin(real, tmp, sizeof tmp) != 0) {
+        set_err(err, errlen, "cannot write '%s': the name is too long", path);
+        return -1;
+    }
+    if (write_resolved(real, tmp, pixels, width, height, channels, opts, err, errlen) != 0) {
+        const int cause = write_cause(tmp);
+        const size_t len = err ? strlen(err) : 0;
+        if (cause && err && !strstr(err, strerror(cause)))
+            set_err(err + len, errlen - len, " (%s)", strerror(cause));
+        wtof_abandon(tmp);
+        return -1;
+    }
+    e = wtof_sync(tmp);
+    /* The new file replaces the old one: it keeps the old one's permissions. */
+    if (e == 0 && existed && chmod(tmp, old.st_mode & 07777) != 0) {
+        set_err(err, errlen, "cannot write '%s': could not keep its permissions %04o: %s", path,
+                (unsigned)(old.st_mode & 07777), strerror(errno));
+        wtof_abandon(tmp);
+        return -1;
+    }
+    if (e == 0)
+        e = wtof_commit(tmp, real);
+    if (e != 0) {
+        set_err(err, errlen, "cannot write '%s': %s", path, strerror(e));
+        wtof_abandon(tmp);
+        return -1;
+    }
+    return 0;
 }
 
 int wtio_write_ex(const char *path, const float *pixels, int width, int height, int channels,
                   const wtio_write_opts *opts, char *err, size_t errlen)
 {
     char real[PATH_MAX];
-    struct stat old;
-    int existed;
     if (!path) {
         set_err(err, errlen, "internal error: NULL path");
         return -1;
@@ -641,16 +691,7 @@ int wtio_write_ex(const char *path, const float *pixels, int width, int height, 
                 wtio_type_name(opts->type));
         return -1;
     }
-    existed = stat(real, &old) == 0;
-    if (write_resolved(real, pixels, width, height, channels, opts, err, errlen) != 0)
-        return -1;
-    /* The new file replaced the old one: it keeps the old one's permissions. */
-    if (existed && chmod(real, old.st_mode & 07777) != 0) {
-        set_err(err, errlen, "wrote '%s', but could not keep its permissions %04o: %s", path,
-                (unsigned)(old.st_mode & 07777), strerror(errno));
-        return -1;
-    }
-    return 0;
+    return write_complete(path, real, pixels, width, height, channels, opts, err, errlen);
 }
 
 int wtio_warp_peer(const float *texels, int width, int height, int channels, const double h[9],

@@ -5,6 +5,7 @@
 // none reaches the C code that calls it.
 #include "image_io_oiio.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/filter.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -288,15 +289,6 @@ int read_impl(const char *path, wtio_image *out, char *err, size_t errlen)
     return 0;
 }
 
-// dir + ".wavetex-PID" + the extension: the same directory and extension
-// as path, short whatever its name (cli/image_io.c builds the same).
-std::string temp_path_for(const std::string &path)
-{
-    const size_t slash = path.find_last_of('/');
-    const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
-    return dir + ".wavetex-" + std::to_string((long)::getpid()) + extension_of(path.c_str());
-}
-
 // Replaces every mention of the temporary file in a message by the target.
 std::string mention_target(std::string msg, const std::string &tmp, const std::string &target)
 {
@@ -349,8 +341,54 @@ OIIO::TypeDesc desc_of(wtio_type t)
     }
 }
 
-int write_impl(const char *path, const float *pixels, int width, int height, int channels,
-               const wtio_write_opts *opts, char *err, size_t errlen)
+// Formats whose writer (no IOProxy) is checked by reading the file back
+// with the same values: they store what they are given without loss.
+bool lossless_without_ioproxy(const std::string &format)
+{
+    static const char *const list[] = { "tiff", "rla", "sgi", "ico", "fits", "zfile" };
+    for (const char *f : list)
+        if (format == f)
+            return true;
+    return false;
+}
+
+// A file a writer wrote itself, read back: "" when it decodes without error
+// to the spec's size and channels and, where lossless, to `data` (of
+// data_type) as the writer converts it to the file's type; else what is
+// wrong. The codecs' complaints are the caller's capture's.
+std::string read_back_problem(const std::string &tmp, const OIIO::ImageSpec &spec,
+                              OIIO::TypeDesc data_type, const void *data, bool lossless)
+{
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(tmp, &config);
+    if (!in) {
+        const std::string e = OIIO::geterror();
+        return "the file written does not decode" + (e.empty() ? "" : ": " + e);
+    }
+    const OIIO::ImageSpec &got = in->spec();
+    // A writer may add channels (ICO stores RGB as RGBA): the given ones
+    // must be there, and are what is compared.
+    if (got.width != spec.width || got.height != spec.height || got.nchannels < spec.nchannels)
+        return "the file written reads back as " + std::to_string(got.width) + "x" +
+               std::to_string(got.height) + "x" + std::to_string(got.nchannels) + ", not " +
+               std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
+               std::to_string(spec.nchannels);
+    const OIIO::TypeDesc stored = got.format;
+    const size_t n = (size_t)spec.width * (size_t)spec.height * (size_t)spec.nchannels;
+    std::vector<unsigned char> back(n * stored.size()), want(n * stored.size());
+    if (!in->read_image(0, 0, 0, spec.nchannels, stored, back.data()) || in->has_error())
+        return "the file written does not decode: " + in->geterror();
+    if (!lossless)
+        return "";
+    if (!OIIO::convert_pixel_values(data_type, data, stored, want.data(), (int)n) || back != want)
+        return "the file written reads back with other values than were written";
+    return "";
+}
+
+int write_impl(const char *path, const char *tmp_path, const float *pixels, int width,
+               int height, int channels, const wtio_write_opts *opts, wtio_sink sink,
+               void *sink_ctx, char *err, size_t errlen)
 {
     // The image is not empty, the target is a file name in an existing
     // directory and opts->type is one the format holds: cli/image_io.c
@@ -363,7 +401,7 @@ int write_impl(const char *path, const float *pixels, int width, int height, int
         return -1;
     }
 
-    const std::string tmp = temp_path_for(target);
+    const std::string tmp(tmp_path);
     auto out = OIIO::ImageOutput::create(tmp);
     if (!out) {
         set_err(err, errlen, with_detail("cannot write '" + target + "'",
@@ -433,6 +471,15 @@ int write_impl(const char *path, const float *pixels, int width, int height, int
             spec.attribute("ImageDescription", opts->description);
     }
 
+    // Into memory where the writer can (then every byte reaches the file
+    // through the sink's checked writes), else into tmp by the writer.
+    // TIFF's writer claims the IOProxy but writes a file without its
+    // directory into one (OpenImageIO 2.4.7: "missing required ImageLength"
+    // on reading it back), so it writes its file itself.
+    OIIO::Filesystem::IOVecOutput memory;
+    const std::string format = out->format_name();
+    const bool in_memory =
+        format != "tiff" && out->supports("ioproxy") && out->set_ioproxy(&memory);
     StderrCapture capture;
     bool ok = out->open(tmp, spec);
     std::string detail;
@@ -448,22 +495,25 @@ int write_impl(const char *path, const float *pixels, int width, int height, int
         detail = out->geterror();
     }
     out.reset();
+    if (ok && !in_memory)
+        detail = read_back_problem(tmp, spec, data_type, data, lossless_without_ioproxy(format));
     const std::string said = capture.release();
-    if (!ok) {
+    if (!ok || !detail.empty()) {
         if (detail.empty())
             detail = OIIO::geterror();
         if (detail.empty())
             detail = said;
-        std::remove(tmp.c_str());
         set_err(err, errlen,
                 with_detail("cannot write '" + target + "'", mention_target(detail, tmp, target)));
         return -1;
     }
-    if (std::rename(tmp.c_str(), path) != 0) {
-        const int e = errno;
-        std::remove(tmp.c_str());
-        set_err(err, errlen, "cannot write '" + target + "': " + std::strerror(e));
-        return -1;
+    if (in_memory) {
+        const std::vector<unsigned char> &bytes = memory.buffer();
+        const int e = bytes.empty() ? EIO : sink(sink_ctx, bytes.data(), bytes.size());
+        if (e != 0) {
+            set_err(err, errlen, "cannot write '" + target + "': " + std::strerror(e));
+            return -1;
+        }
     }
     replay(said);
     return 0;
@@ -580,24 +630,22 @@ void wtio_oiio_meta_free(void *meta)
     delete static_cast<OIIO::ImageSpec *>(meta);
 }
 
-int wtio_oiio_write(const char *path, const float *pixels, int width, int height, int channels,
-                    const wtio_write_opts *opts, char *err, size_t errlen)
+int wtio_oiio_write(const char *path, const char *tmp, const float *pixels, int width,
+                    int height, int channels, const wtio_write_opts *opts, wtio_sink sink,
+                    void *sink_ctx, char *err, size_t errlen)
 {
-    if (path == nullptr) {
-        set_err(err, errlen, "internal error: NULL path");
+    if (path == nullptr || tmp == nullptr || sink == nullptr) {
+        set_err(err, errlen, "internal error: NULL argument");
         return -1;
     }
+    // The caller removes tmp on failure, whatever wrote it.
     try {
-        return write_impl(path, pixels, width, height, channels, opts, err, errlen);
+        return write_impl(path, tmp, pixels, width, height, channels, opts, sink, sink_ctx, err,
+                          errlen);
     } catch (const std::exception &e) {
         set_err(err, errlen, std::string("cannot write '") + path + "': " + e.what());
     } catch (...) {
         set_err(err, errlen, std::string("cannot write '") + path + "': unknown error");
-    }
-    // The temporary file may exist if the exception came after it was opened.
-    try {
-        std::remove(temp_path_for(path).c_str());
-    } catch (...) {
     }
     return -1;
 }

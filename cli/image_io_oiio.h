@@ -17,14 +17,23 @@ extern "C" {
 
 /* Raised with any change to the functions below; the loader refuses a
  * module that reports another value. */
-#define WTIO_OIIO_ABI 3
+#define WTIO_OIIO_ABI 4
 int wtio_oiio_abi(void);
 
 int wtio_oiio_read(const char *path, wtio_image *out, char *err, size_t errlen);
 int wtio_oiio_output_kind(const char *path);   /* a wtio_kind */
-/* wtio_write_ex, opts never NULL and opts->type resolved (not AUTO). */
-int wtio_oiio_write(const char *path, const float *pixels, int width, int height,
-                    int channels, const wtio_write_opts *opts, char *err, size_t errlen);
+/* Where the encoded file goes: 0, or the errno of the failed write. */
+typedef int (*wtio_sink)(void *ctx, const void *bytes, size_t n);
+/* Encodes the image in the format of path's extension (opts never NULL,
+ * opts->type resolved, not AUTO) and puts the file at tmp, which the caller
+ * then flushes and renames over path. A writer that can encode into memory
+ * (OpenImageIO's IOProxy) does, and the bytes go to sink(sink_ctx, ...),
+ * which creates tmp; any other writer writes tmp itself, which is then read
+ * back and checked (it decodes without error to the same size and channels
+ * and, for a lossless format, the same values). 0, or -1 with a message. */
+int wtio_oiio_write(const char *path, const char *tmp, const float *pixels, int width,
+                    int height, int channels, const wtio_write_opts *opts, wtio_sink sink,
+                    void *sink_ctx, char *err, size_t errlen);
 /* Frees a wtio_image.meta that wtio_oiio_read made (NULL accepted). */
 void wtio_oiio_meta_free(void *meta);
 /* wtio_warp_peer (cli/image_io.h). */

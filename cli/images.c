@@ -3,6 +3,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -56,6 +57,47 @@ int cli_check_out_path(const char *in, const char *out)
                 a.st_ino == b.st_ino)))
         return cli_usage_error("OUT '%s' is the input file; choose another output", out);
     return cli_check_target(out);
+}
+
+/* Where path would be written: links followed (wtio_resolve_target), its
+ * directory (stat) and its name in it. 0 when the directory is not there. */
+static int written_at(const char *path, struct stat *dir, char *name, size_t cap)
+{
+    char real[PATH_MAX];
+    char *slash;
+    if (wtio_resolve_target(path, real, sizeof real, NULL, 0) != 0)
+        return 0;
+    slash = strrchr(real, '/');
+    if (snprintf(name, cap, "%s", slash ? slash + 1 : real) >= (int)cap)
+        return 0;
+    if (slash)
+        slash[slash == real] = '\0';   /* "/x" is in "/" */
+    return stat(slash ? real : ".", dir) == 0;
+}
+
+int cli_same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    char na[PATH_MAX], nb[PATH_MAX];
+    if (strcmp(a, b) == 0)
+        return 1;
+    if (stat(a, &sa) == 0 && stat(b, &sb) == 0)
+        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    /* one is still to be made: the same name in the same directory */
+    return written_at(a, &sa, na, sizeof na) && written_at(b, &sb, nb, sizeof nb) &&
+           sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino && strcmp(na, nb) == 0;
+}
+
+int cli_check_distinct_files(const char *const names[], const char *const labels[], int n)
+{
+    int i, j;
+    for (i = 0; i < n; ++i)
+        for (j = i + 1; j < n; ++j)
+            if (names[i] && names[j] && cli_same_file(names[i], names[j]))
+                return cli_usage_error("%s '%s' and %s '%s' are the same file; give "
+                                       "each its own name", labels[i], names[i], labels[j],
+                                       names[j]);
+    return CLI_EXIT_OK;
 }
 
 int cli_check_target(const char *out)
@@ -169,8 +211,18 @@ int cli_check_output_format(const char *out)
     if (wtio_output_kind(out) != WTIO_KIND_UNKNOWN)
         return CLI_EXIT_OK;
     ext = wtio_extension(out);
-    if (ext[0] == '\0')
+    if (ext[0] == '\0') {
+        struct stat st;
+        /* a directory has no extension either: say what it is (exit 1, as
+         * for a directory whose name has one, cli_check_target) */
+        if (stat(out, &st) == 0 && S_ISDIR(st.st_mode)) {
+            cli_error("cannot write '%s': is a directory", out);
+            return CLI_EXIT_FAILURE;
+        }
+        if (*out && out[strlen(out) - 1] == '/')
+            return cli_usage_error("OUT '%s' names a directory, not a file", out);
         return cli_usage_error("OUT '%s' has no extension to choose an image format", out);
+    }
     if (wtio_unavailable()) {
         /* An installation problem, not a usage one. */
         cli_error("OUT '%s': '%s' files need OpenImageIO, which could not be loaded: %s", out,

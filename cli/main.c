@@ -1,8 +1,11 @@
 /* wavetex: command-line front end of the wavetex library.
  * `wavetex COMMAND [OPTION]... ARG...`; see `wavetex --help` and docs/cli.md. */
 #include "cli.h"
+#include "out_file.h"
 
+#include <fcntl.h>
 #include <string.h>
+#include <unistd.h>
 
 typedef struct command {
     const char *name;
@@ -124,6 +127,13 @@ int main(int argc, char **argv)
     if (cmd == NULL)
         return cli_usage_error("unknown command '%s'", first);
     cli_set_command(cmd->name);
+    /* What a command prints comes after its files are written: with
+     * standard output closed it would fail only once OUT was replaced. */
+    if (fcntl(STDOUT_FILENO, F_GETFL) < 0) {
+        cli_error("standard output is closed; give it a file or /dev/null");
+        return CLI_EXIT_FAILURE;
+    }
+    wtof_ignore_file_size_signal();
     rc = cmd->run(argc - 1, argv + 1);
     if (fflush(stdout) != 0 && rc == CLI_EXIT_OK) {
         cli_error("cannot write to standard output");

@@ -24,6 +24,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/types.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -127,7 +130,7 @@ int cli_work_bound(wt_context *ctx, const wt_texture *tex, const wt_mapping *map
     double sum = 0, running = 0, call_ms = 0, calls = 0, t_crop = 0, t_call = 0, t_start;
     int ncalls = 0;
     int fds[2], phase = 0, status;   /* phase: 0 none, 1 in a 1x1 call, 2 in a crop */
-    pid_t pid;
+    pid_t pid, parent;
     memset(w, 0, sizeof *w);
     w->limit_ms = limit_ms;
     w->threads = threads;
@@ -135,6 +138,7 @@ int cli_work_bound(wt_context *ctx, const wt_texture *tex, const wt_mapping *map
     w->total = total;
     w->sample = sample;
     fflush(NULL);   /* nothing buffered is written twice */
+    parent = getpid();
     if (pipe(fds) != 0)
         return 0;
     pid = fork();
@@ -144,6 +148,14 @@ int cli_work_bound(wt_context *ctx, const wt_texture *tex, const wt_mapping *map
         return 0;
     }
     if (pid == 0) {
+        /* The pilot dies with wavetex: killed (even by SIGKILL), its parent
+         * takes the child with it; one that died before this line is seen
+         * by getppid() no longer being it. Elsewhere the child ends at its
+         * next event, when the pipe's write fails. */
+#ifdef __linux__
+        if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent)
+            _exit(1);
+#endif
         close(fds[0]);
         child_fd = fds[1];
         child_run(ctx, tex, map, filter, out_w, out_h, params, methods, nmethods);
