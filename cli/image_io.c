@@ -575,9 +575,11 @@ static int sink_to_temp(void *tmp, const void *bytes, size_t n)
     return wtof_write((const char *)tmp, bytes, n);
 }
 
-/* Why a write may have failed where the writer did not say: the file
- * system full, or the file at the size limit (`ulimit -f`). 0: neither. */
-static int write_cause(const char *tmp)
+/* Why a write may have failed where the writer did not say: the file at
+ * the size limit (`ulimit -f`; a writer that seeks may stop short of it,
+ * so a limit below the image's raw size counts too), or the file system
+ * full. 0: neither. */
+static int write_cause(const char *tmp, double raw_bytes)
 {
     struct statvfs fs;
     struct stat st;
@@ -585,7 +587,7 @@ static int write_cause(const char *tmp)
     char dir[PATH_MAX];
     const char *slash = strrchr(tmp, '/');
     if (stat(tmp, &st) == 0 && getrlimit(RLIMIT_FSIZE, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY &&
-        (rlim_t)st.st_size >= rl.rlim_cur)
+        ((rlim_t)st.st_size >= rl.rlim_cur || raw_bytes >= (double)rl.rlim_cur))
         return EFBIG;
     if (!slash)
         snprintf(dir, sizeof dir, ".");
@@ -643,7 +645,7 @@ static int write_complete(const char *path, const char *real, const float *pixel
         return -1;
     }
     if (write_resolved(real, tmp, pixels, width, height, channels, opts, err, errlen) != 0) {
-        const int cause = write_cause(tmp);
+        const int cause = write_cause(tmp, (double)width * height * channels * sizeof(float));
         const size_t len = err ? strlen(err) : 0;
         if (cause && err && !strstr(err, strerror(cause)))
             set_err(err + len, errlen - len, " (%s)", strerror(cause));

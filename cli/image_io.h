@@ -74,10 +74,15 @@ const char *wtio_extension(const char *path);
 
 /* Writes float pixels to `path`, the format chosen by the extension: float32
  * for WTIO_KIND_FLOAT, 8-bit with values clamped to [0, 1] and rounded for
- * WTIO_KIND_INTEGER, float32 handed to the writer for WTIO_KIND_OTHER. The image goes first to a hidden temporary file in the same
- * directory (".wavetex-PID-NAME", same extension) that is renamed over
- * `path` only once complete: on failure `path` is neither created nor
- * changed, and the temporary file is removed. */
+ * WTIO_KIND_INTEGER, float32 handed to the writer for WTIO_KIND_OTHER. The
+ * image goes first to a hidden temporary file in the same directory
+ * (".wavetex-PID" and the extension, cli/out_file.h) that is renamed over
+ * `path` only once every write, the flush to the disk and the close
+ * succeeded (and, for a writer that writes its file itself, the file read
+ * back): on failure, or a fatal signal meanwhile, `path` is neither
+ * created nor changed, the temporary file is removed and the message
+ * names the file system's reason (No space left on device, File too
+ * large). */
 /* OpenImageIO's warp (ImageBufAlgo::warp, what `oiiotool --warp` runs) of
  * the texture (width x height, channels floats a texel, rows from the
  * top) through the homography h (texture (u, v, 1) to output, row-major,

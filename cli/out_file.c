@@ -94,7 +94,7 @@ int wtof_write(const char *tmp, const void *bytes, size_t n)
     const char *p = bytes;
     int fd, e = 0;
     do
-        fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
+        fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
     while (fd < 0 && errno == EINTR);
     if (fd < 0)
         return errno;

@@ -4,7 +4,8 @@
  * failure, on SIGINT, SIGTERM, SIGHUP or SIGPIPE while it is written, and at
  * an exit() from inside a codec, the temporary is removed; OUT is left as it
  * was. Only one temporary is open at a time (the CLI writes its files one
- * after the other). Functions that fail return an errno value (0: done). */
+ * after the other). The int functions but wtof_temp_name return 0 or an
+ * errno value. */
 #ifndef WAVETEX_CLI_OUT_FILE_H
 #define WAVETEX_CLI_OUT_FILE_H
 
@@ -22,8 +23,9 @@ int wtof_temp_name(const char *target, char *tmp, size_t cap);
 /* Names target's temporary into tmp (as wtof_temp_name) and arms its
  * removal at a fatal signal or exit; 0, or ENAMETOOLONG. */
 int wtof_begin(const char *target, char *tmp, size_t cap);
-/* Creates tmp (which must not exist) and writes n bytes into it, then
- * closes it; 0 or the errno of the first failure (ENOSPC, EFBIG, EIO). */
+/* Creates tmp (replacing a stale one: PIDs are reused) and writes n bytes
+ * into it, then closes it; 0 or the errno of the first failure (ENOSPC,
+ * EFBIG, EIO). */
 int wtof_write(const char *tmp, const void *bytes, size_t n);
 /* Flushes tmp, however written, to the disk (fsync); 0 or errno. */
 int wtof_sync(const char *tmp);

@@ -46,6 +46,10 @@ pfm("nan.pfm", 16, 16, 1, lambda x, y, c: float("nan") if (x, y) == (3, 4) else 
 pfm("inf.pfm", 16, 16, 1, lambda x, y, c: -math.inf if (x, y) == (0, 9) else 0.5)
 pfm("four.pfm", 8, 8, 1, lambda x, y, c: 0.25)
 # Left half black, right half white: clamp's two edges differ.
+# Incompressible: every format's file of it outgrows the full file system
+# of the write cases (4 KiB left after OUT).
+pfm("noise.pfm", 128, 128, 3,
+    lambda x, y, c: ((x * 7919 + y * 104729 + c * 31337) * 2654435761 % 2**32) / 2**32)
 pfm("halves.pfm", 32, 32, 1, lambda x, y, c: 0.0 if x < 16 else 1.0)
 # Damaged or not images.
 raw("empty.pfm", b"")

@@ -30,6 +30,7 @@ cd "$WORK" || exit 1
 "$PY" "$HERE/fixtures.py" "$WORK" || { echo "extremes: the fixtures could not be made" >&2; exit 1; }
 mkfifo fifo.pfm
 mkdir dir.pfm
+ln -s out.exr link-out.exr   # an alias of OUT that does not exist yet
 printf 'keep me\n' >readonly.pfm && chmod 444 readonly.pfm
 # Whole and half files of every format OpenImageIO writes here (setup.sh
 # installs oiiotool; the PNG is wavetex's own, tagged sRGB): the half ones
@@ -68,6 +69,17 @@ BEFORE=$(snapshot)
 pass=0
 fail=0
 failed=""
+# A case's result counted: passed when WHY is empty, else failed with it.
+verdict() {   # CLASS NAME WHY COMMAND
+    if [ -z "$3" ]; then
+        pass=$((pass + 1))
+    else
+        fail=$((fail + 1))
+        failed="$failed $1/$2"
+        echo "FAIL $1/$2: $3"
+        echo "     $4" | cut -c1-300
+    fi
+}
 # case CLASS NAME EXIT PATTERN CHECK ARGS
 run_case() {
     _class=$1 _name=$2 _code=$3 _pat=$4 _check=$5 _args=$6
@@ -88,14 +100,7 @@ run_case() {
     if [ -z "$_why" ] && [ "$_code" = 0 ] && [ "$_check" != - ]; then
         _why=$("$PY" "$HERE/check.py" "$_check" out.pfm out.txt)
     fi
-    if [ -z "$_why" ]; then
-        pass=$((pass + 1))
-    else
-        fail=$((fail + 1))
-        failed="$failed $_class/$_name"
-        echo "FAIL $_class/$_name: $_why"
-        echo "     wavetex $_args" | cut -c1-300
-    fi
+    verdict "$_class" "$_name" "$_why" "wavetex $_args"
 }
 
 while IFS='|' read -r class name code pat check args; do
@@ -155,6 +160,118 @@ for m in wavelet direct-d6; do
     run_case edge "clamp-halves-$m" 0 - "psnr>=40" \
         "warp halves.pfm out.pfm --scale 0.5 --size 32x32 --wrap clamp --method $m --backend cpu --compare direct"
 done
+
+# ---- Writes that are complete or absent (docs/reliability.md): a full file
+# system (a 64 KiB tmpfs with 8 KiB left where this user may mount one, else
+# the shim tests/extremes/write_fail.c), `ulimit -f`, a signal while the
+# file is written (the shim holds the write until the signal comes), and
+# the work bound's pilot killed with its parent. Each failing run must exit
+# 1 (or 128 + the signal) naming the file system's reason, keep an existing
+# OUT byte for byte, and leave no temporary.
+WW=$WORK/writes
+mkdir -p "$WW/full" "$WW/lim" "$WW/sig"
+SHIM=$WW/write_fail.so
+${CC:-cc} -std=c99 -O1 -shared -fPIC "$HERE/write_fail.c" -o "$SHIM" -ldl ||
+    { echo "extremes: the write shim could not be built" >&2; exit 1; }
+FULL_ENV="LD_PRELOAD=$SHIM WT_WRITE_ENOSPC_AFTER=4096"
+if mount -t tmpfs -o size=64k tmpfs "$WW/full" 2>/dev/null; then
+    trap 'umount "$WW/full" 2>/dev/null; chmod -R u+w "$WORK" 2>/dev/null; rm -rf "$WORK"' EXIT
+    dd if=/dev/zero of="$WW/full/fill" bs=4096 count=14 2>/dev/null   # OUT takes a page
+    FULL_ENV=
+fi
+echo "extremes: the full file system is ${FULL_ENV:+the shim write_fail.c}${FULL_ENV:-a tmpfs}"
+# OUT holds 'keep me' before the run and must after it; CODE the exit,
+# PATTERN what stderr says ('-': nothing asked).
+write_check() {   # CODE PATTERN OUT RC
+    if [ "$4" != "$1" ]; then
+        echo "exit $4, expected $1"
+    elif [ "$2" != - ] && ! grep -Eq -- "$2" err.txt; then
+        echo "stderr does not match /$2/: $(head -c 300 err.txt | head -n 2 | tr '\n' ' ')"
+    elif [ "$(cat "$3")" != "keep me" ]; then
+        echo "OUT was changed"
+    elif [ -n "$(find "$(dirname "$3")" -name '.wavetex-*')" ]; then
+        echo "a temporary was left: $(find "$(dirname "$3")" -name '.wavetex-*' | head -1)"
+    fi
+}
+write_case() {   # NAME CODE PATTERN OUT COMMAND...
+    _n=$1 _c=$2 _p=$3 _o=$4
+    shift 4
+    printf 'keep me\n' >"$_o"
+    "$@" >out.txt 2>err.txt </dev/null
+    verdict writes "$_n" "$(write_check "$_c" "$_p" "$_o" $?)" "$*"
+    find "$WW" -name '.wavetex-*' -exec rm -f {} +
+    rm -f "$_o"
+}
+for spec in png:png png16:png:--type:uint16 jpg:jpg gif:gif jp2:jp2 rla:rla tga:tga bmp:bmp \
+            sgi:sgi; do
+    name=${spec%%:*} rest=${spec#*:}
+    ext=${rest%%:*} extra=$(echo "${rest#"$ext"}" | tr ':' ' ')
+    # shellcheck disable=SC2086
+    write_case "full-$name" 1 "cannot write '.*': .*No space left on device" "$WW/full/o.$ext" \
+        env $FULL_ENV "$BIN" warp noise.pfm "$WW/full/o.$ext" --scale 1 --backend cpu $extra
+done
+# shellcheck disable=SC2086
+env $FULL_ENV "$BIN" demo --out "$WW/full/demo" --size 128 --warp-size 32 --backend cpu \
+    >out.txt 2>err.txt </dev/null
+rc=$? why=""
+[ "$rc" = 1 ] || why="exit $rc, expected 1"
+[ -z "$why" ] && ! grep -q "No space left on device" err.txt && why="stderr: $(head -c 200 err.txt)"
+[ -z "$why" ] && [ -n "$(find "$WW/full/demo" -type f)" ] && why="files left: $(ls -a "$WW/full/demo")"
+verdict writes full-demo "$why" "demo --out $WW/full/demo --size 128 --warp-size 32"
+for ext in png pfm tif sgi; do
+    write_case "ulimit-f-$ext" 1 "cannot write '.*': .*File too large" "$WW/lim/o.$ext" \
+        sh -c 'ulimit -f 8 && exec "$@"' sh "$BIN" warp noise.pfm "$WW/lim/o.$ext" --scale 1 --backend cpu
+done
+# The signal is sent once the shim says the write has begun (it then waits):
+# no race, whatever the machine's speed.
+for spec in INT:130:png TERM:143:pfm HUP:129:tif PIPE:141:sgi; do
+    sig=${spec%%:*} rest=${spec#*:}
+    code=${rest%%:*} out=$WW/sig/o.${rest#*:}
+    rm -f "$WW/stop"
+    printf 'keep me\n' >"$out"
+    env LD_PRELOAD="$SHIM" WT_WRITE_STOP="$WW/stop" "$BIN" warp noise.pfm "$out" --scale 1 \
+        --backend cpu >out.txt 2>err.txt </dev/null &
+    pid=$!
+    i=0
+    while [ ! -e "$WW/stop" ] && [ $i -lt 300 ]; do sleep 0.05; i=$((i + 1)); done
+    kill -"$sig" "$pid" 2>/dev/null
+    wait "$pid"
+    verdict writes "signal-$sig" "$(write_check "$code" - "$out" $?)" "SIG$sig at the write of $out"
+done
+# The pilot child of a warp killed with SIGKILL: gone within 5 s (it would
+# run its crops for minutes).
+children_of() {
+    for _d in /proc/[0-9]*; do
+        { read -r _s <"$_d/stat"; } 2>/dev/null || continue   # it may have ended
+        _s=${_s##*) } && _s=${_s#* }
+        [ "${_s%% *}" = "$1" ] && echo "${_d#/proc/}"
+    done
+}
+running() {   # PID: alive and not a zombie
+    { read -r _s <"/proc/$1/stat"; } 2>/dev/null || return 1
+    _s=${_s##*) }
+    [ "${_s%% *}" != Z ]
+}
+WAVETEX_WORK_LIMIT=1000000 "$BIN" warp noise.pfm "$WW/pilot.pfm" --scale 0.0001 --size 64x64 \
+    --method direct --horizon-periods 1e6 --backend cpu >out.txt 2>err.txt </dev/null &
+pid=$! child="" i=0
+while [ -z "$child" ] && [ $i -lt 300 ]; do child=$(children_of $pid); [ -n "$child" ] || sleep 0.05; i=$((i + 1)); done
+kill -KILL $pid 2>/dev/null
+wait $pid 2>/dev/null
+why="no pilot child seen in 15 s"
+if [ -n "$child" ]; then
+    i=0
+    while running "$child" && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
+    why=""
+    running "$child" && why="the pilot child $child still runs 5 s after its parent's SIGKILL" &&
+        kill -KILL "$child"
+fi
+verdict writes pilot-dies-with-parent "$why" "SIGKILL to warp during its work-bound pilot"
+write_case error-map-is-existing-out 2 "OUT '.*o\.exr' and --error-map '.*\./o\.exr' are the same file" \
+    "$WW/o.exr" "$BIN" warp tex.pfm "$WW/o.exr" --error-map "$WW/./o.exr" --scale 0.5 --backend cpu
+umount "$WW/full" 2>/dev/null
+rm -rf "$WW"
+rm -f out.txt err.txt
 
 if [ "$(snapshot)" != "$BEFORE" ]; then
     fail=$((fail + 1))
