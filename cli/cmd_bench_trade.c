@@ -6,9 +6,11 @@
  * faster and more accurate). A table on stdout, optionally a CSV. */
 #include "cli.h"
 #include "option_table.h"
+#include "out_file.h"
 
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -671,50 +673,47 @@ done:
     return rc;
 }
 
-/* The CSV goes to PATH.tmp-PID, opened before any work (a path that cannot
- * be written is an error before the table), and replaces PATH at the end. */
+/* The CSV: its target checked before any work (a path that cannot be
+ * written is an error before the table), its rows gathered in memory, and
+ * the file written at the end as the images are (cli/out_file.h): complete
+ * or absent. */
 typedef struct csv_out {
-    char *tmp;
-    FILE *f;
+    char *text;
+    size_t len;
+    FILE *f;   /* a memory stream onto text */
 } csv_out;
 
 static int csv_open(const char *path, csv_out *c)
 {
-    const size_t len = strlen(path) + 32;
+    int rc;
+    c->text = NULL;
+    c->len = 0;
     c->f = NULL;
-    c->tmp = malloc(len);
-    if (!c->tmp) {
-        cli_error("out of memory");
-        return CLI_EXIT_FAILURE;
-    }
-    snprintf(c->tmp, len, "%s.tmp-%ld", path, (long)getpid());
-    c->f = fopen(c->tmp, "w");
+    if ((rc = cli_check_target(path)) != CLI_EXIT_OK)
+        return rc;
+    c->f = open_memstream(&c->text, &c->len);
     if (!c->f) {
-        cli_error("cannot write '%s': %s", c->tmp, strerror(errno));
-        free(c->tmp);
-        c->tmp = NULL;
+        cli_error("out of memory");
         return CLI_EXIT_FAILURE;
     }
     return CLI_EXIT_OK;
 }
 
-/* Drops the temporary file (a failed run leaves PATH as it was). */
 static void csv_abandon(csv_out *c)
 {
     if (c->f)
         fclose(c->f);
-    if (c->tmp)
-        remove(c->tmp);
-    free(c->tmp);
+    free(c->text);
     c->f = NULL;
-    c->tmp = NULL;
+    c->text = NULL;
 }
 
 static int csv_finish(csv_out *c, const char *path, const char *scene, const char *texture,
                       size_t n, const trade_point *pt, int npt)
 {
     FILE *f = c->f;
-    int i, ok;
+    char tmp[PATH_MAX + 64];
+    int i, ok, e;
     fprintf(f, "scene,texture,size,method,knob,value,ms_median,psnr_db,max_abs,per_pixel,"
                "per_pixel_what,pareto\n");
     for (i = 0; i < npt; i++) {
@@ -730,13 +729,22 @@ static int csv_finish(csv_out *c, const char *path, const char *scene, const cha
     ok = !ferror(f);
     ok = fclose(f) == 0 && ok;
     c->f = NULL;
-    if (!ok || rename(c->tmp, path) != 0) {
-        cli_error("cannot write '%s': %s", path, strerror(errno));
-        csv_abandon(c);
+    if (!ok) {
+        cli_error("cannot write '%s': out of memory", path);
         return CLI_EXIT_FAILURE;
     }
-    free(c->tmp);
-    c->tmp = NULL;
+    e = wtof_begin(path, tmp, sizeof tmp);
+    if (e == 0)
+        e = wtof_write(tmp, c->text, c->len);
+    if (e == 0)
+        e = wtof_sync(tmp);
+    if (e == 0)
+        e = wtof_commit(tmp, path);
+    if (e != 0) {
+        wtof_abandon(tmp);
+        cli_error("cannot write '%s': %s", path, strerror(e));
+        return CLI_EXIT_FAILURE;
+    }
     return CLI_EXIT_OK;
 }
 
@@ -770,7 +778,7 @@ int cli_bench_trade(int argc, char **argv)
     wt_prefilter filter;
     wtio_image img;
     trade_point pt[40];
-    csv_out csvf = { NULL, NULL };
+    csv_out csvf = { NULL, 0, NULL };
     wt_status st;
 
     memset(&img, 0, sizeof img);

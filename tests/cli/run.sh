@@ -812,7 +812,7 @@ t_end
 expect_failure bench-trade-methods-bad 2 - - "^wavetex: bench: --methods: unknown method 'cubic' " \
     "$BIN" bench trade --methods interp,cubic
 expect_failure bench-trade-tols-bad 2 - - "^wavetex: bench: --tols \(value 2\): 2 is out of range" "$BIN" bench trade --tols 0.01,2
-expect_failure bench-trade-csv-no-dir 1 - nodir/trade.csv "^wavetex: bench: cannot write 'nodir/trade\.csv\.tmp-[0-9]*'" \
+expect_failure bench-trade-csv-no-dir 1 - nodir/trade.csv "^wavetex: bench: cannot write 'nodir/trade\.csv': directory 'nodir': No such file or directory" \
     "$BIN" bench trade --texture gray.pfm --scene rotation --size 16 --quick --no-cache --csv nodir/trade.csv
 
 # warp_identity NAME IN TOL ARGS...: identity homography into id.pfm; max |IN - OUT| < TOL.

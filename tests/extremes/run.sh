@@ -179,7 +179,7 @@ if mount -t tmpfs -o size=64k tmpfs "$WW/full" 2>/dev/null; then
     dd if=/dev/zero of="$WW/full/fill" bs=4096 count=14 2>/dev/null   # OUT takes a page
     FULL_ENV=
 fi
-echo "extremes: the full file system is ${FULL_ENV:+the shim write_fail.c}${FULL_ENV:-a tmpfs}"
+[ -z "$FULL_ENV" ] || echo "extremes: no tmpfs could be mounted: the full file system is the shim"
 # OUT holds 'keep me' before the run and must after it; CODE the exit,
 # PATTERN what stderr says ('-': nothing asked).
 write_check() {   # CODE PATTERN OUT RC
@@ -210,6 +210,14 @@ for spec in png:png png16:png:--type:uint16 jpg:jpg gif:gif jp2:jp2 rla:rla tga:
     write_case "full-$name" 1 "cannot write '.*': .*No space left on device" "$WW/full/o.$ext" \
         env $FULL_ENV "$BIN" warp noise.pfm "$WW/full/o.$ext" --scale 1 --backend cpu $extra
 done
+# The CSV (1 KB) fits in what is left: the last page taken, or the shim's
+# budget 100 bytes.
+dd if=/dev/zero of="$WW/full/fill2" bs=4096 count=1 2>/dev/null
+# shellcheck disable=SC2086
+write_case full-trade-csv 1 "cannot write '.*': No space left on device" "$WW/full/t.csv" \
+    env $(echo "$FULL_ENV" | sed 's/=4096$/=100/') "$BIN" bench trade --texture noise.pfm \
+    --scene rotation --size 16 --quick --no-cache --no-peers --csv "$WW/full/t.csv"
+rm -f "$WW/full/fill2"
 # shellcheck disable=SC2086
 env $FULL_ENV "$BIN" demo --out "$WW/full/demo" --size 128 --warp-size 32 --backend cpu \
     >out.txt 2>err.txt </dev/null
