@@ -625,8 +625,7 @@ static int write_resolved(const char *path, const char *tmp, const float *pixels
                       : (wtio_output_kind(path) == WTIO_KIND_INTEGER ? WTIO_TYPE_UINT8
                                                                     : WTIO_TYPE_FLOAT);
     return oiio.write(path, tmp, pixels, width, height, channels, &o, sink_to_temp,
-                      (void *)(uintptr_t)tmp,
-                      err, errlen);
+                      (void *)(uintptr_t)tmp, err, errlen);
 }
 
 /* Written, flushed to the disk, given the old file's permissions, renamed:

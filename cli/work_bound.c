@@ -105,6 +105,20 @@ static void child_run(wt_context *ctx, const wt_texture *tex, const wt_mapping *
     send_event(EV_DONE);
 }
 
+/* The pilot dies with wavetex: killed (even by SIGKILL), its parent takes
+ * the child with it; a parent that died before this call is seen by
+ * getppid() no longer being it. Elsewhere the child ends at its next
+ * event, when its write to the pipe fails. */
+static void die_with_parent(pid_t parent)
+{
+#ifdef __linux__
+    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent)
+        _exit(1);
+#else
+    (void)parent;
+#endif
+}
+
 /* A lower bound of the complete pilot's estimate, ms: `sum` is the time of
  * the pixels timed so far and `running` that of the crop in progress, of
  * the sample's `sample` pixels (times each method; each crop's pixels less
@@ -148,14 +162,7 @@ int cli_work_bound(wt_context *ctx, const wt_texture *tex, const wt_mapping *map
         return 0;
     }
     if (pid == 0) {
-        /* The pilot dies with wavetex: killed (even by SIGKILL), its parent
-         * takes the child with it; one that died before this line is seen
-         * by getppid() no longer being it. Elsewhere the child ends at its
-         * next event, when the pipe's write fails. */
-#ifdef __linux__
-        if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent)
-            _exit(1);
-#endif
+        die_with_parent(parent);
         close(fds[0]);
         child_fd = fds[1];
         child_run(ctx, tex, map, filter, out_w, out_h, params, methods, nmethods);
