@@ -325,22 +325,23 @@ void cli_print_warp_plan(FILE *f, wt_context *ctx, const wt_texture *tex,
 int cli_bench_trade(int argc, char **argv);
 void cmd_bench_trade_help(FILE *f);
 
-/* The work bound (cli/work_bound.c): a pilot in a child process times up
- * to 8 crops of the output's pixels, for each of `methods`, on the C path
- * with one thread, and is stopped as soon as the crops timed put the warp
- * past limit_ms. Returns 1 with *w filled (complete, or
- * stopped), 0 when there is no estimate (no child, or its warp failed: the
- * warp itself then says why). */
+/* The work bound (cli/work_bound.c): a pilot in a child process times
+ * crops of the output's pixels at up to 8 places, for each of `methods`
+ * (at most 2), on the C path with one thread, in the child's CPU time, and
+ * is stopped as soon as they put the warp past limit_ms. Returns 1 with *w
+ * filled (complete, or stopped), 0 when there is no estimate (no child, or
+ * its warp failed: the warp itself then says why). */
 struct cli_work {
     double limit_ms;
     double estimate_ms;   /* the warp on `threads` threads */
     double pixel_ms;      /* per pixel, all methods, one thread */
     size_t total;         /* the output's pixels */
-    size_t sample, timed; /* pilot pixel times planned and taken (pixels x methods) */
+    size_t timed;         /* pilot pixels timed */
+    int planned, places;  /* places planned and timed (x methods; a running one included) */
     int threads, nmethods, complete, stopped;
-    int lower;            /* stopped within the first crop: estimate_ms is a lower bound */
-    size_t crop_pixels;   /* a crop's pixels timed (less the one its 1x1 call holds) */
-    double pilot_ms;      /* the pilot's time */
+    int partial;          /* ended at its CPU budget, under the limit by the places timed */
+    int lower;            /* stopped while a place ran: estimate_ms is a lower bound */
+    double pilot_ms;      /* the pilot's CPU time */
 };
 typedef struct cli_work cli_work;
 int cli_work_bound(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
@@ -362,6 +363,12 @@ void cli_work_describe(const cli_work *w, char *buf, size_t len);
 int cli_work_limit(double *limit_ms);
 /* The threads a warp uses, by the library's rule (0: every online core). */
 int cli_thread_count(int requested);
+
+/* ---- Environment. */
+/* The variable `name` by the rule of every wavetex environment variable
+ * (docs/cli.md, "Environment"): its value less leading and trailing white
+ * space (in buf, of cap bytes); NULL when unset or nothing is left. */
+const char *cli_env(const char *name, char *buf, size_t cap);
 
 /* ---- Time. */
 double cli_now_ms(void); /* CLOCK_MONOTONIC */

@@ -100,15 +100,17 @@ void cmd_warp_help(FILE *f)
             "(one-time work such as building the texture's pyramid is done before the\n"
             "timing and not counted).\n"
             "\n"
-            "The work bound: before the warp, a pilot in a child process times up to 8\n"
-            "crops of at most 4x4 output pixels, each after a 1x1 warp (the call's own\n"
-            "cost), for each method, --compare's too, on the C path with one thread;\n"
+            "The work bound: before the warp, a pilot in a child process times, in its\n"
+            "CPU time, crops at up to 8 places of the output, each grown from 4x4 to at\n"
+            "most 64x64 pixels until its pixels cost 4 ms beyond a 1x1 warp (the call's\n"
+            "own cost), for each method, --compare's too, on the C path with one thread;\n"
             "the warp's estimate is their mean time per pixel times its pixels over its\n"
-            "threads. Past " CLI_WORK_LIMIT_TEXT
-            " the warp is refused (exit 2, the estimate named)\n"
-            "unless --force is given; the pilot stops once the crops it has timed pass\n"
-            "that (or, within its first crop, after 5 s), so a warp of hours is refused\n"
-            "in seconds. WAVETEX_WORK_LIMIT=S sets the limit to S seconds.\n"
+            "threads (the time on an otherwise idle machine). Past " CLI_WORK_LIMIT_TEXT "\n"
+            "the warp is refused (exit 2, the estimate named) unless --force is given;\n"
+            "the pilot stops once the places it has timed pass that, or after 2 s of CPU\n"
+            "time once those and the one running do, so a warp of hours, or one pixel\n"
+            "of seconds, is refused in seconds. WAVETEX_WORK_LIMIT=S sets the limit to S\n"
+            "seconds.\n"
             "\n"
             "Exit status: 0 ok; 1 I/O, bad image data, a failure of the resampler or of\n"
             "the OpenCL device (none with --backend opencl, WAVETEX_DEVICE matching\n"
@@ -502,7 +504,11 @@ int cmd_warp(int argc, char **argv)
         /* The decomposition those methods use, built here by a 1x1 warp on
          * the C path (its failure said as the warp's, with the library's
          * detail), before the work bound's pilot, whose child would
-         * otherwise build it and throw it away. */
+         * otherwise build it and throw it away. The warp is the identity's,
+         * whose one pixel is cheap: the mapping's own first pixel may be
+         * one the work bound refuses (a footprint millions of texels long). */
+        static const double identity[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+        wt_mapping cheap;
         wt_warp_params wp = params;
         float one[4];
         /* the method whose warp builds it: the main one if it needs it,
@@ -513,7 +519,8 @@ int cmd_warp(int argc, char **argv)
         wp.method = (wt_method)m;
         wp.backend = WT_BACKEND_CPU;
         wp.error_map = NULL;
-        if ((st = wt_warp(ctx, tex, &map, &filter, 1, 1, &wp, one, NULL)) != WT_OK) {
+        if ((st = wt_mapping_homography(ctx, identity, &cheap)) != WT_OK ||
+            (st = wt_warp(ctx, tex, &cheap, &filter, 1, 1, &wp, one, NULL)) != WT_OK) {
             rc = cli_status_error(ctx, st, "warping (%s method%s)", cli_method_names[m],
                                   m == method ? "" : ", for --compare");
             goto done;

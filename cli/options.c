@@ -253,6 +253,26 @@ int cli_getopt_error(int c, char **argv, const struct option *longopts)
     return cli_usage_error("unknown option '%s'", name);
 }
 
+const char *cli_env(const char *name, char *buf, size_t cap)
+{
+    const char *env = getenv(name);
+    size_t n;
+    if (env == NULL)
+        return NULL;
+    while (isspace((unsigned char)*env))
+        env++;
+    n = strlen(env);
+    while (n > 0 && isspace((unsigned char)env[n - 1]))
+        n--;
+    if (n == 0)
+        return NULL;
+    if (n >= cap)
+        return env;   /* longer than any value the variable takes: said as it is */
+    memcpy(buf, env, n);
+    buf[n] = '\0';
+    return buf;
+}
+
 double cli_now_ms(void)
 {
     struct timespec ts;

@@ -12,6 +12,8 @@
 #define FOOTPRINT_GRID 64
 /* The pilot: up to CLI_PILOT_CROPS crops of PILOT_SIDE x PILOT_SIDE pixels. */
 #define PILOT_SIDE 16
+/* It is not run where the work bound says it would take longer than this. */
+#define PILOT_MAX_MS 2e3
 
 /* Sample k of n over 0 .. size - 1, both ends included. */
 static size_t grid_at(size_t k, size_t n, size_t size)
@@ -165,6 +167,18 @@ int cli_thread_count(int requested)
     return n > CLI_MAX_THREADS ? CLI_MAX_THREADS : (int)n;
 }
 
+/* The pilot below costs more than PILOT_MAX_MS by the work bound's time
+ * per pixel: its crops twice, and a 1x1 warp at each. */
+static int pilot_costly(const cli_warp_plan *plan)
+{
+    size_t x0[CLI_PILOT_CROPS], y0[CLI_PILOT_CROPS];
+    const size_t cw = plan->out_w < PILOT_SIDE ? plan->out_w : PILOT_SIDE;
+    const size_t ch = plan->out_h < PILOT_SIDE ? plan->out_h : PILOT_SIDE;
+    const int n = cli_pilot_crops(plan->out_w, plan->out_h, cw, ch, x0, y0);
+    const double pixels = (double)n * (2.0 * (double)(cw * ch) + 1.0);
+    return pixels * plan->work->pixel_ms / (double)plan->work->nmethods > PILOT_MAX_MS;
+}
+
 static void print_duration(FILE *f, double ms)
 {
     char text[64];
@@ -221,12 +235,17 @@ void cli_print_warp_plan(FILE *f, wt_context *ctx, const wt_texture *tex,
                 "horizon)\n",
                 fp.s_min, fp.s_max, fp.grid_w, fp.grid_h, fp.beyond);
 
-    if (plan->work && cli_work_over(plan->work)) {
-        /* Past the limit: the work bound's estimate, not a longer pilot. */
+    if (plan->work && (cli_work_over(plan->work) || pilot_costly(plan))) {
+        /* Past the limit, or pixels so costly that the pilot below would
+         * take seconds: the work bound's estimate, not a longer pilot. */
         char why[512];
         cli_work_describe(plan->work, why, sizeof why);
         fprintf(f, "  backend: %s; threads %d\n", plan->backend, plan->work->threads);
-        fprintf(f, "  estimate: %s: the warp needs --force\n", why);
+        if (cli_work_over(plan->work))
+            fprintf(f, "  estimate: %s: the warp needs --force\n", why);
+        else
+            fprintf(f, "  estimate: %s (the work bound's: a longer pilot would take more than "
+                       "%.0f s)\n", why, PILOT_MAX_MS / 1e3);
         return;
     }
     if (plan->work) {

@@ -4,16 +4,35 @@
  * within the limit or says so first: --radius 1024 or --tol 1e-300 are
  * refused in about a second instead of running for hours.
  *
- * The child warps up to 8 crops of at most 4x4 pixels spread over the
- * output (each through T(-x0, -y0) H, as the --dry-run pilot does), on the
- * C path with one thread; each crop is preceded by a 1x1 warp at its
- * corner, the call's own cost (and one pixel), taken off the crop's time.
- * The parent reads the times as they come: the estimate is the call's cost
- * plus the mean time per pixel times the output's pixels over the warp's
- * threads. It
- * stops the child as soon as the crops timed so far, and the time of the
- * one running, put that estimate past the limit (a lower bound: the crops
- * not yet run count as free). A child that cannot be started or whose warp
+ * The child, on the C path with one thread, first warps one pixel of the
+ * identity for each method (what a first call builds: interp's pyramid
+ * level, the MIP pyramid); then, at up to 8 places spread over the output
+ * (each through T(-x0, -y0) H, as the --dry-run pilot does), a 1x1 warp
+ * that builds what that place needs, the 1x1 warp timed (the call's own
+ * cost), and a crop that doubles its side (2 to 64) until its pixels cost
+ * at least PIXELS_MIN_MS beyond the call, timed twice when cheap (the
+ * smaller time: the first may build a level). Each crop gives a time per
+ * pixel; the estimate is the call's cost plus, for each method, the mean
+ * over the places of their time per pixel, times the output's pixels over
+ * the warp's threads.
+ *
+ * Times are the child's CPU time (CLOCK_PROCESS_CPUTIME_ID, which the
+ * parent reads through clock_getcpuclockid), not the wall clock: on a
+ * machine shared with other work, what other processes take is not the
+ * warp's, and a crop of a few microseconds of pixels beside a call of a
+ * millisecond is then measured, not lost in the call's noise. (Crops of
+ * 4x4 pixels timed by the wall clock put one warp at 6 s to 5 h: their
+ * pixels' 15 us were the difference of two wall times of about 1 ms each,
+ * a neighbour's time slice in either moving it by 1000 times.)
+ *
+ * The parent stops the child as soon as the places timed so far, and the
+ * one running (at least its time so far, less a first call's allowance
+ * for what it builds), put the estimate past the limit for certain (the
+ * places not yet timed counted free). Once the child has spent
+ * PILOT_BUDGET_MS it decides from the places timed so far: past the limit
+ * with the running one counted, refused (a pixel of seconds is refused in
+ * a few seconds, not timed to its end); under it with each method's first
+ * place timed, accepted. A child that cannot be started or whose warp
  * fails leaves the decision to the warp itself. */
 #include "cli.h"
 
@@ -25,30 +44,55 @@
 #include <string.h>
 #include <sys/types.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
-/* A 1x1 call slower than this is counted as a pixel beyond it (a call's own
- * cost is milliseconds; building a large texture's pyramid, seconds). */
-#define CALL_ALLOWANCE_MS 30e3
-/* Past the limit within the first crop, the pilot still runs this long for
- * a crop to finish, so that the estimate it names is measured. */
-#define PATIENCE_MS 5e3
+/* A crop grows until its pixels cost this much CPU time beyond the call
+ * (and a quarter of the call's own): CPU clocks resolve microseconds, and
+ * the call's cost, subtracted, is then a small part of what is measured. */
+#define PIXELS_MIN_MS 4.0
+#define CROP_MAX_SIDE 64
+/* A crop whose time is under this is timed again, the smaller kept. */
+#define RETIME_MS 100.0
+/* Past this much CPU time the pilot decides from the places it has timed
+ * (once each method has one): a warp of costly pixels is not piloted for
+ * longer than a few of them. */
+#define PILOT_BUDGET_MS 2e3
+/* A first call may build (a pyramid's levels, a shear's): allowed that
+ * many times the identity's first call, and at least ALLOWANCE_MIN_MS,
+ * before its time counts as a pixel's. */
+#define ALLOWANCE_FACTOR 8.0
+#define ALLOWANCE_MIN_MS 250.0
+/* How often the parent looks at the child's clock. */
+#define POLL_MS 10
 
-enum { EV_CALL, EV_CROP, EV_CROP_DONE, EV_DONE, EV_FAILED };
+enum { EV_PREP, EV_PREP_DONE, EV_FIRST, EV_CALL, EV_CROP, EV_RATE, EV_DONE, EV_FAILED };
 typedef struct event {
     int kind;
-    double ms;
+    double ms;   /* the child's CPU time when sent */
+    double a, b; /* EV_CROP: its pixels; EV_RATE: ms per pixel, the call's ms;
+                    EV_PREP_DONE: the identity call's ms */
 } event;
 
 static int child_fd = -1;
 
-static void send_event(int kind)
+static double cpu_ms(void)
+{
+    struct timespec ts;
+    if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts) != 0)
+        return cli_now_ms();
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+static void send_event(int kind, double a, double b)
 {
     event e;
     ssize_t n;
     memset(&e, 0, sizeof e);
     e.kind = kind;
-    e.ms = cli_now_ms();
+    e.ms = cpu_ms();
+    e.a = a;
+    e.b = b;
     do
         n = write(child_fd, &e, sizeof e);
     while (n < 0 && errno == EINTR);
@@ -56,60 +100,227 @@ static void send_event(int kind)
         _exit(1);   /* the parent is gone or stopped reading */
 }
 
-/* The crops: side 4, 2 or 1 by the output's size, where the --dry-run
- * pilot puts its crops. */
-static int crop_plan(size_t out_w, size_t out_h, size_t x0[], size_t y0[], size_t *side_w,
-                     size_t *side_h)
+/* The places: where the --dry-run pilot puts crops of side 4, 2 or 1 by the
+ * output's size. */
+static int place_plan(size_t out_w, size_t out_h, size_t x0[], size_t y0[])
 {
     const size_t total = out_w * out_h;
     const size_t s = total >= 1024 ? 4 : total >= 256 ? 2 : 1;
-    *side_w = out_w < s ? out_w : s;
-    *side_h = out_h < s ? out_h : s;
-    return cli_pilot_crops(out_w, out_h, *side_w, *side_h, x0, y0);
+    return cli_pilot_crops(out_w, out_h, out_w < s ? out_w : s, out_h < s ? out_h : s, x0, y0);
 }
 
-/* The child: the crops by each method asked for, then EV_DONE. */
+/* One warp of w x h pixels at (x, y) of the output, its CPU time in *ms. */
+static int timed_warp(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
+                      const wt_prefilter *filter, size_t x, size_t y, size_t w, size_t h,
+                      const wt_warp_params *p, float *out, double *ms)
+{
+    wt_mapping crop;
+    double t0;
+    if (cli_crop_mapping(ctx, map, x, y, &crop) != WT_OK)
+        return -1;
+    t0 = cpu_ms();
+    if (wt_warp(ctx, tex, &crop, filter, w, h, p, out, NULL) != WT_OK)
+        return -1;
+    *ms = cpu_ms() - t0;
+    return 0;
+}
+
+/* One place: the first call, the call timed, the growing crop; EV_RATE. */
+static int child_place(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
+                       const wt_prefilter *filter, size_t out_w, size_t out_h,
+                       const wt_warp_params *p, size_t x0, size_t y0, float *out)
+{
+    double call, t, again;
+    size_t side = 2, x = x0, y = y0, w, h;
+    send_event(EV_FIRST, 0, 0);
+    if (timed_warp(ctx, tex, map, filter, x0, y0, 1, 1, p, out, &t) != 0)
+        return -1;
+    send_event(EV_CALL, 0, 0);
+    if (timed_warp(ctx, tex, map, filter, x0, y0, 1, 1, p, out, &call) != 0)
+        return -1;
+    for (;;) {
+        /* the crop at the place, moved back inside the output as it grows */
+        w = side < out_w ? side : out_w;
+        h = side < out_h ? side : out_h;
+        x = x0 + w <= out_w ? x0 : out_w - w;
+        y = y0 + h <= out_h ? y0 : out_h - h;
+        send_event(EV_CROP, (double)(w * h), call);
+        if (timed_warp(ctx, tex, map, filter, x, y, w, h, p, out, &t) != 0)
+            return -1;
+        if (t - call >= fmax(PIXELS_MIN_MS, call / 4) || side >= CROP_MAX_SIDE ||
+            (w == out_w && h == out_h))
+            break;
+        side *= 2;
+    }
+    if (t < RETIME_MS && w * h > 1) {
+        send_event(EV_CROP, (double)(w * h), call);
+        if (timed_warp(ctx, tex, map, filter, x, y, w, h, p, out, &again) != 0)
+            return -1;
+        t = fmin(t, again);
+    }
+    /* A crop of one pixel is all call, counted whole (an output that small
+     * costs little either way). */
+    send_event(EV_RATE, w * h > 1 ? fmax(t - call, 0) / (double)(w * h - 1) : t, call);
+    return 0;
+}
+
+/* The child: each method's identity pixel, then its places, then EV_DONE. */
 static void child_run(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
                       const wt_prefilter *filter, size_t out_w, size_t out_h,
                       const wt_warp_params *params, const int *methods, int nmethods)
 {
-    float out[4 * 4 * 4];
-    size_t x0[CLI_PILOT_CROPS], y0[CLI_PILOT_CROPS], cw, ch;
-    const int n = crop_plan(out_w, out_h, x0, y0, &cw, &ch);
+    static const double identity[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+    float *out = malloc(CROP_MAX_SIDE * CROP_MAX_SIDE * 4 * sizeof *out);
+    size_t x0[CLI_PILOT_CROPS], y0[CLI_PILOT_CROPS];
+    const int n = place_plan(out_w, out_h, x0, y0);
     wt_warp_params p = *params;
+    wt_mapping one;
     int k, m;
     p.threads = 1;
     p.backend = WT_BACKEND_CPU;
     p.error_map = NULL;
     p.progress = NULL;
-    for (m = 0; m < nmethods; ++m)
-        for (k = 0; k < n; ++k) {
-            wt_mapping crop;
-            p.method = (wt_method)methods[m];
-            send_event(EV_CALL);
-            if (cli_crop_mapping(ctx, map, x0[k], y0[k], &crop) != WT_OK ||
-                wt_warp(ctx, tex, &crop, filter, 1, 1, &p, out, NULL) != WT_OK) {
-                send_event(EV_FAILED);
-                return;
-            }
-            send_event(EV_CROP);
-            if (wt_warp(ctx, tex, &crop, filter, cw, ch, &p, out, NULL) != WT_OK) {
-                send_event(EV_FAILED);
-                return;
-            }
-            send_event(EV_CROP_DONE);
+    if (out == NULL || wt_mapping_homography(ctx, identity, &one) != WT_OK) {
+        send_event(EV_FAILED, 0, 0);
+        return;
+    }
+    for (m = 0; m < nmethods; ++m) {
+        double t;
+        p.method = (wt_method)methods[m];
+        send_event(EV_PREP, 0, 0);
+        if (timed_warp(ctx, tex, &one, filter, 0, 0, 1, 1, &p, out, &t) != 0) {
+            send_event(EV_FAILED, 0, 0);
+            return;
         }
-    send_event(EV_DONE);
+        send_event(EV_PREP_DONE, t, 0);
+        for (k = 0; k < n; ++k)
+            if (child_place(ctx, tex, map, filter, out_w, out_h, &p, x0[k], y0[k], out) != 0) {
+                send_event(EV_FAILED, 0, 0);
+                return;
+            }
+    }
+    free(out);
+    send_event(EV_DONE, 0, 0);
 }
 
-/* A lower bound of the complete pilot's estimate, ms: `sum` is the time of
- * the pixels timed so far and `running` that of the crop in progress, of
- * the sample's `sample` pixels (times each method; each crop's pixels less
- * the one its 1x1 call paid for); the others count 0. */
-static double lower_bound_ms(double sum, double running, size_t sample, size_t total,
-                             int threads)
+/* The parent's view of the pilot. */
+typedef struct pilot_state {
+    int places, nmethods, method, phase; /* phase: the last event's kind */
+    double rate_sum[2], call_sum, allowance;
+    int rates[2], calls;
+    double phase_ms, crop_pixels, crop_call;
+    double first_ms;  /* the running method's last first call, while it has no place timed */
+    size_t timed;
+} pilot_state;
+
+/* The running step's time per pixel so far, at least (0 where it may still
+ * be building or is the call's own). A crop counts only past twice the
+ * call's time and PIXELS_MIN_MS: a crop's own call varies by a fraction
+ * of a millisecond, which over the 3 pixels of a 2x2 crop would otherwise
+ * read as a costly pixel. */
+static double running_rate(const pilot_state *s, double now)
 {
-    return (sum + running) / (double)sample * (double)total / (double)threads;
+    const double e = now - s->phase_ms;
+    if (s->phase == EV_FIRST || s->phase == EV_CALL)
+        return fmax(e - s->allowance, 0);
+    if (s->phase == EV_CROP)
+        return fmax(e - 2 * s->crop_call - PIXELS_MIN_MS, 0) / fmax(s->crop_pixels - 1, 1);
+    return 0;
+}
+
+/* The estimate, ms: `certain` counts the places not yet timed as free (a
+ * lower bound of the complete pilot's estimate); else the mean over the
+ * places timed so far, the running one included. */
+static double estimate_ms(const pilot_state *s, double now, int certain, size_t total,
+                          int threads)
+{
+    const double running = running_rate(s, now);
+    double per_pixel = 0;
+    int m;
+    for (m = 0; m < s->nmethods; ++m) {
+        const int here = m == s->method && running > 0;
+        const double sum = s->rate_sum[m] + (here ? running : 0);
+        const int n = s->rates[m] + here;
+        if (n > 0)
+            per_pixel += sum / (certain ? s->places : n);
+    }
+    return (s->calls ? s->call_sum / s->calls * s->nmethods : 0) +
+           per_pixel * (double)total / (double)threads;
+}
+
+/* Whether the places timed put the warp under the limit, each method
+ * having one; the last method's first call, a pixel with its call and
+ * what it built (more than the pixel costs), stands for its place until
+ * that is timed, so that an output of a few pixels of seconds each is not
+ * piloted longer than it takes. */
+static int under_by_places(pilot_state *s, size_t total, int threads, double limit_ms)
+{
+    const int last = s->nmethods - 1, phase = s->phase, provisional = s->rates[last] == 0;
+    int under;
+    if (provisional && (s->method != last || !(s->first_ms > 0)))
+        return 0;
+    if (provisional) {
+        s->rate_sum[last] = s->first_ms;
+        s->rates[last] = 1;
+    }
+    s->phase = EV_DONE;   /* the running step left out */
+    under = estimate_ms(s, 0, 0, total, threads) <= limit_ms;
+    s->phase = phase;
+    if (provisional && under)
+        s->timed += 1;
+    if (provisional && !under) {
+        s->rate_sum[last] = 0;
+        s->rates[last] = 0;
+    }
+    return under;   /* when under, the pilot ends with the first call counted */
+}
+
+/* Reads one event if one is waiting: 1, 0 when none is, 2 for EV_DONE, -1
+ * when the child failed or is gone. Its time becomes the running step's
+ * start (and, where the parent reads the wall clock, `now`). */
+static int take_event(int fd, pilot_state *s, double *start, double *now)
+{
+    struct pollfd pfd;
+    event e;
+    ssize_t got;
+    int ready;
+    pfd.fd = fd;
+    pfd.events = POLLIN;
+    do
+        ready = poll(&pfd, 1, 0);
+    while (ready < 0 && errno == EINTR);
+    if (ready == 0)
+        return 0;
+    do
+        got = read(fd, &e, sizeof e);
+    while (got < 0 && errno == EINTR);
+    if (got != (ssize_t)sizeof e || e.kind == EV_FAILED)
+        return -1;   /* the child ended early or its warp failed: no estimate */
+    if (e.kind == EV_DONE)
+        return 2;
+    if (*start == 0 && e.kind == EV_PREP_DONE)
+        *start = e.ms;   /* the budget counts from the first place */
+    if (e.kind == EV_PREP_DONE) {
+        s->allowance = fmax(ALLOWANCE_MIN_MS, ALLOWANCE_FACTOR * e.a);
+    } else if (e.kind == EV_CALL && s->rates[s->method] == 0) {
+        s->first_ms = e.ms - s->phase_ms;
+    } else if (e.kind == EV_CROP) {
+        s->crop_pixels = e.a;
+        s->crop_call = e.b;
+    } else if (e.kind == EV_RATE) {
+        s->rate_sum[s->method] += e.a;
+        s->call_sum += e.b;
+        s->calls++;
+        s->timed += (size_t)s->crop_pixels;
+        if (++s->rates[s->method] == s->places)
+            s->method++;
+        s->first_ms = 0;
+    }
+    s->phase = e.kind;
+    s->phase_ms = e.ms;
+    if (e.ms > *now)
+        *now = e.ms;
+    return 1;
 }
 
 int cli_work_bound(wt_context *ctx, const wt_texture *tex, const wt_mapping *map,
@@ -117,23 +328,23 @@ int cli_work_bound(wt_context *ctx, const wt_texture *tex, const wt_mapping *map
                    const wt_warp_params *params, const int *methods, int nmethods, int threads,
                    double limit_ms, cli_work *w)
 {
-    size_t x0[CLI_PILOT_CROPS], y0[CLI_PILOT_CROPS], cw, ch;
-    const int crops = crop_plan(out_w, out_h, x0, y0, &cw, &ch);
-    /* A crop's time less its 1x1 call's is that of its other pixels; a crop
-     * of one pixel is all call, counted whole (an output that small costs
-     * little either way). */
-    const size_t per_crop = cw * ch > 1 ? cw * ch - 1 : 1;
-    const size_t sample = (size_t)crops * per_crop * (size_t)nmethods, total = out_w * out_h;
-    double sum = 0, running = 0, call_ms = 0, calls = 0, t_crop = 0, t_call = 0, t_start;
-    int ncalls = 0;
-    int fds[2], phase = 0, status;   /* phase: 0 none, 1 in a 1x1 call, 2 in a crop */
+    size_t x0[CLI_PILOT_CROPS], y0[CLI_PILOT_CROPS];
+    const size_t total = out_w * out_h;
+    pilot_state s;
+    clockid_t clk;
+    int have_clk, fds[2], status, end = 0;
+    double start = 0, now = 0, wall0 = cli_now_ms();
     pid_t pid;
     memset(w, 0, sizeof *w);
+    memset(&s, 0, sizeof s);
+    s.places = place_plan(out_w, out_h, x0, y0);
+    s.nmethods = nmethods > 2 ? 2 : nmethods;
+    s.phase = EV_PREP;
     w->limit_ms = limit_ms;
     w->threads = threads;
-    w->nmethods = nmethods;
+    w->nmethods = s.nmethods;
     w->total = total;
-    w->sample = sample;
+    w->planned = s.places * s.nmethods;
     fflush(NULL);   /* nothing buffered is written twice */
     if (pipe(fds) != 0)
         return 0;
@@ -146,96 +357,71 @@ int cli_work_bound(wt_context *ctx, const wt_texture *tex, const wt_mapping *map
     if (pid == 0) {
         close(fds[0]);
         child_fd = fds[1];
-        child_run(ctx, tex, map, filter, out_w, out_h, params, methods, nmethods);
+        child_run(ctx, tex, map, filter, out_w, out_h, params, methods, s.nmethods);
         _exit(0);   /* no atexit handlers: they belong to the parent */
     }
     close(fds[1]);
-    t_start = cli_now_ms();
-    for (;;) {
-        double now = cli_now_ms(), wait_ms;
+    have_clk = clock_getcpuclockid(pid, &clk) == 0;
+    while (end == 0) {
         struct pollfd pfd;
-        event e;
-        ssize_t got;
-        int ready;
-        running = 0;
-        if (phase == 1 && now - t_call > CALL_ALLOWANCE_MS)
-            running = now - t_call - CALL_ALLOWANCE_MS;
-        else if (phase == 2)
-            running = now - t_crop - (cw * ch > 1 ? call_ms : 0);
-        if (running < 0)
-            running = 0;
-        if (lower_bound_ms(sum, running, sample, total, threads) > limit_ms &&
-            (w->timed > 0 || now - t_start > PATIENCE_MS)) {
+        struct timespec ts;
+        /* The child's CPU time now (the parent's wall clock where it cannot
+         * be read: an over-estimate of the running step's), then every
+         * event sent before it: the running step is the last one's. */
+        if (have_clk && clock_gettime(clk, &ts) == 0)
+            now = (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+        else
+            now = cli_now_ms() - wall0;
+        while ((end = take_event(fds[0], &s, &start, &now)) == 1)
+            ;
+        if (end != 0)
+            break;
+        if (s.phase != EV_PREP &&
+            (estimate_ms(&s, now, 1, total, threads) > limit_ms ||
+             (start > 0 && now - start > PILOT_BUDGET_MS &&
+              estimate_ms(&s, now, 0, total, threads) > limit_ms))) {
             w->stopped = 1;
             break;
         }
-        /* wake when the crop running would pass the limit, at most each 0.1 s */
-        wait_ms = limit_ms * (double)threads * (double)sample / (double)total - sum - running;
-        wait_ms = wait_ms < 1 ? 1 : wait_ms > 100 ? 100 : wait_ms;
-        pfd.fd = fds[0];
-        pfd.events = POLLIN;
-        ready = poll(&pfd, 1, (int)ceil(wait_ms));
-        if (ready < 0 && errno == EINTR)
-            continue;
-        if (ready <= 0) {
-            if (ready < 0)
-                break;
-            continue;
-        }
-        got = read(fds[0], &e, sizeof e);
-        if (got < 0 && errno == EINTR)
-            continue;
-        if (got != (ssize_t)sizeof e || e.kind == EV_FAILED)
-            break;   /* the child ended early or its warp failed: no estimate */
-        if (e.kind == EV_DONE) {
-            w->complete = 1;
+        if (start > 0 && now - start > PILOT_BUDGET_MS && under_by_places(&s, total, threads,
+                                                                         limit_ms)) {
+            w->partial = 1;   /* under the limit by the places timed */
             break;
         }
-        if (e.kind == EV_CALL) {
-            phase = 1;
-            t_call = e.ms;
-        } else if (e.kind == EV_CROP) {
-            phase = 2;
-            call_ms = e.ms - t_call;
-            calls += call_ms;
-            ncalls++;
-            t_crop = e.ms;
-        } else {
-            double dt = e.ms - t_crop - (cw * ch > 1 ? call_ms : 0);
-            sum += dt > 0 ? dt : 0;
-            w->timed += per_crop;
-            phase = 0;
-        }
+        pfd.fd = fds[0];
+        pfd.events = POLLIN;
+        if (poll(&pfd, 1, POLL_MS) < 0 && errno != EINTR)
+            break;
     }
+    w->complete = end == 2;
+    if (w->partial)
+        s.phase = EV_DONE;   /* the running step is not counted */
     close(fds[0]);
     if (!w->complete)
         kill(pid, SIGKILL);
     while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
         ;
-    /* Per pixel (all methods): the mean of the crops timed, the one stopped
-     * counted at its time so far (within the first crop, that alone: a
-     * lower bound of that crop's, w->lower). The estimate is that for every
-     * pixel; a stopped pilot is past the limit whatever the mean says. */
-    if (w->complete || w->stopped) {
-        const double n = (double)w->timed + (w->stopped ? (double)per_crop : 0);
-        w->lower = w->timed == 0;
-        w->crop_pixels = per_crop;
-        w->pilot_ms = cli_now_ms() - t_start;
-        w->pixel_ms = (sum + (w->stopped ? running : 0)) / n * (double)nmethods;
-        /* the call's own cost once per method, then the pixels */
-        w->estimate_ms = (ncalls ? calls / ncalls * (double)nmethods : 0) +
-                         w->pixel_ms * (double)total / (double)threads;
-        return 1;
-    }
-    return 0;
+    if (!w->complete && !w->stopped && !w->partial)
+        return 0;
+    /* Stopped: the estimate the pilot stopped at, from the places timed and
+     * the one running at its time so far (a lower bound where that counts). */
+    w->lower = w->stopped && running_rate(&s, now) > 0;
+    w->estimate_ms = estimate_ms(&s, now, 0, total, threads);
+    w->pixel_ms = (w->estimate_ms - (s.calls ? s.call_sum / s.calls * s.nmethods : 0)) *
+                  (double)threads / (double)total;
+    w->places = s.rates[0] + s.rates[1] + (w->lower ? 1 : 0);
+    w->timed = s.timed;
+    w->pilot_ms = now - start;
+    return 1;
 }
 
 int cli_work_limit(double *limit_ms)
 {
-    const char *env = getenv("WAVETEX_WORK_LIMIT");
+    char buf[64];
+    const char *env = cli_env("WAVETEX_WORK_LIMIT", buf, sizeof buf);
     double v;
     *limit_ms = CLI_WORK_LIMIT_MS;
-    if (env == NULL || *env == '\0')
+    if (env == NULL)
         return 0;
     if (cli_parse_positive("WAVETEX_WORK_LIMIT", env, HUGE_VAL, 0, &v) != 0)
         return -1;
@@ -260,14 +446,21 @@ void cli_work_describe(const cli_work *w, char *buf, size_t len)
                  w->total == 1 ? "" : "s", w->threads, w->threads == 1 ? "" : "s");
     if (n < 0 || (size_t)n >= len)
         return;
-    if (w->lower)
+    if (w->partial)
         n += snprintf(buf + n, len - (size_t)n,
-                      "at least %.3g ms per pixel on one thread: the pilot's first crop of %zu "
-                      "pixels had not finished after %s", w->pixel_ms, w->crop_pixels, ran);
+                      "%.3g ms per pixel on one thread, from %zu pilot pixels at %d of its %d "
+                      "places, timed in the pilot's %s of CPU time", w->pixel_ms, w->timed,
+                      w->places, w->planned, ran);
+    else if (w->stopped)
+        n += snprintf(buf + n, len - (size_t)n,
+                      "%s%.3g ms per pixel on one thread: the pilot stopped past the limit "
+                      "after %s of CPU time, %d of its %d places timed%s",
+                      w->lower ? "at least " : "", w->pixel_ms, ran, w->places - w->lower,
+                      w->planned, w->lower ? ", one more running" : "");
     else
-        n += snprintf(buf + n, len - (size_t)n, "%.3g ms per pixel on one thread, from %zu "
-                      "pilot pixels%s", w->pixel_ms, w->timed,
-                      w->stopped ? ", the pilot stopped once they passed the limit" : "");
+        n += snprintf(buf + n, len - (size_t)n,
+                      "%.3g ms per pixel on one thread, from %zu pilot pixels at %d place%s",
+                      w->pixel_ms, w->timed, w->places, w->places == 1 ? "" : "s");
     if (n < 0 || (size_t)n >= len)
         return;
     snprintf(buf + n, len - (size_t)n, "); the limit without --force is %s", lim);

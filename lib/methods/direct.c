@@ -13,6 +13,11 @@
 #define DIRECT_MAX_WORK 4294967296.0
 /* Coordinates beyond 2^50 texels leave no fractional precision. */
 #define DIRECT_MAX_COORD 1125899906842624.0
+/* The D6 integral keeps the taps of at most this many quadrature columns
+ * (5 MB); a wider box (a footprint millions of texels long) computes the
+ * others' at each point, so that a pixel's memory is bounded whatever its
+ * footprint (the same taps, so the same sums). */
+#define D6_COLUMNS_KEPT 65536
 
 /* The footprint box without its fixed one-texel pad (which serves the D6
  * support of the wavelet method): the sampled hull plus 2 % per side. F_near
@@ -103,8 +108,8 @@ static wt_status d6_integral(const wt_scene *sc, const wt_footprint *fp, double 
     const size_t plane = tv->pw * tv->ph;
     double bu0, bv0, bu1, bv1, su, sv, hu, hv, du, dv, work, wsum = 0;
     double acc[4] = { 0, 0, 0, 0 };
-    size_t nu, nv, i, j;
-    wt_d6_taps *cols, rowt;
+    size_t nu, nv, kept, i, j;
+    wt_d6_taps *cols, rowt, tap;
     int *col_in;
     int c;
     tight_box(fp, &bu0, &bv0, &bu1, &bv1);
@@ -125,14 +130,15 @@ static wt_status d6_integral(const wt_scene *sc, const wt_footprint *fp, double 
     du = su / (double)nu;
     dv = sv / (double)nv;
     st->texels += (size_t)(ceil(bu1) - floor(bu0)) * (size_t)(ceil(bv1) - floor(bv0));
-    cols = malloc(nu * sizeof *cols);
-    col_in = malloc(nu * sizeof *col_in);
+    kept = nu < D6_COLUMNS_KEPT ? nu : D6_COLUMNS_KEPT;
+    cols = malloc(kept * sizeof *cols);
+    col_in = malloc(kept * sizeof *col_in);
     if (!cols || !col_in) {
         free(cols);
         free(col_in);
         return WT_ERR_OUT_OF_MEMORY;
     }
-    for (i = 0; i < nu; i++) {
+    for (i = 0; i < kept; i++) {
         double uc;
         col_in[i] = wt_d6_coord(tv->wrap, bu0 + ((double)i + 0.5) * du, (double)tv->width, &uc);
         wt_d6_taps_at(uc - 0.5, tv->pw, &cols[i]);
@@ -144,13 +150,21 @@ static wt_status d6_integral(const wt_scene *sc, const wt_footprint *fp, double 
         for (i = 0; i < nu; i++) {
             double u = bu0 + ((double)i + 0.5) * du;
             double f = wt_warped_filter_near(sc, x0, y0, u, v);
+            const wt_d6_taps *ct = &cols[i < kept ? i : 0];
+            int in_u = i < kept ? col_in[i] : 0;
             if (f == 0)
                 continue;
+            if (i >= kept) {
+                double uc;
+                in_u = wt_d6_coord(tv->wrap, u, (double)tv->width, &uc);
+                wt_d6_taps_at(uc - 0.5, tv->pw, &tap);
+                ct = &tap;
+            }
             wsum += f;
             for (c = 0; c < nc; c++)
-                acc[c] += f * (row_in && col_in[i] ? wt_d6_value(tv->v0 + (size_t)c * plane,
-                                                                 tv->pw, &cols[i], &rowt)
-                                                   : (double)sc->params.border[c]);
+                acc[c] += f * (row_in && in_u ? wt_d6_value(tv->v0 + (size_t)c * plane, tv->pw,
+                                                            ct, &rowt)
+                                              : (double)sc->params.border[c]);
         }
     }
     free(cols);

@@ -405,24 +405,40 @@ static int contains_nocase(const char *hay, const char *needle)
     return 0;
 }
 
-/* 1 when `s` is an optionally signed decimal integer (surrounding spaces allowed). */
+/* WAVETEX_DEVICE is read by the rule of every wavetex environment variable
+ * (docs/cli.md, "Environment"): its value less leading and trailing white
+ * space, none left meaning unset; an index is then decimal digits alone. */
 static int parse_index(const char *s, long *out)
 {
-    char *end;
+    const char *d;
     long v;
-    while (isspace((unsigned char)*s))
-        s++;
-    if (!*s || !(isdigit((unsigned char)*s) || ((*s == '-' || *s == '+') &&
-                                                isdigit((unsigned char)s[1]))))
+    for (d = s; *d; d++)
+        if (!isdigit((unsigned char)*d))
+            return 0;
+    if (d == s)
         return 0;
     errno = 0;
-    v = strtol(s, &end, 10);
-    while (isspace((unsigned char)*end))
-        end++;
-    if (*end)
-        return 0;
+    v = strtol(s, NULL, 10);
     *out = errno == ERANGE ? LONG_MAX : v;
     return 1;
+}
+
+/* `env` less its leading and trailing white space, into buf: 1, or 0 when
+ * that leaves nothing, -1 when it is longer than buf holds (no device or
+ * platform name is that long: it matches none). */
+static int env_trimmed(const char *env, char *buf, size_t cap)
+{
+    size_t n;
+    while (isspace((unsigned char)*env))
+        env++;
+    n = strlen(env);
+    while (n > 0 && isspace((unsigned char)env[n - 1]))
+        n--;
+    if (n >= cap)
+        return -1;
+    memcpy(buf, env, n);
+    buf[n] = '\0';
+    return n > 0;
 }
 
 static wt_status not_found(wt_context *ctx, const dev_list *l, const char *want)
@@ -447,10 +463,13 @@ static wt_status not_found(wt_context *ctx, const dev_list *l, const char *want)
 
 static wt_status select_device(wt_context *ctx, const dev_list *l, int *chosen)
 {
-    const char *want = getenv("WAVETEX_DEVICE");
+    const char *env = getenv("WAVETEX_DEVICE");
+    char want[256];
     long idx;
-    int i;
-    if (!want || !*want) {
+    int i, got = env ? env_trimmed(env, want, sizeof want) : 0;
+    if (got < 0)
+        return not_found(ctx, l, env);
+    if (got == 0) {
         for (i = 0; i < l->count; i++)
             if (strcmp(l->info[i].type, "CPU") == 0) {
                 *chosen = i;

@@ -1093,7 +1093,7 @@ t_end
 # --dry-run: the summary on stdout (its golden without the estimate's line,
 # which holds times), exit 0, neither OUT nor the error map written.
 ESTIMATE='^  estimate: ([0-9.e+]+ (ms|s)|[0-9]+ min [0-9]+ s) for [0-9]+ pixels? \([0-9.e+-]+ ms per call and [0-9.e+-]+ ms per pixel, from [0-9]+ pilot pixels? in [0-9]+ crops?\)$'
-WORKLINE='^  work bound: [0-9.e+]+ (ms|s) for [0-9]+ pixels? on [0-9]+ threads? \([0-9.e+-]+ ms per pixel on one thread, from [0-9]+ pilot pixels\); the limit without --force is 10 min 00 s$'
+WORKLINE='^  work bound: [0-9.e+]+ (ms|s) for [0-9]+ pixels? on [0-9]+ threads? \([0-9.e+-]+ ms per pixel on one thread, from [0-9]+ pilot pixels at [0-9]+ places?\); the limit without --force is 10 min 00 s$'
 rm -f "$WORK/dry.pfm" "$WORK/dry-err.pfm"
 expect_ok warp-dry-run "$BIN" warp gray.pfm dry.pfm --rotate 30 --translate 5,0 --error-map dry-err.pfm \
     --dry-run --threads 2 --backend cpu
@@ -1130,7 +1130,7 @@ t_end
 # of its longer pilot; WAVETEX_WORK_LIMIT lowers the limit, --force runs
 # past it.
 expect_failure warp-work-bound 2 checker.pfm out.pfm \
-    '^wavetex: warp: this warp would take (about|more than) ([0-9]+ h [0-9]+ min|[0-9]+ min [0-9]+ s|[0-9.]+ days) for 262144 pixels on 2 threads \((at least )?[0-9.e+-]+ ms per pixel on one thread(, from [0-9]+ pilot pixels, the pilot stopped once they passed the limit|: the pilot.s first crop of 15 pixels had not finished after [0-9.]+ s)\); the limit without --force is 10 min 00 s; give --force to run it anyway' \
+    '^wavetex: warp: this warp would take (about|more than) ([0-9]+ h [0-9]+ min|[0-9]+ min [0-9]+ s|[0-9.]+ days) for 262144 pixels on 2 threads \((at least )?[0-9.e+-]+ ms per pixel on one thread: the pilot stopped past the limit after [0-9.]+ m?s of CPU time, [0-7] of its 8 places timed(, one more running)?\); the limit without --force is 10 min 00 s; give --force to run it anyway' \
     timeout 120 "$BIN" warp checker.pfm out.pfm --scale 2 --size 512x512 --radius 1024 --threads 2 --backend cpu
 t_begin warp-work-bound-dry-run
 run warp-work-bound-dry-run timeout 120 "$BIN" warp checker.pfm out.pfm --scale 2 --size 512x512 --radius 1024 \
@@ -1150,6 +1150,68 @@ run warp-work-force env WAVETEX_WORK_LIMIT=1e-6 "$BIN" warp checker.pfm forced.p
 run warp-work-unforced "$BIN" warp checker.pfm unforced.pfm --scale 0.5 --size 16x16 --backend cpu
 cmp -s "$WORK/forced.pfm" "$WORK/unforced.pfm" || t_why "--force changed the image"
 t_end
+
+# The work bound holds where a pixel alone is costly: a homography whose
+# every footprint is 10^6 texels long (one direct-d6 pixel: ~20 s) is
+# refused from the pilot's first pixel at its time so far (about 5 s of
+# CPU time at the default limit, 1 s at 60 s), within memory that the D6
+# integral keeps bounded (ulimit -v 600 MB: it used 2.7 GB before); before,
+# the refusal took 68 s and 2.9 GB at a 60 s limit and none came in 120 s
+# at the default.
+t_begin warp-work-bound-pixel
+rm -f "$WORK/out.pfm"
+run warp-work-bound-pixel sh -c 'ulimit -v 600000 && WAVETEX_WORK_LIMIT=60 exec timeout 120 "$0" warp checker.pfm out.pfm --homography 1,1e6,0,0,1,0,0,0,1 --method direct-d6 --size 16x16 --backend cpu' "$BIN"
+[ "$RC" = 2 ] || t_why "exit $RC: $(head -n 1 "$RES/warp-work-bound-pixel.err")"
+grep -Eq '^wavetex: warp: this warp would take (about|more than) .* for 256 pixels .*the pilot stopped past the limit.*; the limit without --force is 1 min 00 s; give --force' "$RES/warp-work-bound-pixel.err" ||
+    t_why "message: $(head -n 1 "$RES/warp-work-bound-pixel.err")"
+[ -e "$WORK/out.pfm" ] && t_why "out.pfm was written"
+t_end
+# The estimate holds over an output a million pixels wide (1048576 x 256
+# at scale 1: 6 s to 5 h 17 min over 12 runs before, when crops of 4x4
+# pixels were timed by the wall clock beside a call of a millisecond):
+# four --dry-run pilots agree within a factor of 2 (1.38 at most over 12
+# runs measured on a machine shared with other work; docs/reliability.md).
+t_begin warp-work-bound-spread
+secs=""
+for i in 1 2 3 4; do
+    run warp-work-bound-spread timeout 60 "$BIN" warp checker.pfm out.pfm --scale 1 --size 1048576x256 --backend cpu --dry-run
+    [ "$RC" = 0 ] || t_why "exit $RC"
+    secs="$secs $(grep -E '^  (work bound|estimate): ' "$RES/warp-work-bound-spread.out" | head -n 1 |
+        sed 's/ for [0-9]* pixels.*//' | awk '{ t = 0; for (k = 1; k < NF; k++) { u = $(k + 1)
+            if (u == "ms") t += $k / 1000; else if (u == "s") t += $k; else if (u == "min") t += 60 * $k
+            else if (u == "h") t += 3600 * $k; else if (u == "days") t += 86400 * $k } print t }')"
+done
+echo "$secs" | awk '{ lo = hi = $1; for (k = 2; k <= NF; k++) { if ($k < lo) lo = $k; if ($k > hi) hi = $k }
+    exit !(NF == 4 && lo > 0 && hi <= 2 * lo) }' || t_why "estimates (s):$secs"
+# and the estimate is the warp's CPU time over its threads: at 4096 x 256
+# (about a second), the estimate times 2 against the warp's user and system
+# time as the shell's `times` gives it, within a factor of 2.5 (0.9 measured;
+# 10 to 100 times before).
+run warp-work-bound-ratio "$BIN" warp checker.pfm out.pfm --scale 1 --size 4096x256 --backend cpu --threads 2 --dry-run
+est=$(grep -E '^  work bound: ' "$RES/warp-work-bound-ratio.out" | sed 's/ for [0-9]* pixels.*//' |
+    awk '{ t = 0; for (k = 1; k < NF; k++) { u = $(k + 1)
+        if (u == "ms") t += $k / 1000; else if (u == "s") t += $k; else if (u == "min") t += 60 * $k } print t }')
+cpu=$(cd "$WORK" && sh -c '"$0" warp checker.pfm ratio.pfm --scale 1 --size 4096x256 --backend cpu --threads 2 --force >/dev/null 2>&1; times' "$BIN" |
+    sed -n 2p | awk '{ t = 0; for (k = 1; k <= 2; k++) { split($k, a, "m"); sub("s", "", a[2]); t += 60 * a[1] + a[2] } print t }')
+rm -f "$WORK/ratio.pfm"
+awk -v e="${est:-0}" -v c="${cpu:-0}" 'BEGIN { exit !(e > 0 && c > 0 && 2 * e <= 2.5 * c && 2.5 * 2 * e >= c) }' ||
+    t_why "estimate ${est:-none} s on 2 threads against ${cpu:-none} s of CPU time"
+t_end
+# WAVETEX_WORK_LIMIT is read as every wavetex environment variable is
+# (docs/cli.md, "Environment"): white space around the value is ignored,
+# white space alone is unset, the rest is a number as an option's.
+for t in "lead: 1e-6" "trail:1e-6 " "tab:	1e-6	"; do
+    expect_failure "warp-work-limit-space-${t%%:*}" 2 checker.pfm out.pfm '^wavetex: warp: this warp would take .*; the limit without --force is 0\.001 ms; give --force' \
+        env "WAVETEX_WORK_LIMIT=${t#*:}" "$BIN" warp checker.pfm out.pfm --scale 0.5 --size 16x16 --backend cpu
+done
+t_begin warp-work-limit-blank
+run warp-work-limit-blank env "WAVETEX_WORK_LIMIT=  " "$BIN" warp checker.pfm out.pfm --scale 0.5 --size 16x16 --backend cpu --dry-run
+[ "$RC" = 0 ] || t_why "exit $RC: $(head -n 1 "$RES/warp-work-limit-blank.err")"
+grep -Eq '^  work bound: .*; the limit without --force is 10 min 00 s$' "$RES/warp-work-limit-blank.out" ||
+    t_why "work bound line: $(grep 'work bound' "$RES/warp-work-limit-blank.out")"
+t_end
+expect_failure warp-work-limit-inner-space 2 checker.pfm out.pfm "^wavetex: warp: WAVETEX_WORK_LIMIT: invalid number '1 0'" \
+    env "WAVETEX_WORK_LIMIT= 1 0 " "$BIN" warp checker.pfm out.pfm --scale 0.5 --size 16x16 --backend cpu
 
 # Bad values: exit 2, nothing written, each with its message.
 for t in "rotate-abc:--rotate abc" "rotate-nan:--rotate nan" "rotate-empty:--rotate=" \
