@@ -74,9 +74,12 @@ BEFORE=$(snapshot)
 
 pass=0
 fail=0
+classes=""
 failed=""
 # A case's result counted: passed when WHY is empty, else failed with it.
 verdict() {   # CLASS NAME WHY COMMAND
+    classes="$classes
+$1"
     if [ -z "$3" ]; then
         pass=$((pass + 1))
     else
@@ -326,5 +329,7 @@ if [ -n "$left" ]; then
     fail=$((fail + 1))
     echo "FAIL temporary files left: $left"
 fi
+# Each class's count, for docs/reliability.md's table.
+echo "extremes: by class:" $(echo "$classes" | sed '/^$/d' | sort | uniq -c | awk '{print $2 " " $1 ","}')
 echo "extremes: $((pass + fail)) cases, $pass passed, $fail failed"
 [ "$fail" = 0 ]
