@@ -450,6 +450,10 @@ START_TEST(test_build_log)
         printf("opencl: forced build failure skipped under Oclgrind\n");
         fflush(stdout);
     } else {
+        /* The OpenCL compiler may print its own diagnostic to stderr (PoCL's
+         * clang: "1 error generated."); say first that it is expected. */
+        printf("opencl: a forced build failure follows; the compiler may report its error\n");
+        fflush(stdout);
         st = wt_cl_program(ctx, "dwt.cl", "-DREAL=float -DWT_FORCE_BUILD_ERROR", &p1);
         ck_assert_int_eq(st, WT_ERR_CL_BUILD);
         ck_assert_ptr_null(p1);
