@@ -199,28 +199,45 @@ check-portability: $(PORTBIN)
 # FUZZ_SECONDS (default 60) from its corpus in tests/fuzz/corpus/NAME, to
 # which it adds what it finds; a crash is saved under tests/fuzz/crashes/ and
 # fails the run. `make fuzz-regress` replays the corpora and saved crashes
-# once (in make check when clang is present).
+# once (in make check when clang is present). `make fuzz-long` runs each
+# until FUZZ_LONG_RUNS executions (default 10^6), at most FUZZ_LONG_CAP
+# seconds each (default 3600); falling short fails it. Not in CI.
+# The library is built without libFuzzer's comparison tracing (trace-cmp):
+# most of its traced comparisons are UBSan's own checks (a pointer's
+# alignment, its arithmetic), which always pass and guide nothing, and
+# tracing them took 60 % of the warp harness's time (perf, docs/
+# reliability.md); its edge coverage and every sanitizer check stay. The CLI objects keep the tracing
+# (the options and read harnesses' parsers compare characters), and so does
+# each harness itself.
 FUZZ_BUILD   := $(BUILD)/fuzz
+FUZZ_LIB     := $(FUZZ_BUILD)/lib/libwavetex.a
 FUZZERS      := texture mapping warp options read
 FUZZ_SECONDS ?= 60
+FUZZ_LONG_RUNS ?= 1000000
+FUZZ_LONG_CAP  ?= 3600
 FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 FUZZ_BINS    := $(patsubst %,$(FUZZ_BUILD)/fuzz_%,$(FUZZERS))
 FUZZ_CLI_OBJ := $(patsubst %,$(FUZZ_BUILD)/obj/cli/%.o,options progress transform image_io)
-.PHONY: fuzz fuzz-build fuzz-regress
+.PHONY: fuzz fuzz-build fuzz-regress fuzz-long
 fuzz-build:
+	$(MAKE) BUILD=$(FUZZ_BUILD)/lib CC=clang CXX=clang++ OPT="-O1 -g" \
+	    EXTRA_CFLAGS="-fsanitize=fuzzer-no-link -fno-sanitize-coverage=trace-cmp $(FUZZ_SAN)" \
+	    EXTRA_LDFLAGS="$(FUZZ_SAN)" $(FUZZ_LIB)
 	$(MAKE) BUILD=$(FUZZ_BUILD) CC=clang CXX=clang++ OPT="-O1 -g" \
 	    EXTRA_CFLAGS="-fsanitize=fuzzer-no-link $(FUZZ_SAN)" EXTRA_LDFLAGS="$(FUZZ_SAN)" \
-	    $(FUZZ_BUILD)/libwavetex.a $(FUZZ_BUILD)/wavetex-oiio.so $(FUZZ_CLI_OBJ)
+	    $(FUZZ_BUILD)/wavetex-oiio.so $(FUZZ_CLI_OBJ)
 	$(MAKE) $(FUZZ_BINS)
-$(FUZZ_BUILD)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_util.h $(FUZZ_BUILD)/libwavetex.a $(FUZZ_CLI_OBJ)
+$(FUZZ_BUILD)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_util.h $(FUZZ_LIB) $(FUZZ_CLI_OBJ)
 	@$(if $(Q),echo "  FUZZ    $@")
 	$(Q)clang -std=c99 -D_POSIX_C_SOURCE=200809L -O1 -g -fsanitize=fuzzer $(FUZZ_SAN) -Iinclude \
-	    -Ilib -Icli -DCL_TARGET_OPENCL_VERSION=120 $< $(FUZZ_CLI_OBJ) $(FUZZ_BUILD)/libwavetex.a \
+	    -Ilib -Icli -DCL_TARGET_OPENCL_VERSION=120 $< $(FUZZ_CLI_OBJ) $(FUZZ_LIB) \
 	    -o $@ -pthread $(CL_LIBS) -ldl -lm
 fuzz: fuzz-build
 	sh scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZERS)
 fuzz-regress: fuzz-build
 	sh scripts/fuzz.sh $(FUZZ_BUILD) 0 $(FUZZERS)
+fuzz-long: fuzz-build
+	FUZZ_RUNS=$(FUZZ_LONG_RUNS) sh scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_LONG_CAP) $(FUZZERS)
 
 # The worker threads of the warp under ThreadSanitizer (C path, OpenCL
 # suites excluded as for sanitize, and the interp suite's numerics, which

@@ -5,8 +5,15 @@
 #   adding what it finds there; a crash is copied to tests/fuzz/crashes/NAME-*
 #   and fails the run. SECONDS = 0: replay the corpus and the saved crashes
 #   once (a regression run: every saved input must now pass).
-# Prints, per harness, the executions, their rate and the corpus size, and
-# the total.
+# FUZZ_RUNS=N (make fuzz-long): each harness stops after N executions
+# instead, SECONDS being its cap; falling short of N fails the run.
+# Prints, per harness, the executions, their time and rate and the corpus
+# size, and the total.
+# -entropic_scale_per_exec_time=1: libFuzzer mutates its quicker inputs more
+# often (up to 30 times), so the few that take seconds keep their place in
+# the corpus without taking most of the time (docs/reliability.md).
+# -timeout=20: an input running 20 s, ten times the slowest in the corpora
+# under ASan, is saved and fails the run as a crash does.
 set -u
 if [ $# -lt 3 ]; then
     echo "usage: sh scripts/fuzz.sh BUILD_DIR SECONDS NAME..." >&2
@@ -26,12 +33,13 @@ for name in "$@"; do
     if [ "$SECONDS_EACH" = 0 ]; then
         # -runs=0 on the corpus directory runs every file in it once; the
         # saved crashes are files, run one by one (libFuzzer takes either
-        # directories or files, not both)
+        # directories or files, not both), as they were found: without the
+        # bounds a harness sets on its cost while fuzzing (fuzz_warp.c)
         "$bin" -runs=0 "$corpus" >"$LOG/$name.txt" 2>&1
         rc=$?
         for c in "$ROOT"/tests/fuzz/crashes/"$name"-*; do
             [ -f "$c" ] || continue
-            "$bin" "$c" >>"$LOG/$name.txt" 2>&1 || rc=1
+            WAVETEX_FUZZ_UNBOUNDED=1 "$bin" "$c" >>"$LOG/$name.txt" 2>&1 || rc=1
         done
         n=$(ls "$corpus" | wc -l)
         if [ "$rc" = 0 ]; then
@@ -43,7 +51,8 @@ for name in "$@"; do
         fi
         continue
     fi
-    "$bin" -max_total_time="$SECONDS_EACH" -timeout=60 -rss_limit_mb=2048 -max_len=4096 \
+    "$bin" -max_total_time="$SECONDS_EACH" ${FUZZ_RUNS:+-runs="$FUZZ_RUNS"} -timeout=20 \
+        -rss_limit_mb=2048 -max_len=4096 -entropic_scale_per_exec_time=1 \
         -print_final_stats=1 -artifact_prefix="$LOG/$name-" "$corpus" >"$LOG/$name.txt" 2>&1
     rc=$?
     runs=$(sed -n 's/^stat::number_of_executed_units: *\([0-9]*\).*/\1/p' "$LOG/$name.txt" | tail -n 1)
@@ -60,6 +69,10 @@ for name in "$@"; do
         failed=1
     else
         echo "fuzz $name: $runs executions in ${secs:-?} s ($(awk -v r="$runs" -v s="${secs:-1}" 'BEGIN { printf "%.0f", r / (s > 0 ? s : 1) }')/s), corpus $(ls "$corpus" | wc -l) inputs, nothing found"
+        if [ -n "${FUZZ_RUNS:-}" ] && [ "$runs" -lt "$FUZZ_RUNS" ]; then
+            echo "fuzz $name: FELL SHORT of $FUZZ_RUNS executions within the cap of $SECONDS_EACH s"
+            failed=1
+        fi
     fi
 done
 [ "$SECONDS_EACH" = 0 ] || echo "fuzz: $total executions in all"

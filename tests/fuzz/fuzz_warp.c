@@ -10,12 +10,43 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
+/* While fuzzing, the direct methods' cost is bounded (below): one output
+ * pixel, and direct-d6 only where the footprint's box holds at most
+ * D6_MAX_TEXELS. WAVETEX_FUZZ_UNBOUNDED=1 lifts both, so that an input
+ * saved before them replays as it was found (scripts/fuzz.sh sets it for
+ * tests/fuzz/crashes/). */
+#define D6_MAX_TEXELS 1024
+static int unbounded;
+
+int LLVMFuzzerInitialize(int *argc, char ***argv);
+int LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+    (void)argc;
+    (void)argv;
+    unbounded = getenv("WAVETEX_FUZZ_UNBOUNDED") != NULL;
+    return 0;
+}
+
+/* The warp; finite input (all of it is) must give finite output. */
+static wt_status warp_finite(const wt_texture *t, int ch, const wt_mapping *map,
+                             const wt_prefilter *f, size_t ow, size_t oh, const wt_warp_params *p,
+                             float *out, wt_warp_stats *st)
+{
+    size_t i, n = ow * oh * (size_t)ch;
+    wt_status s = wt_warp(NULL, t, map, f, ow, oh, p, out, st);
+    if (s == WT_OK)
+        for (i = 0; i < n; i++)
+            if (!isfinite(out[i]))
+                abort();
+    return s;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     fuzz_bytes b = { data, size };
     const size_t w = (size_t)fuzz_range(&b, 1, 16), h = (size_t)fuzz_range(&b, 1, 16);
     const int ch = (int)fuzz_range(&b, 1, 4);
-    const size_t ow = (size_t)fuzz_range(&b, 1, 6), oh = (size_t)fuzz_range(&b, 1, 6);
+    size_t ow = (size_t)fuzz_range(&b, 1, 6), oh = (size_t)fuzz_range(&b, 1, 6);
     float px[16 * 16 * 4], out[6 * 6 * 4];
     double hm[9];
     wt_texture_params tp;
@@ -58,6 +89,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
      * reliability.md, bounded work); they get the moderate ones only. */
     if (raw && (p.method == WT_METHOD_DIRECT || p.method == WT_METHOD_DIRECT_D6))
         p.method = WT_METHOD_INTERP;
+    /* Each direct pixel is its own sum, and the homography puts any centre
+     * at (0.5, 0.5), so they get one output pixel: more only repeat it. */
+    if (!unbounded && (p.method == WT_METHOD_DIRECT || p.method == WT_METHOD_DIRECT_D6))
+        ow = oh = 1;
     p.backend = WT_BACKEND_CPU;
     p.threads = 1;
     for (c = 0; c < 4; c++) {
@@ -65,10 +100,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         p.background[c] = (float)fuzz_unit(&b, -4, 4);
     }
     p.max_depth = (int)fuzz_range(&b, 0, 6);
-    if (wt_warp(NULL, t, &map, &f, ow, oh, &p, out, NULL) == WT_OK)
-        for (i = 0; i < ow * oh * (size_t)ch; i++)
-            if (!isfinite(out[i]))
-                abort();   /* finite input, finite output */
+    /* direct-d6 integrates at 64 or more points a texel of the footprint's
+     * box, which can hold 250 000 texels even so (long and thin along a
+     * horizon): seconds under ASan. The texel-centre sum over the same box
+     * (direct, a point a texel) runs first; d6 where it held at most
+     * D6_MAX_TEXELS, or failed (d6 then fails as early). */
+    if (p.method == WT_METHOD_DIRECT_D6) {
+        wt_warp_stats st;
+        wt_status s;
+        p.method = WT_METHOD_DIRECT;
+        s = warp_finite(t, ch, &map, &f, ow, oh, &p, out, &st);
+        p.method = WT_METHOD_DIRECT_D6;
+        if (unbounded || s != WT_OK || st.texels_max <= D6_MAX_TEXELS)
+            warp_finite(t, ch, &map, &f, ow, oh, &p, out, NULL);
+    } else
+        warp_finite(t, ch, &map, &f, ow, oh, &p, out, NULL);
     wt_texture_free(t);
     return 0;
 }
