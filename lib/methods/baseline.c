@@ -107,6 +107,12 @@ static size_t ewa_level(const wt_scene *sc, int level, double u, double v, const
     det = 4 * A * C - B * B;
     us = 2 * sqrt(fmax(0.0, det * C)) / det;
     vs = 2 * sqrt(fmax(0.0, A * det)) / det;
+    /* An ellipse reaching past WT_MAX_TEXEL_COORD (its centre 3e64 texels
+     * out, a fuzz input), or of no extent (NaN): the point, as below. */
+    if (!(fabs(s) + us < WT_MAX_TEXEL_COORD && fabs(t) + vs < WT_MAX_TEXEL_COORD)) {
+        wt_mip_bilinear(m, sc->tex.wrap, sc->params.border, level, u, v, out);
+        return 4;
+    }
     s0 = (int64_t)ceil(s - us);
     s1 = (int64_t)floor(s + us);
     t0 = (int64_t)ceil(t - vs);

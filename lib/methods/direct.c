@@ -11,8 +11,6 @@
  * the warped filter take minutes; beyond it a warp is refused rather than
  * left running for hours (lower horizon_periods to shrink footprints). */
 #define DIRECT_MAX_WORK 4294967296.0
-/* Coordinates beyond 2^50 texels leave no fractional precision. */
-#define DIRECT_MAX_COORD 1125899906842624.0
 
 /* The footprint box without its fixed one-texel pad (which serves the D6
  * support of the wavelet method): the sampled hull plus 2 % per side. F_near
@@ -170,8 +168,8 @@ wt_status wt_pixel_direct(const wt_scene *sc, const wt_footprint *fp, double x0,
     *weight = 0;
     if (!fp->has_near)
         return WT_OK;
-    if (!(fabs(fp->u0) < DIRECT_MAX_COORD && fabs(fp->u1) < DIRECT_MAX_COORD &&
-          fabs(fp->v0) < DIRECT_MAX_COORD && fabs(fp->v1) < DIRECT_MAX_COORD))
+    if (!(fabs(fp->u0) < WT_MAX_TEXEL_COORD && fabs(fp->u1) < WT_MAX_TEXEL_COORD &&
+          fabs(fp->v0) < WT_MAX_TEXEL_COORD && fabs(fp->v1) < WT_MAX_TEXEL_COORD))
         return WT_ERR_SIZE;
     return d6 ? d6_integral(sc, fp, x0, y0, sum, weight, st)
               : texel_centre_sum(sc, fp, x0, y0, sum, weight, st);

@@ -91,6 +91,22 @@ static inline double pow2(int n)
     return n >= 0 ? (double)((uint64_t)1 << n) : 1.0 / (double)((uint64_t)1 << -n);
 }
 
+/* A lattice index within WT_MAX_TEXEL_COORD (beyond, a sliver 1e126
+ * texels long, from a homography of entries 1e-304 to 1e304: refused). */
+static int lattice_index_ok(double k)
+{
+    return fabs(k) < WT_MAX_TEXEL_COORD;
+}
+
+/* A pixel's base lattice holds at most 2^24 rows and 2^26 samples (0.4 and
+ * 0.5 GB; a radius of 1024 at magnification 2 covers some 0.8 million
+ * texels): beyond, the warp is refused (WT_ERR_SIZE), as the direct
+ * methods refuse more than 2^32 texels, rather than allocating gigabytes
+ * for a sliver of near part 5e8 texels long (a fuzz input: a 1 x 12
+ * texture under a homography of entries 1e-308 to 1e154). */
+#define LATTICE_MAX_ROWS ((int64_t)1 << 24)
+#define LATTICE_MAX_SAMPLES ((size_t)1 << 26)
+
 /* min and max where neither argument is NaN (inline, unlike fmin and fmax,
  * which the compiler calls for their NaN rules). */
 static inline double min_of(double a, double b)
@@ -881,15 +897,22 @@ static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
     }
     /* Lattice point k of level C is at texel centre 2^C k, u = 2^C k + 1/2
      * (per axis). */
+    if (nq == 0) {
+        pc->row0 = 0;
+        pc->nrows = 0;
+        return WT_OK;
+    }
+    if (!lattice_index_ok((bv0 - 0.5) / vstep) || !lattice_index_ok((bv1 - 0.5) / vstep))
+        return WT_ERR_SIZE;
     k0 = (int64_t)ceil((bv0 - 0.5) / vstep);
     k1 = (int64_t)floor((bv1 - 0.5) / vstep);
-    if (nq == 0)
-        k1 = k0 - 1;
     if (k1 < k0) {
         pc->row0 = 0;
         pc->nrows = 0;
         return WT_OK;
     }
+    if (k1 - k0 >= LATTICE_MAX_ROWS)
+        return WT_ERR_SIZE;
     pc->row0 = k0;
     pc->nrows = k1 - k0 + 1;
     if (!grow((void **)&w->rows, &w->cap_rows, (size_t)pc->nrows, sizeof *w->rows))
@@ -910,10 +933,14 @@ static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
         }
         if (gauss && !sc->map.forward)
             disc_row(sc->map.h, pc->x0, pc->y0, R2, v, &lo, &hi);
+        if (!lattice_index_ok((lo - 0.5) / step) || !lattice_index_ok((hi - 0.5) / step))
+            return WT_ERR_SIZE;
         c0 = (int64_t)ceil((lo - 0.5) / step);
         c1 = (int64_t)floor((hi - 0.5) / step) + 1;
         if (c1 < c0)
             c1 = c0;
+        if ((size_t)(c1 - c0) > LATTICE_MAX_SAMPLES - total)
+            return WT_ERR_SIZE;
         row->c0 = c0;
         row->c1 = c1;
         row->off = total;

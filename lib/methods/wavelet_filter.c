@@ -415,6 +415,10 @@ static wt_status refine(wt_filter_build *b, const wt_footprint *fp, const wt_war
     wt_status st;
     double uc, vc;
 
+    /* (a box 1e108 texels out, a fuzz input: its cell indices overflow long) */
+    if (!(fabs(t0x) < WT_MAX_TEXEL_COORD && fabs(t1x) < WT_MAX_TEXEL_COORD &&
+          fabs(t0y) < WT_MAX_TEXEL_COORD && fabs(t1y) < WT_MAX_TEXEL_COORD))
+        return WT_ERR_SIZE;
     if (!(extent > 0))
         extent = ldexp(1.0, WT_RHO_MIN_LEVEL + max_depth);
     b->root_level = (int)ceil(log2(extent));
@@ -527,9 +531,18 @@ static void win_include(window *w, long x0, long x1, long y0, long y1)
     if (y1 >= w->k0y + w->ny) w->ny = y1 - w->k0y + 1;
 }
 
+/* A window holds at most 2^24 coefficients (128 MB): beyond, the pixel is
+ * refused (WT_ERR_SIZE), as the direct methods refuse more than 2^32
+ * texels, rather than allocating 64 GB (a fuzz input: a 1 x 1 clamp
+ * texture under a homography of entries 1e-313 to 1e305). */
+#define WINDOW_MAX_COEFS (1L << 24)
+
 static wt_status win_alloc(window *w)
 {
-    size_t n = (size_t)(w->nx * w->ny);
+    size_t n;
+    if (w->nx > WINDOW_MAX_COEFS || w->ny > WINDOW_MAX_COEFS || w->nx * w->ny > WINDOW_MAX_COEFS)
+        return WT_ERR_SIZE;
+    n = (size_t)(w->nx * w->ny);
     if (n == 0)
         return WT_OK;
     if (grow((void **)&w->v, &w->cap, n, sizeof *w->v) != WT_OK)

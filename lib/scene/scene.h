@@ -15,6 +15,12 @@
  * far weights: WT_FP_QUAD x WT_FP_QUAD cells (lib/scene/footprint.c). */
 #define WT_FP_QUAD 48
 
+/* Texture coordinates beyond 2^50 texels hold no fraction of a texel, and
+ * lattice or cell indices there overflow 64 bits: a pixel whose footprint
+ * reaches that far is refused (WT_ERR_SIZE) by the methods that sum over
+ * it (direct, wavelet, interp) and read at its point by ewa. */
+#define WT_MAX_TEXEL_COORD 1125899906842624.0
+
 /* Entries of the ewa method's weight table (pbrt's size). */
 #define WT_EWA_TABLE 128
 
