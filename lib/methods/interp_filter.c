@@ -91,8 +91,10 @@ static inline double pow2(int n)
     return n >= 0 ? (double)((uint64_t)1 << n) : 1.0 / (double)((uint64_t)1 << -n);
 }
 
-/* A lattice index within WT_MAX_TEXEL_COORD (beyond, a sliver 1e126
- * texels long, from a homography of entries 1e-304 to 1e304: refused). */
+/* A lattice index within WT_MAX_TEXEL_COORD. Beyond (a translation by
+ * 1e300; a sliver 1e126 texels long from a homography of entries 1e-304 to
+ * 1e304, a fuzz input) no sample keeps a fraction of a texel: those rows
+ * and columns are left empty, as where the footprint has no near part. */
 static int lattice_index_ok(double k)
 {
     return fabs(k) < WT_MAX_TEXEL_COORD;
@@ -897,13 +899,12 @@ static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
     }
     /* Lattice point k of level C is at texel centre 2^C k, u = 2^C k + 1/2
      * (per axis). */
-    if (nq == 0) {
+    if (nq == 0 || !lattice_index_ok((bv0 - 0.5) / vstep) ||
+        !lattice_index_ok((bv1 - 0.5) / vstep)) {
         pc->row0 = 0;
         pc->nrows = 0;
         return WT_OK;
     }
-    if (!lattice_index_ok((bv0 - 0.5) / vstep) || !lattice_index_ok((bv1 - 0.5) / vstep))
-        return WT_ERR_SIZE;
     k0 = (int64_t)ceil((bv0 - 0.5) / vstep);
     k1 = (int64_t)floor((bv1 - 0.5) / vstep);
     if (k1 < k0) {
@@ -933,8 +934,11 @@ static wt_status sample_base(pixel_ctx *pc, const wt_footprint *fp)
         }
         if (gauss && !sc->map.forward)
             disc_row(sc->map.h, pc->x0, pc->y0, R2, v, &lo, &hi);
-        if (!lattice_index_ok((lo - 0.5) / step) || !lattice_index_ok((hi - 0.5) / step))
-            return WT_ERR_SIZE;
+        if (!lattice_index_ok((lo - 0.5) / step) || !lattice_index_ok((hi - 0.5) / step)) {
+            row->c0 = row->c1 = 0;
+            row->off = total;
+            continue;
+        }
         c0 = (int64_t)ceil((lo - 0.5) / step);
         c1 = (int64_t)floor((hi - 0.5) / step) + 1;
         if (c1 < c0)

@@ -415,10 +415,12 @@ static wt_status refine(wt_filter_build *b, const wt_footprint *fp, const wt_war
     wt_status st;
     double uc, vc;
 
-    /* (a box 1e108 texels out, a fuzz input: its cell indices overflow long) */
+    /* A box beyond WT_MAX_TEXEL_COORD (1e108 texels out, a fuzz input: its
+     * cell indices overflow long) gets no patch: an empty filter, as the
+     * interp method leaves its lattice there. */
     if (!(fabs(t0x) < WT_MAX_TEXEL_COORD && fabs(t1x) < WT_MAX_TEXEL_COORD &&
           fabs(t0y) < WT_MAX_TEXEL_COORD && fabs(t1y) < WT_MAX_TEXEL_COORD))
-        return WT_ERR_SIZE;
+        return WT_OK;
     if (!(extent > 0))
         extent = ldexp(1.0, WT_RHO_MIN_LEVEL + max_depth);
     b->root_level = (int)ceil(log2(extent));

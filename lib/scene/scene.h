@@ -16,9 +16,9 @@
 #define WT_FP_QUAD 48
 
 /* Texture coordinates beyond 2^50 texels hold no fraction of a texel, and
- * lattice or cell indices there overflow 64 bits: a pixel whose footprint
- * reaches that far is refused (WT_ERR_SIZE) by the methods that sum over
- * it (direct, wavelet, interp) and read at its point by ewa. */
+ * lattice or cell indices there overflow 64 bits: where a pixel's footprint
+ * reaches that far, direct refuses it (WT_ERR_SIZE), interp and wavelet
+ * leave its filter empty there, and ewa reads it at its point. */
 #define WT_MAX_TEXEL_COORD 1125899906842624.0
 
 /* Entries of the ewa method's weight table (pbrt's size). */
