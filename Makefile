@@ -205,7 +205,7 @@ check-portability: $(PORTBIN)
 # The library is built without libFuzzer's comparison tracing (trace-cmp):
 # most of its traced comparisons are UBSan's own checks (a pointer's
 # alignment, its arithmetic), which always pass and guide nothing, and
-# tracing them took 60 % of the warp harness's time (perf, docs/
+# the tracing took 60 % of the warp harness's time (perf, docs/
 # reliability.md); its edge coverage and every sanitizer check stay. The CLI objects keep the tracing
 # (the options and read harnesses' parsers compare characters), and so does
 # each harness itself.

@@ -12,8 +12,9 @@
 # -entropic_scale_per_exec_time=1: libFuzzer mutates its quicker inputs more
 # often (up to 30 times), so the few that take seconds keep their place in
 # the corpus without taking most of the time (docs/reliability.md).
-# -timeout=20: an input running 20 s, ten times the slowest in the corpora
-# under ASan, is saved and fails the run as a crash does.
+# -timeout=20: an input running 20 s, some ten times the slowest of the
+# corpora (2 s under ASan on a loaded machine), is saved and fails the run
+# as a crash does.
 set -u
 if [ $# -lt 3 ]; then
     echo "usage: sh scripts/fuzz.sh BUILD_DIR SECONDS NAME..." >&2
