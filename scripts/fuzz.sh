@@ -36,11 +36,13 @@ for name in "$@"; do
         # saved crashes are files, run one by one (libFuzzer takes either
         # directories or files, not both), as they were found: without the
         # bounds a harness sets on its cost while fuzzing (fuzz_warp.c)
-        "$bin" -runs=0 "$corpus" >"$LOG/$name.txt" 2>&1
+        # (-artifact_prefix: libFuzzer's slow-unit-* and crash-* files go to
+        # the log directory, not the current one, the repository's root).
+        "$bin" -runs=0 -artifact_prefix="$LOG/$name-" "$corpus" >"$LOG/$name.txt" 2>&1
         rc=$?
         for c in "$ROOT"/tests/fuzz/crashes/"$name"-*; do
             [ -f "$c" ] || continue
-            WAVETEX_FUZZ_UNBOUNDED=1 "$bin" "$c" >>"$LOG/$name.txt" 2>&1 || rc=1
+            WAVETEX_FUZZ_UNBOUNDED=1 "$bin" -artifact_prefix="$LOG/$name-" "$c" >>"$LOG/$name.txt" 2>&1 || rc=1
         done
         n=$(ls "$corpus" | wc -l)
         if [ "$rc" = 0 ]; then
