@@ -303,7 +303,11 @@ END_TEST
  * sample_matches_cpu_depth0), and with the details at tol 1e-4 the image is
  * at 60 dB or more from direct (tests/test_interp.c,
  * gaussian_sigma_against_radius, says why that tol; with sigma as the
- * gaussian's scale the rotated view at sigma 4, radius 2 gave 41.6 dB). */
+ * gaussian's scale the rotated view at sigma 4, radius 2 gave 41.6 dB).
+ * The small outputs of Oclgrind's run (WAVETEX_TEST_SMALL) are a different
+ * scene, at 58.3 dB on the C path as on the device for sigma 4, radius 2
+ * on the plane: there the device is asked for the C path's PSNR within
+ * 0.1 dB (both images within the sample tolerance of each other give it). */
 START_TEST(wide_gaussian_matches_cpu)
 {
     static const double sr[3][2] = { { 4, 2 }, { 16, 1 }, { 1.5, 2 } };
@@ -315,6 +319,7 @@ START_TEST(wide_gaussian_matches_cpu)
             scene s;
             size_t count;
             float *cpu, *dev, *ref;
+            double cpu_db;
             wt_warp_params p;
             wt_warp_stats cs, ds;
             scene_make(&s, WT_WRAP_PERIODIC, mapping, WT_FILTER_GAUSSIAN);
@@ -331,6 +336,10 @@ START_TEST(wide_gaussian_matches_cpu)
             wt_warp_params_defaults(&p);
             p.method = WT_METHOD_DIRECT;
             warp_on(-1, &s, &p, ref, NULL);
+            wt_warp_params_defaults(&p);
+            wt_warp_params_set_tol(&p, 1e-4);
+            warp_on(-1, &s, &p, dev, NULL);
+            ck_assert_int_eq(wt_psnr(ref, dev, count, 1.0, &cpu_db), WT_OK);
             for (d = 0; d < n; d++) {
                 const double tol = has_fp64(d) ? TOL_SAMPLE_DOUBLE : TOL_SAMPLE_FLOAT;
                 double e, db;
@@ -347,8 +356,9 @@ START_TEST(wide_gaussian_matches_cpu)
                 wt_warp_params_set_tol(&p, 1e-4);
                 warp_on(d, &s, &p, dev, NULL);
                 ck_assert_int_eq(wt_psnr(ref, dev, count, 1.0, &db), WT_OK);
-                ck_assert_msg(db >= 60, "device %d sigma %g radius %g mapping %d: %.2f dB "
-                              "from direct", d, sr[k][0], sr[k][1], mapping, db);
+                ck_assert_msg(small_mode() ? db >= cpu_db - 0.1 : db >= 60,
+                              "device %d sigma %g radius %g mapping %d: %.2f dB from direct "
+                              "(the C path %.2f dB)", d, sr[k][0], sr[k][1], mapping, db, cpu_db);
             }
             free(cpu);
             free(dev);
