@@ -109,6 +109,10 @@ int wtof_write(const char *tmp, const void *bytes, size_t n)
             e = EIO;   /* no progress and no error: never the case for a file */
         }
     }
+    /* fsync on this descriptor: a write-back error is reported to the
+     * descriptors open when it happened, not to one opened afterwards. */
+    if (e == 0 && fsync(fd) != 0 && errno != EINVAL)   /* EINVAL: no fsync there */
+        e = errno;
     if (close(fd) != 0 && e == 0 && errno != EINTR)
         e = errno;
     return e;

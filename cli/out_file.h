@@ -24,8 +24,9 @@ int wtof_temp_name(const char *target, char *tmp, size_t cap);
  * removal at a fatal signal or exit; 0, or ENAMETOOLONG. */
 int wtof_begin(const char *target, char *tmp, size_t cap);
 /* Creates tmp (replacing a stale one: PIDs are reused) and writes n bytes
- * into it, then closes it; 0 or the errno of the first failure (ENOSPC,
- * EFBIG, EIO). */
+ * into it, flushes them to the disk (fsync, on the same descriptor, which
+ * is the one a write-back error is reported to) and closes it; 0 or the
+ * errno of the first failure (ENOSPC, EFBIG, EIO). */
 int wtof_write(const char *tmp, const void *bytes, size_t n);
 /* Flushes tmp, however written, to the disk (fsync); 0 or errno. */
 int wtof_sync(const char *tmp);
